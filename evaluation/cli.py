@@ -1,0 +1,31 @@
+"""The `hri` command. Each subcommand lives beside the code it drives and is registered here."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+
+import typer  # noqa: E402
+
+from hri.errors import InputError  # noqa: E402
+from sim.errors import SceneError  # noqa: E402
+
+app = typer.Typer(no_args_is_help=True, add_completion=False, help="HRI framework and its simulation harness.")
+
+# --- registrations (one line per subcommand; keep imports of heavy libraries inside the commands) ---
+
+
+def main() -> None:
+    """Console entry point: user errors print one line and exit with code 2."""
+    try:
+        app(standalone_mode=True)
+    except (InputError, SceneError) as err:
+        typer.echo(f"error: {err}", err=True)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

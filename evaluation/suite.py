@@ -1,0 +1,44 @@
+"""The contract every evaluation suite implements.
+
+A suite is a module-level object (picklable, so cases can run in a process pool) with:
+
+- ``name``: the suite's name, also its top-level key in summary.json.
+- ``cases(options) -> list[dict]``: every case to run, deterministic for ``options``; each a
+  JSON-serialisable dict with a unique string ``case_id`` and everything ``run_case`` needs
+  (including its own seed, derived from ``options.seed``).
+- ``run_case(case, options) -> dict``: runs one case and returns one flat JSON-serialisable
+  result row (numbers, strings, bools, None). Expensive set-up (renderers, models) is cached
+  per process inside the suite module. Timings go in keys ending in ``_ms``.
+- ``summarize(rows, options) -> dict``: the nested dict stored under ``summary[name]``.
+- ``report(rows, summary, out_dir) -> str``: a Markdown section for report.md; writes its plots
+  (PNG) into ``out_dir`` and links them relatively.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+
+@dataclass(frozen=True)
+class SuiteOptions:
+    """What `hri eval` passes to every suite."""
+
+    seed: int = 0
+    quick: bool = False
+    scenes: tuple[Path, ...] = ()  # user scene files; empty means the suite's bundled defaults
+    descriptors: tuple[str, ...] = ()  # empty means the suite's defaults
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class Suite(Protocol):
+    name: str
+
+    def cases(self, options: SuiteOptions) -> list[dict]: ...
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict: ...
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict: ...
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str: ...

@@ -1,0 +1,4 @@
+"""MuJoCo simulation: scenes built with MjSpec, rendered RGB-D frames with ground truth.
+
+Never imports `hri`.
+"""
