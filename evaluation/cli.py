@@ -16,6 +16,19 @@ from sim.errors import SceneError  # noqa: E402
 app = typer.Typer(no_args_is_help=True, add_completion=False, help="HRI framework and its simulation harness.")
 
 # --- registrations (one line per subcommand; keep imports of heavy libraries inside the commands) ---
+from evaluation.commands import compare_command, eval_command  # noqa: E402
+
+app.command("eval")(eval_command)
+from sim.cli import render_command  # noqa: E402
+
+app.command("render")(render_command)
+app.command("compare")(compare_command)
+from evaluation.fuse_command import fuse_command  # noqa: E402
+
+app.command("fuse")(fuse_command)
+from hri.perception.cli import detect_command  # noqa: E402
+
+app.command("detect")(detect_command)
 
 
 def main() -> None:

@@ -5,7 +5,10 @@ A suite is a module-level object (picklable, so cases can run in a process pool)
 - ``name``: the suite's name, also its top-level key in summary.json.
 - ``cases(options) -> list[dict]``: every case to run, deterministic for ``options``; each a
   JSON-serialisable dict with a unique string ``case_id`` and everything ``run_case`` needs
-  (including its own seed, derived from ``options.seed``).
+  (including its own seed, derived from ``options.seed``). Optional ``group``: cases with the
+  same ``group`` string are run one after another in the same worker process, in list order, so
+  a suite can share expensive per-group work (e.g. render a frame once, score it with several
+  descriptors) through a per-process cache.
 - ``run_case(case, options) -> dict``: runs one case and returns one flat JSON-serialisable
   result row (numbers, strings, bools, None). Expensive set-up (renderers, models) is cached
   per process inside the suite module. Timings go in keys ending in ``_ms``.

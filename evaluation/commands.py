@@ -1,0 +1,108 @@
+"""The harness's CLI commands, `hri eval` and `hri compare` (heavy imports stay inside them)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from hri.errors import InputError
+
+
+def eval_command(
+    suite: Annotated[Optional[list[str]], typer.Option("--suite", help="Suite to run (repeatable); default: all registered suites.")] = None,
+    scene: Annotated[Optional[list[Path]], typer.Option("--scene", help="Scene TOML file (repeatable); default: the suites' bundled scenes.")] = None,
+    descriptor: Annotated[Optional[list[str]], typer.Option("--descriptor", help="Descriptor (repeatable); default: each suite's own.")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="Base seed of every case.  [default: 0]")] = None,
+    jobs: Annotated[int, typer.Option(help="Worker processes.")] = os.cpu_count() or 1,
+    quick: Annotated[bool, typer.Option("--quick", help="Short run (fewer angles, seeds, objects) as in CI.")] = False,
+    out: Annotated[Optional[Path], typer.Option(help="Run folder.  [default: runs/<UTC timestamp>/]")] = None,
+    gates: Annotated[Optional[Path], typer.Option(help="Gates TOML file; exit 1 if any gate fails.")] = None,
+    resume: Annotated[Optional[Path], typer.Option(help="Continue the killed run in this folder.")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="Suite option KEY=VALUE, VALUE as JSON (repeatable), e.g. --set seeds=3 --set 'angles=[0,30,60]' (rotation: angles, seeds, objects; multi_object: counts, repeats).")] = None,
+) -> None:
+    """Run evaluation suites on rendered scenes; store rows, write summary.json, report.md, plots."""
+    from evaluation import runner
+    from evaluation.gates import format_failure
+    from evaluation.store import DB_NAME
+    from evaluation.suites import SUITES
+
+    if resume is not None:
+        if out is not None and Path(out) != Path(resume):
+            raise InputError(f"--out {out} and --resume {resume}: a resumed run writes into its own folder")
+        from evaluation.store import ResultStore
+
+        if not (Path(resume) / DB_NAME).is_file():
+            raise InputError(f"--resume {resume}: no {DB_NAME} in that folder")
+        with ResultStore(Path(resume)) as store:
+            stored = store.first_config()
+        if stored is None:
+            raise InputError(f"--resume {resume}: the folder's results store has no run")
+        config = runner.EvalConfig.from_json(stored)
+        given = {"--suite": (suite, list(config.suites)), "--descriptor": (descriptor, list(config.descriptors)),
+                 "--set": (_parse_set(set_) if set_ else None, config.extra),
+                 "--seed": (seed, config.seed), "--scene": ([str(Path(s).resolve()) for s in scene] if scene else None,
+                                                          list(config.scenes))}
+        for flag, (value, kept) in given.items():
+            if value is not None and value != kept:
+                raise InputError(f"{flag} {value}: differs from the resumed run's {kept}")
+        if quick and not config.quick:
+            raise InputError("--quick: the resumed run was not a quick run")
+        out_dir = Path(resume)
+    else:
+        config = runner.EvalConfig(
+            suites=tuple(dict.fromkeys(suite)) if suite else tuple(SUITES),
+            scenes=tuple(str(Path(s).resolve()) for s in scene) if scene else (),
+            descriptors=tuple(dict.fromkeys(d.lower() for d in descriptor)) if descriptor else (),
+            seed=0 if seed is None else seed,
+            quick=quick,
+            extra=_parse_set(set_ or []),
+        )
+        out_dir = Path(out) if out is not None else runner.default_out_dir()
+    if gates is not None and not Path(gates).is_file():
+        raise InputError(f"--gates {gates}: file not found")
+    result = runner.run_eval(config, out_dir, jobs=jobs, gates_path=gates, resume=resume is not None)
+    typer.echo(f"wrote {out_dir / 'summary.json'} and {out_dir / 'report.md'}")
+    if result.failed:
+        for outcome in result.failed:
+            typer.echo(format_failure(outcome), err=True)
+        typer.echo(f"{len(result.failed)} gate(s) failed", err=True)
+        raise typer.Exit(1)
+    checked = result.summary["gates"]["checked"]
+    if gates is not None:
+        typer.echo(f"all {checked} checked gate(s) passed ({len(result.summary['gates']['skipped'])} skipped)")
+
+
+def _parse_set(items: list[str]) -> dict:
+    """--set KEY=VALUE pairs as a dict; VALUE is parsed as JSON, else kept as a string."""
+    import json
+
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"--set {item!r}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key.strip()] = value
+    return out
+
+
+def compare_command(
+    run_a: Annotated[Path, typer.Argument(help="Baseline run folder (or its summary.json).")],
+    run_b: Annotated[Path, typer.Argument(help="New run folder (or its summary.json).")],
+    tolerance: Annotated[float, typer.Option(help="Allowed change in the wrong direction, percent.")] = 5.0,
+    skip_timing: Annotated[bool, typer.Option("--skip-timing", help="Leave timing metrics out.")] = False,
+) -> None:
+    """Print every numeric metric's change from RUN_A to RUN_B; exit 1 if any regressed beyond --tolerance."""
+    from evaluation.compare import compare_summaries, load_summary, print_comparison
+
+    if tolerance < 0:
+        raise InputError(f"--tolerance {tolerance}: must be >= 0")
+    changes = compare_summaries(load_summary(run_a), load_summary(run_b), tolerance, skip_timing)
+    print_comparison(changes, str(run_a), str(run_b), tolerance)
+    if any(c.regression for c in changes):
+        raise typer.Exit(1)

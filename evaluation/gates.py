@@ -1,0 +1,125 @@
+"""Accuracy gates: thresholds on dotted summary.json keys, read from a TOML file (gates.toml).
+
+Format, one table per gate::
+
+    [[gate]]
+    key = "rotation.sift.max_out_of_plane_deg.yaw"   # dotted summary.json key
+    op = ">="                                          # one of >=, <=, >, <, ==
+    value = 45
+    quick = false      # true: also checked on --quick runs
+    name = "..."       # optional; defaults to "<key> <op> <value>"
+
+A gate whose key is absent from the summary (its suite did not run) is skipped, not failed; a
+gate with quick = false is not checked on a --quick run. A value that is not a finite number
+(e.g. NaN, null) fails.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from hri.errors import InputError
+
+OPS = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt, "==": operator.eq}
+_MISSING = object()
+
+
+@dataclass(frozen=True)
+class Gate:
+    """One threshold on a summary key."""
+
+    key: str
+    op: str
+    value: float
+    quick: bool = False
+    name: str = ""
+
+    @property
+    def label(self) -> str:
+        return self.name or f"{self.key} {self.op} {self.value:g}"
+
+
+@dataclass(frozen=True)
+class GateOutcome:
+    """A gate checked against one summary: status is "passed", "failed" or "skipped"."""
+
+    gate: Gate
+    status: str
+    actual: object = None
+    reason: str = ""
+
+
+def load_gates(path: Path) -> list[Gate]:
+    """Parse a gates TOML file; raises InputError naming the file, gate and problem."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise InputError(f"{path}: gates file not found") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"{path}: cannot read gates file: {err}") from None
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"{path}: malformed TOML: {err}") from None
+    unknown = set(data) - {"gate"}
+    if unknown:
+        raise InputError(f"{path}: unknown top-level key(s) {sorted(unknown)}; expected [[gate]] tables")
+    gates = []
+    for i, entry in enumerate(data.get("gate", [])):
+        where = f"{path}: gate #{i + 1}"
+        if not isinstance(entry, dict):
+            raise InputError(f"{where}: expected a [[gate]] table")
+        extra = set(entry) - {"key", "op", "value", "quick", "name"}
+        if extra:
+            raise InputError(f"{where}: unknown key(s) {sorted(extra)}")
+        key, op, value = entry.get("key"), entry.get("op"), entry.get("value")
+        if not isinstance(key, str) or not key:
+            raise InputError(f"{where}: 'key' must be a non-empty dotted string")
+        if op not in OPS:
+            raise InputError(f"{where} ({key}): 'op' must be one of {', '.join(OPS)}, got {op!r}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"{where} ({key}): 'value' must be a number, got {value!r}")
+        quick = entry.get("quick", False)
+        if not isinstance(quick, bool):
+            raise InputError(f"{where} ({key}): 'quick' must be true or false")
+        gates.append(Gate(key=key, op=op, value=float(value), quick=quick, name=str(entry.get("name", ""))))
+    return gates
+
+
+def lookup(summary: dict, dotted: str):
+    """summary["a"]["b"]["c"] for "a.b.c"; returns the module's _MISSING sentinel when absent."""
+    node = summary
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return _MISSING
+        node = node[part]
+    return node
+
+
+def check_gates(gates: list[Gate], summary: dict, quick: bool) -> list[GateOutcome]:
+    """Check every gate against a summary; quick runs check only gates with quick = true."""
+    outcomes = []
+    for gate in gates:
+        if quick and not gate.quick:
+            outcomes.append(GateOutcome(gate, "skipped", reason="not a quick gate"))
+            continue
+        actual = lookup(summary, gate.key)
+        if actual is _MISSING:
+            outcomes.append(GateOutcome(gate, "skipped", reason="key absent from summary"))
+        elif isinstance(actual, bool) or not isinstance(actual, (int, float)) or not math.isfinite(actual):
+            outcomes.append(GateOutcome(gate, "failed", actual, reason="not a finite number"))
+        elif OPS[gate.op](actual, gate.value):
+            outcomes.append(GateOutcome(gate, "passed", actual))
+        else:
+            outcomes.append(GateOutcome(gate, "failed", actual))
+    return outcomes
+
+
+def format_failure(outcome: GateOutcome) -> str:
+    """One line: the failing gate, its value and threshold."""
+    g = outcome.gate
+    why = f" ({outcome.reason})" if outcome.reason else ""
+    return f"FAILED {g.label}: {g.key} = {outcome.actual!r}, required {g.op} {g.value:g}{why}"

@@ -1,0 +1,450 @@
+"""Suite `fusion`: the paper's Tables 6-8 as scenarios, and end-to-end fusion on rendered scenes.
+
+Paper scenarios run through :class:`hri.fusion.Fuser` twice: with the scenario's given parsed
+slots (what ``fusion.paper_scenarios_passed`` counts) and from the command text through the
+shipped :class:`hri.verbal.parser.CommandParser` (``fusion.paper_scenarios_parser_passed``).
+
+End-to-end cases render the suite's own table scenes (built in code; ``--scene`` files are not
+used), run the real detector, MediaPipe pose / face mesh, pointing, gaze, espeak-ng,
+pocketsphinx and the parser, and score the fused object against the case's ground truth.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from evaluation.suite import SuiteOptions
+
+_CACHE: dict = {}
+
+
+def _parser():
+    if "parser" not in _CACHE:
+        from hri.verbal.parser import CommandParser
+
+        _CACHE["parser"] = CommandParser.load()
+    return _CACHE["parser"]
+
+
+def _paper_case(case: dict) -> dict:
+    from hri.fusion.scenario import load_scenarios, run_scenario
+
+    scenario = {s.id: s for s in load_scenarios()}[case["scenario"]]
+    given, *parsed = run_scenario(scenario, parser=_parser())
+    expected = scenario.expect.get("object") or "feedback"
+    got = given.result.get("object_id") or ("feedback" if given.result["type"] == "feedback" else None)
+    return {
+        "case_id": case["case_id"],
+        "kind": "paper",
+        "scenario": scenario.id,
+        "source": scenario.source,
+        "commands": " | ".join(scenario.commands),
+        "pointed": scenario.pointed,
+        "gazed": ",".join(scenario.gazed) or None,
+        "expected": expected,
+        "got": got,
+        "decided_by": given.result.get("decided_by"),
+        "passed": given.passed,
+        "mismatches": "; ".join(given.mismatches) or None,
+        "parser_passed": all(o.passed for o in parsed),
+        "parser_mismatches": "; ".join(f"'{o.text}': {m}" for o in parsed for m in o.mismatches) or None,
+        "note": scenario.note or None,
+    }
+
+
+# ---- end to end on rendered scenes ------------------------------------------------------------
+
+THETA_D_M = 0.12  # gaze: objects whose centre is within this distance (m) of the 3D gaze ray
+PERSON = "user"
+E2E_PERSON_M = {"pointing": 2.3, "gaze": 1.25}  # the mannequin stands behind the table, this far from the camera
+
+
+@dataclass(frozen=True)
+class E2EObject:
+    """An object of the end-to-end table: its cover is a colour field around a photograph."""
+
+    name: str
+    category: str
+    color: str
+    size: str
+    photo: str
+    title: str
+    rgb: tuple[int, int, int]
+    width_m: float
+    height_m: float
+
+    @property
+    def attributes(self) -> dict[str, str]:
+        return {"category": self.category, "color": self.color, "size": self.size}
+
+
+E2E_OBJECTS = (
+    E2EObject("red_book", "book", "red", "large", "chelsea.png", "NOVEL", (190, 25, 30), 0.20, 0.27),
+    E2EObject("blue_book", "book", "blue", "large", "astronaut.png", "ATLAS", (25, 55, 185), 0.20, 0.27),
+    E2EObject("cracker_box", "box", "orange", "large", "coffee.png", "CRACKERS", (235, 120, 20), 0.21, 0.29),
+    E2EObject("tea_box", "box", "green", "small", "motorcycle.png", "TEA", (30, 140, 60), 0.16, 0.20),
+)
+# lateral positions on the table (m, + = the robot's right = image right), left to right
+E2E_LAYOUT = {"red_book": -0.68, "cracker_box": -0.42, "tea_box": 0.42, "blue_book": 0.68}
+
+
+def _cover(obj: E2EObject):
+    """``obj``'s front-face texture, RGB uint8: colour border, a photograph, the title on top."""
+    import cv2
+    import numpy as np
+    from scenes import SCENES_DIR
+
+    h = 800
+    w = int(round(h * obj.width_m / obj.height_m))
+    img = np.empty((h, w, 3), np.uint8)
+    img[:] = obj.rgb
+    photo = cv2.cvtColor(cv2.imread(str(SCENES_DIR / "textures" / obj.photo)), cv2.COLOR_BGR2RGB)
+    m = int(0.14 * w)
+    box = (w - 2 * m, h - 2 * m - int(0.16 * h))
+    y0 = m + int(0.16 * h)
+    img[y0 : y0 + box[1], m : m + box[0]] = cv2.resize(photo, box, interpolation=cv2.INTER_AREA)
+    scale = min(3.0, 0.9 * w / cv2.getTextSize(obj.title, cv2.FONT_HERSHEY_DUPLEX, 1.0, 2)[0][0])
+    size = cv2.getTextSize(obj.title, cv2.FONT_HERSHEY_DUPLEX, scale, 3)[0]
+    cv2.putText(img, obj.title, ((w - size[0]) // 2, m + size[1]), cv2.FONT_HERSHEY_DUPLEX, scale, (255, 255, 255), 3, cv2.LINE_AA)
+    return img
+
+
+def _textures() -> dict[str, Path]:
+    """The objects' texture files, written once (deterministic content) into the temp folder."""
+    import os
+    import tempfile
+
+    import cv2
+
+    if "textures" not in _CACHE:
+        out = Path(tempfile.gettempdir()) / "hri-fusion-textures-v1"
+        out.mkdir(exist_ok=True)
+        paths = {}
+        for obj in E2E_OBJECTS:
+            path = out / f"{obj.name}.png"
+            if not path.is_file():
+                tmp = out / f".{obj.name}.{os.getpid()}.png"
+                cv2.imwrite(str(tmp), cv2.cvtColor(_cover(obj), cv2.COLOR_RGB2BGR))
+                os.replace(tmp, path)
+            paths[obj.name] = path
+        _CACHE["textures"] = paths
+    return _CACHE["textures"]
+
+
+def e2e_scene(layout: str = "pointing"):
+    """The four objects standing on a table in front of the robot.
+
+    "pointing": a table at 1.35 m with the objects spread out, the head camera tilted to see the
+    whole person standing behind it. "gaze": MediaPipe face mesh needs the face within ~1.2 m,
+    so a tall table at 0.8 m with the objects at 0.8 scale, the person at 1.25 m behind it.
+    """
+    from sim.scene import CameraConfig, PlanarObjectConfig, Scene, TableConfig, TablePose
+
+    textures = _textures()
+    scale, spread, camera, table = {
+        "pointing": (1.0, 1.0, CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
+        "gaze": (0.8, 0.53, CameraConfig(tilt_deg=20.0), TableConfig(distance_m=0.8, height_m=1.2, width_m=1.2, depth_m=0.4)),
+    }[layout]
+    objects = [PlanarObjectConfig(o.name, scale * o.width_m, scale * o.height_m, 0.03, textures[o.name], o.attributes,
+                                  TablePose(lateral_m=spread * E2E_LAYOUT[o.name])) for o in E2E_OBJECTS]
+    return Scene(objects=objects, camera=camera, table=table)
+
+
+def _e2e_world(layout: str):
+    """One World per layout and process (compiled once), with the mannequin behind the table."""
+    key = f"world/{layout}"
+    if key not in _CACHE:
+        from sim.human import Person, PersonConfig, person_builder
+        from sim.world import World
+
+        world = World(e2e_scene(layout), extra_builders=[person_builder(PersonConfig(PERSON, distance_m=E2E_PERSON_M[layout]))])
+        _CACHE[key] = (world, Person(world, PERSON))
+    return _CACHE[key]
+
+
+def _e2e_models():
+    """Detector, landmarkers, pointing classifier, recogniser and parser, loaded once per process."""
+    if "models" not in _CACHE:
+        from hri.landmarks.face import FaceMeshLandmarker
+        from hri.landmarks.pose import PoseLandmarker
+        from hri.perception import ObjectDetector, Template
+        from hri.pointing import PointingClassifier
+        from hri.verbal.speech import SpeechRecognizer
+
+        textures = _textures()
+        templates = [Template.from_file(o.name, textures[o.name], o.width_m, o.height_m) for o in E2E_OBJECTS]
+        _CACHE["models"] = {
+            "detector": ObjectDetector(templates, descriptor="sift", matcher="shared", pose="paper"),
+            "pose": PoseLandmarker(), "face": FaceMeshLandmarker(max_faces=1), "pointing": PointingClassifier(),
+            "speech": SpeechRecognizer(), "parser": _parser(),
+        }
+    return _CACHE["models"]
+
+
+def _catalog() -> dict[str, dict[str, str]]:
+    return {o.name: o.attributes for o in E2E_OBJECTS}
+
+
+def detect_objects(scene, seed: int = 0) -> list:
+    """Render ``scene`` (a ``sim.scene.Scene``) and detect its objects with SIFT; templates are the
+    scene objects' textures, attributes (``category`` = the noun) from the scene file."""
+    from hri.fusion import objects_from_detections
+    from hri.perception import ObjectDetector, Template
+    from sim.world import World
+
+    if not scene.objects:
+        return []
+    world = World(scene)
+    try:
+        frame = world.render(seed=seed)
+    finally:
+        world.close()
+    templates = [Template.from_file(o.name, o.texture, o.width_m, o.height_m) for o in scene.objects]
+    detections = ObjectDetector(templates, pose=None).detect(frame.rgb, frame.depth, frame.K)
+    return objects_from_detections(detections, {o.name: o.attributes for o in scene.objects})
+
+
+def _e2e_cases(options: SuiteOptions) -> list[dict]:
+    """(cue, target, command, truth): truth is an object name, or "feedback" when truly ambiguous."""
+    specs = [
+        # pointing (the pointed object is the truth, whatever speech says)
+        ("pointing", "red_book", "bring me that", "red_book"),
+        ("pointing", "tea_box", "give me that box", "tea_box"),
+        ("pointing", "blue_book", "bring me the red book", "blue_book"),
+        ("pointing", "cracker_box", "pick up that thing", "cracker_box"),
+        ("pointing", "blue_book", "give me that book", "blue_book"),
+        ("pointing", "cracker_box", "bring me the green box", "cracker_box"),
+        # speech alone
+        ("none", None, "bring me the red book", "red_book"),
+        ("none", None, "give me the small box", "tea_box"),
+        ("none", None, "bring me the blue book", "blue_book"),
+        ("none", None, "give me the orange box", "cracker_box"),
+        ("none", None, "bring the box on the left", "cracker_box"),
+        ("none", None, "give me the book on the right", "blue_book"),
+        # truly ambiguous: the feedback is the right answer
+        ("none", None, "bring me that", "feedback"),
+        ("none", None, "give me the book", "feedback"),
+        ("none", None, "bring me the box", "feedback"),
+        ("none", None, "bring me the yellow cup", "feedback"),
+        ("pointing", "nothing", "bring me that", "feedback"),
+        # gaze (the gazed object decides, speech filters the objects near the gaze line)
+        ("gaze", "red_book", "give me that", "red_book"),
+        ("gaze", "tea_box", "bring me that box", "tea_box"),
+        ("gaze", "blue_book", "give me that book", "blue_book"),
+        ("gaze", "cracker_box", "bring me that thing", "cracker_box"),
+        ("gaze", "camera", "give me that", "feedback"),
+    ]
+    if options.quick:
+        specs = [specs[i] for i in (0, 2, 6, 7, 12, 13, 17, 21)]
+    cases = []
+    for i, (cue, target, text, truth) in enumerate(specs):
+        slug = text.replace(" ", "_")
+        cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}", "kind": "e2e", "cue": cue,
+                      "target": target, "command": text, "truth": truth, "seed": options.seed * 1000 + i, "group": "e2e"})
+    return cases
+
+
+def _pose_person(person, world, frame0, case: dict) -> None:
+    """Point at the case's target (outward with the hand on its side), look at it (eyes only), or
+    rest the arms and look at the camera."""
+    import numpy as np
+
+    person.set_arm_preset("not_pointing")
+    person.set_head(0.0, 0.0)
+    person.look_at(frame0.T_world_cam[:3, 3])
+    if case["cue"] == "gaze" and case["target"] != "camera":
+        person.look_at((frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj)[:3, 3])
+    if case["cue"] != "pointing":
+        return
+    if case["target"] == "nothing":  # up and out to the person's left, above every object
+        T = person.T_world_person()
+        person.point_at(T[:3, :3] @ np.array([0.6, 1.2, 1.9]) + T[:3, 3], hand="left", target=None)
+        return
+    T = frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj
+    centre_x = frame0.objects[case["target"]].corners_px[:, 0].mean()
+    # a person facing the camera has their right hand on the image left
+    person.point_at(T[:3, 3], hand="right" if centre_x < frame0.rgb.shape[1] / 2 else "left", target=case["target"])
+
+
+def _observe(case: dict, models: dict) -> dict:
+    """Render the case's scene and run the visual cues: detected objects, pointed and gazed ids."""
+    import time
+
+    from hri.fusion import objects_from_detections
+    from hri.gaze import GazeEstimator, gaze_distances
+    from hri.pointing import object_of_interest
+
+    world, person = _e2e_world("gaze" if case["cue"] == "gaze" else "pointing")
+    person.set_arm_preset("not_pointing")
+    _pose_person(person, world, world.render(seed=case["seed"], noise=False), case)
+    t = time.perf_counter()
+    frame = world.render(seed=case["seed"])
+    out = {"render_ms": 1000 * (time.perf_counter() - t)}
+
+    t = time.perf_counter()
+    detections = models["detector"].detect(frame.rgb, frame.depth, frame.K)
+    out["objects"] = objects_from_detections(detections, _catalog())
+    out["detect_ms"] = 1000 * (time.perf_counter() - t)
+
+    t = time.perf_counter()
+    out.update(pointed=None, gazed=None, gaze_state=None, pointing_state="no person found")
+    bodies = models["pose"].detect(frame.rgb)
+    if bodies:
+        gesture = models["pointing"].classify(bodies[0])
+        out["pointing_state"] = f"{gesture.hand} {gesture.kind}" if gesture.pointing else "not pointing"
+        if gesture.pointing:
+            quads = {o.id: o.corners_px for o in out["objects"]}
+            out["pointed"] = object_of_interest(gesture.line, quads, forward_only=True)
+    if case["cue"] == "gaze":
+        faces = models["face"].detect(frame.rgb)
+        out["gaze_state"] = "no face found"
+        if faces:
+            gaze = GazeEstimator(frame.K).estimate(faces[0])
+            centres = {d.name: d.pose.T_cam_obj[:3, 3] for d in detections if d.pose is not None}
+            dist = gaze_distances(gaze.origin_cam, gaze.direction_cam, centres) if centres else {}
+            out["gazed"] = sorted((n for n in dist if dist[n] <= THETA_D_M), key=dist.get) or None
+            out["gaze_state"] = " ".join(f"{n}:{dist[n]:.2f}" for n in sorted(dist, key=dist.get))
+    out["cues_ms"] = 1000 * (time.perf_counter() - t)
+    return out
+
+
+def _e2e_case(case: dict, options: SuiteOptions) -> dict:
+    import time
+
+    from evaluation.speech_synth import synthesize
+    from hri.fusion import Feedback, Fuser
+
+    models = _e2e_models()
+    seen = _observe(case, models)
+    objects, pointed, gazed = seen["objects"], seen["pointed"], seen["gazed"]
+    t = time.perf_counter()
+    samples, rate = synthesize(case["command"], seed=case["seed"])
+    transcript = models["speech"].transcribe((samples, rate))
+    speech_ms = 1000 * (time.perf_counter() - t)
+    t = time.perf_counter()
+    parsed = models["parser"].parse(transcript)
+    result = Fuser().fuse(objects, parsed, pointed, gazed)
+    fuse_ms = 1000 * (time.perf_counter() - t)
+    # the same scene with the command's text instead of the transcript: what speech recognition costs
+    from_text = Fuser().fuse(objects, models["parser"].parse(case["command"]), pointed, gazed)
+
+    got = "feedback" if isinstance(result, Feedback) else result.object_id
+    got_text = "feedback" if isinstance(from_text, Feedback) else from_text.object_id
+    return {
+        "case_id": case["case_id"], "kind": "e2e", "cue": case["cue"], "target": case["target"], "command": case["command"],
+        "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
+        "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
+        "detected_all": len(objects) == len(E2E_OBJECTS), "pointing_state": seen["pointing_state"], "pointed": pointed,
+        "gaze_state": seen["gaze_state"], "gazed": ",".join(gazed) if gazed else None,
+        "truth": case["truth"], "ambiguous": case["truth"] == "feedback", "got": got,
+        "correct": got == case["truth"], "got_from_text": got_text, "correct_from_text": got_text == case["truth"],
+        "decided_by": None if isinstance(result, Feedback) else result.decided_by,
+        "reason": result.reason if isinstance(result, Feedback) else "; ".join(result.conflicts) or None,
+        **{k: round(seen[k], 1) for k in ("render_ms", "detect_ms", "cues_ms")},
+        "speech_ms": round(speech_ms, 1), "fuse_ms": round(fuse_ms, 1),
+    }
+
+
+class FusionSuite:
+    name = "fusion"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        from hri.fusion.scenario import load_scenarios
+
+        paper = [{"case_id": f"paper/{s.id}", "kind": "paper", "scenario": s.id, "group": "paper"} for s in load_scenarios()]
+        return paper + _e2e_cases(options)
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        return _paper_case(case) if case["kind"] == "paper" else _e2e_case(case, options)
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        import numpy as np
+
+        paper = [r for r in rows if r["kind"] == "paper"]
+        e2e = [r for r in rows if r["kind"] == "e2e"]
+        clear = [r for r in e2e if not r["ambiguous"]]
+        ambiguous = [r for r in e2e if r["ambiguous"]]
+
+        def rate(values) -> float | None:
+            values = list(values)
+            return float(np.mean(values)) if values else None
+
+        summary = {
+            "paper_scenarios_passed": sum(r["passed"] for r in paper),
+            "paper_scenarios_total": len(paper),
+            "paper_scenarios_parser_passed": sum(r["parser_passed"] for r in paper),
+        }
+        if e2e:
+            summary.update({
+                "e2e_accuracy": rate(r["correct"] for r in clear),
+                "ambiguity_detected_rate": rate(r["got"] == "feedback" for r in ambiguous),
+                "e2e_accuracy_from_text": rate(r["correct_from_text"] for r in clear),
+                "ambiguity_detected_rate_from_text": rate(r["got_from_text"] == "feedback" for r in ambiguous),
+                "e2e_cases": len(clear),
+                "e2e_ambiguous_cases": len(ambiguous),
+                "e2e_accuracy_by_cue": {cue: rate(r["correct"] for r in clear if r["cue"] == cue)
+                                        for cue in sorted({r["cue"] for r in clear})},
+                "transcript_exact_rate": rate(r["transcript_exact"] for r in e2e),
+                "detection_all_found_rate": rate(r["detected_all"] for r in e2e),
+                "pointing_object_accuracy": rate(r["pointed"] == r["target"] for r in e2e
+                                                 if r["cue"] == "pointing" and r["target"] != "nothing"),
+                "gaze_object_accuracy": rate((r["gazed"] or "").split(",")[0] == r["target"] for r in e2e
+                                             if r["cue"] == "gaze" and r["target"] != "camera"),
+                "time_ms_median": {k: float(np.median([r[k] for r in e2e])) for k in
+                                   ("render_ms", "detect_ms", "cues_ms", "speech_ms", "fuse_ms")},
+            })
+        return summary
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        lines = [
+            "## Fusion (paper Sections 4.4-4.5, Tables 6-8)", "",
+            f"Paper scenarios: **{summary['paper_scenarios_passed']}/{summary['paper_scenarios_total']}** pass with the "
+            f"given parsed slots; **{summary['paper_scenarios_parser_passed']}/{summary['paper_scenarios_total']}** "
+            "from the command text through the shipped parser.", "",
+            "| scenario | command | pointed | gazed | expected | got | decided by | given slots | via parser | note |",
+            "|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for r in (r for r in rows if r["kind"] == "paper"):
+            lines.append(
+                f"| {r['source']} | {r['commands']} | {r['pointed'] or '-'} | {r['gazed'] or '-'} | {r['expected']} | "
+                f"{r['got']} | {r['decided_by'] or '-'} | {'pass' if r['passed'] else 'FAIL: ' + str(r['mismatches'])} | "
+                f"{'pass' if r['parser_passed'] else 'FAIL: ' + str(r['parser_mismatches'])} | {r['note'] or ''} |"
+            )
+        e2e = [r for r in rows if r["kind"] == "e2e"]
+        if e2e:
+            def pct(v):
+                return "n/a" if v is None else f"{100 * v:.0f}%"
+
+            lines += [
+                "", "### End to end on rendered scenes", "",
+                "A table with two books (red, blue), an orange cracker box and a small green tea box; a mannequin "
+                "behind it pointing at one object (or at nothing, or not pointing); for gaze a second layout with the "
+                "person close to the camera looking at one object. Each command is synthesised with espeak-ng, "
+                "transcribed by pocketsphinx, parsed by the shipped parser; objects come from SIFT detection, the "
+                "pointed object from MediaPipe pose + Algorithm 3, the gazed objects from MediaPipe face mesh + "
+                f"Algorithm 4 (every object within {THETA_D_M} m of the 3D gaze ray, nearest first).", "",
+                f"- accuracy on unambiguous scenes: **{pct(summary['e2e_accuracy'])}** of {summary['e2e_cases']} "
+                f"(with the command text instead of the transcript: {pct(summary['e2e_accuracy_from_text'])}); "
+                f"by cue: {', '.join(f'{k} {pct(v)}' for k, v in summary['e2e_accuracy_by_cue'].items())}",
+                f"- truly ambiguous scenes answered with the feedback: **{pct(summary['ambiguity_detected_rate'])}** "
+                f"of {summary['e2e_ambiguous_cases']} (from text: {pct(summary['ambiguity_detected_rate_from_text'])})",
+                f"- transcripts exactly right: {pct(summary['transcript_exact_rate'])}; all four objects detected: "
+                f"{pct(summary['detection_all_found_rate'])}; pointed object right: {pct(summary['pointing_object_accuracy'])}; "
+                f"gazed object right: {pct(summary['gaze_object_accuracy'])}",
+                f"- median ms per stage: {', '.join(f'{k[:-3]} {v:.0f}' for k, v in summary['time_ms_median'].items())}",
+                "", "| case | cue | command | transcript | pointing state / gaze distances (m) | pointed / gazed | truth | got | got from text | reason / conflicts |",
+                "|---|---|---|---|---|---|---|---|---|---|",
+            ]
+            for r in e2e:
+                cue_obj = r["pointed"] if r["cue"] != "gaze" else r["gazed"]
+                lines.append(
+                    f"| {r['case_id']} | {r['cue']} | {r['command']} | {r['transcript']} | "
+                    f"{r['gaze_state'] if r['cue'] == 'gaze' else r['pointing_state']} | {cue_obj or '-'} | {r['truth']} | {r['got']} {'ok' if r['correct'] else 'WRONG'} | "
+                    f"{r['got_from_text']} {'ok' if r['correct_from_text'] else 'WRONG'} | {r['reason'] or ''} |"
+                )
+        return "\n".join(lines) + "\n"
+
+
+SUITE = FusionSuite()

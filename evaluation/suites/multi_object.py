@@ -1,0 +1,186 @@
+"""Suite `multi_object`: detection time and recall with 1 to 6 objects in one frame (paper Table 2).
+
+The first k objects of the scene (bundled: six_objects, on the table) stay at their scene poses,
+the others are parked out of view; the detector holds the templates of those k objects, as in the
+paper's experiment where each added object is also one more template to look for. One case = one
+frame (k, repeat; each repeat a different noise seed) x one matcher (`per_template`, the paper's,
+and `shared`); both matchers score the same rendered frame. Time = wall time of
+`ObjectDetector.run` (features, matching, homography, `paper` pose); recall = objects detected
+with a mean corner error <= 5 px, over k.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+from evaluation import scoring
+from evaluation.suite import SuiteOptions
+from hri.errors import InputError
+
+MATCHERS = ("per_template", "shared")
+DESCRIPTOR = "sift"  # the paper's Table 2 (SURF is not in OpenCV's wheels)
+REPEATS = 7
+QUICK_REPEATS = 2
+QUICK_COUNTS = (1, 6)
+DEFAULT_SCENE = "six_objects"
+PAPER_TABLE2 = {1: (0.06, 0.09), 2: (0.11, 0.17), 3: (0.17, 0.26), 4: (0.22, 0.35), 5: (0.28, 0.45), 6: (0.34, 0.54)}
+
+_FRAME: dict = {"key": None, "frame": None}
+_WORLD: dict = {}
+_DETECTORS: dict = {}
+
+
+def _descriptor(options: SuiteOptions) -> str:
+    from hri.perception.features import DESCRIPTORS, SURF_MESSAGE
+
+    d = options.descriptors[0] if options.descriptors else DESCRIPTOR
+    if d == "surf":
+        raise InputError(f"--descriptor surf: {SURF_MESSAGE}")
+    if d not in DESCRIPTORS:
+        raise InputError(f"--descriptor {d!r}: unknown descriptor; choose from {', '.join(DESCRIPTORS)}")
+    return d
+
+
+class MultiObjectSuite:
+    name = "multi_object"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        descriptor = _descriptor(options)
+        path = scoring.scene_paths(options.scenes, DEFAULT_SCENE)[0]
+        scene = scoring.load(path)
+        n = len(scene.objects)
+        if n == 0:
+            raise InputError(f"--scene {path}: the multi_object suite needs at least one object")
+        default = [k for k in QUICK_COUNTS if k <= n] if options.quick else list(range(1, n + 1))
+        counts = scoring.int_list_option(options.extra, "counts", default, 1, n)
+        repeats = scoring.int_option(options.extra, "repeats", QUICK_REPEATS if options.quick else REPEATS)
+        cases = []
+        for k in counts:
+            for r in range(repeats):
+                key = f"n{k}|r{r:02d}"
+                seed = zlib.crc32(f"{options.seed}|{key}".encode()) & 0x7FFFFFFF
+                for m in MATCHERS:
+                    cases.append({"case_id": f"{key}|{m}", "group": key, "scene": str(path), "count": int(k),
+                                  "repeat": r, "seed": seed, "matcher": m, "descriptor": descriptor})
+        return cases
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        frame, names = _render(case)
+        detector = _detector(case["scene"], case["descriptor"], case["matcher"], names)
+        t0 = time.perf_counter()
+        result = detector.run(frame.rgb, frame.depth, frame.K)
+        time_ms = (time.perf_counter() - t0) * 1000.0
+        found = 0
+        for name in names:
+            dets = [d for d in result.detections if d.name == name]
+            if dets and min(scoring.corner_error(d, frame.objects[name]) for d in dets) <= scoring.RECOGNISED_CORNER_PX:
+                found += 1
+        row = {k: case[k] for k in ("case_id", "count", "repeat", "matcher", "descriptor")}
+        row.update({
+            "recognised": found, "recall": found / len(names), "detections": len(result.detections),
+            "time_ms": time_ms,
+            **{f"{stage}_ms": v for stage, v in result.timings_ms.items() if stage != "total"},
+        })
+        return row
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        counts = sorted({r["count"] for r in rows})
+        out: dict = {"descriptor": rows[0]["descriptor"] if rows else _descriptor(options), "counts": counts,
+                     "repeats": len({r["repeat"] for r in rows})}
+        for m in MATCHERS:
+            mine = [r for r in rows if r["matcher"] == m]
+            t = {str(k): scoring.median(r["time_ms"] for r in mine if r["count"] == k) for k in counts}
+            rec = {str(k): float(np.mean([r["recall"] for r in mine if r["count"] == k])) for k in counts}
+            first, last = str(counts[0]) if counts else None, str(counts[-1]) if counts else None
+            out[m] = {
+                "time_ms": t,
+                "recall": rec,
+                "recall_mean": float(np.mean([r["recall"] for r in mine])) if mine else math.nan,
+                "time_growth": t[last] / t[first] if counts and t[first] > 0 else math.nan,
+            }
+        return out
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        if not rows:
+            return "## Multiple objects\n\nNo cases ran.\n"
+        counts = summary["counts"]
+        lines = [
+            "## Multiple objects: detection time vs object count (paper Table 2)", "",
+            f"The first k objects of the scene in view, k templates in the detector, descriptor "
+            f"{summary['descriptor']}, median over {summary['repeats']} noise seeds per k. Time = `ObjectDetector.run` "
+            "wall time (features, matching, homography, `paper` pose) in one worker process on a shared 2-core "
+            "machine (noisy; inflated when other work runs). Recall = objects found with mean corner error <= 5 px.", "",
+            "| objects | ours per_template (s) | ours shared (s) | paper SIFT (s) | paper SURF (s) | recall per_template | recall shared |",
+            "| --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for k in counts:
+            paper = PAPER_TABLE2.get(k, (math.nan, math.nan))
+            pt, sh = summary["per_template"], summary["shared"]
+            lines.append(f"| {k} | {pt['time_ms'][str(k)] / 1000:.3f} | {sh['time_ms'][str(k)] / 1000:.3f} | "
+                         f"{paper[0]:.2f} | {paper[1]:.2f} | {pt['recall'][str(k)]:.2f} | {sh['recall'][str(k)]:.2f} |")
+        lines += ["", f"Growth from {counts[0]} to {counts[-1]} objects: per_template "
+                  f"{summary['per_template']['time_growth']:.2f}x, shared {summary['shared']['time_growth']:.2f}x "
+                  f"(paper SIFT {PAPER_TABLE2[6][0] / PAPER_TABLE2[1][0]:.1f}x from 1 to 6).", ""]
+        lines += [f"![multi_object_time.png]({_plot(summary, Path(out_dir))})", ""]
+        return "\n".join(lines)
+
+
+def _plot(summary: dict, out_dir: Path) -> str:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    counts = summary["counts"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for m in MATCHERS:
+        ax.plot(counts, [summary[m]["time_ms"][str(k)] for k in counts], marker="o", label=f"ours, {m}")
+    ks = sorted(PAPER_TABLE2)
+    ax.plot(ks, [PAPER_TABLE2[k][0] * 1000 for k in ks], "k--", marker="s", ms=4, label="paper SIFT")
+    ax.plot(ks, [PAPER_TABLE2[k][1] * 1000 for k in ks], "k:", marker="^", ms=4, label="paper SURF")
+    ax.set_xlabel("objects in the frame")
+    ax.set_ylabel("detection time per frame (ms)")
+    ax.set_yscale("log")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    name = "multi_object_time.png"
+    fig.savefig(out_dir / name, dpi=90)
+    plt.close(fig)
+    return name
+
+
+def _render(case: dict):
+    """(frame with the first `count` objects in view, their names), rendered once per group."""
+    path = Path(case["scene"])
+    scene = scoring.load(path)
+    names = [o.name for o in scene.objects[: case["count"]]]
+    if _FRAME["key"] != (case["scene"], case["group"]):
+        if case["scene"] not in _WORLD:
+            world = scoring.world_for(path, tag="multi_object")
+            _WORLD[case["scene"]] = (world, {o.name: world.T_world_obj(o.name) for o in scene.objects})
+        world, initial = _WORLD[case["scene"]]
+        for i, obj in enumerate(scene.objects):
+            world.set_object_pose(obj.name, initial[obj.name] if obj.name in names else scoring.park_pose(world, i))
+        _FRAME["frame"] = world.render(seed=case["seed"], noise=True)
+        _FRAME["key"] = (case["scene"], case["group"])
+    return _FRAME["frame"], names
+
+
+def _detector(scene_path: str, descriptor: str, matcher: str, names: list[str]):
+    key = (scene_path, descriptor, matcher, tuple(names))
+    if key not in _DETECTORS:
+        from hri.perception import ObjectDetector
+
+        scene = scoring.load(Path(scene_path))
+        templates = scoring.templates_for([scene.object(n) for n in names])
+        _DETECTORS[key] = ObjectDetector(templates, descriptor=descriptor, matcher=matcher, pose="paper")
+    return _DETECTORS[key]
+
+
+SUITE = MultiObjectSuite()

@@ -1,0 +1,354 @@
+"""Suite `pointing`: pointing gesture recognition (paper Section 4.4, Table 5) and the object of
+interest (Algorithm 3), on a rendered mannequin scored against its ground truth.
+
+Camera: a webcam-like free camera (the paper used a webcam for this module), 1280x720, vertical
+field of view 43.3 deg (a Logitech C920's 78 deg diagonal), 1.45 m above the floor, tilted a few
+degrees down, RGB noise sigma 2; no depth is used. The room's back wall is moved to 6.6 m so a
+person fits at 4.88 m.
+
+Table 5 part: one mannequin stands 1.22, 2.44, 3.66 or 4.88 m from the camera (random bearing
++-4 deg, body yaw +-20 deg) and performs one of the arm presets of `sim.human` with either hand
+(extended/bent x outward/across, straight toward the camera, with up to 12 deg random direction
+jitter) or does not point. Every frame gives two samples, one per hand, labelled by the paper's
+definitions: the pointing hand predicted pointing = TP, missed = FN; the other hand predicted
+pointing = FP, else TN. A frame where MediaPipe finds nobody predicts "not pointing" for both
+hands (it counts; the detection rate is reported separately). Scored twice: through real
+MediaPipe pose on the render, and from the projected ground-truth joints with N(0, 3 px) noise.
+
+Object of interest part: two books and a box stand on a table 1.7 m from the camera; the person
+stands behind it at 2.45 m and points (either hand, extended or bent) at one object's face centre
+(`Person.point_at`); Algorithm 3 runs over the objects' ground-truth face quadrilaterals in the
+image. Correct = the predicted object is the pointed one.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+from evaluation.suite import SuiteOptions
+
+DISTANCES = (1.22, 2.44, 3.66, 4.88)
+POINTING_PRESETS = ("extended_outward", "extended_across", "bent_outward", "bent_across", "straight")
+HANDS = ("left", "right")
+REPEATS = 8  # per (distance, pointing preset, hand); not-pointing frames: 2 * REPEATS per distance
+QUICK_REPEATS = 1
+OOI_REPEATS = 3  # per (object, hand, bent)
+QUICK_OOI_REPEATS = 1
+KEYPOINT_NOISE_PX = 3.0
+JITTER_DEG = 12.0
+CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0)
+TABLE5_LOOK_AT = (5.0, 0.0, 1.25)
+OOI_LOOK_AT = (5.0, 0.0, 0.9)
+OOI_TABLE_M, OOI_PERSON_M = 1.7, 2.45
+# name, texture, width, height, thickness, lateral (robot's right, m), attributes
+OOI_OBJECTS = (
+    ("book-1", "astronaut.png", 0.19, 0.243, 0.03, -0.45, {"color": "orange", "category": "book"}),
+    ("cheez-it", "coffee.png", 0.16, 0.22, 0.06, 0.0, {"color": "red", "category": "box"}),
+    ("book-2", "rocket.png", 0.18, 0.256, 0.03, 0.45, {"color": "blue", "category": "book"}),
+)
+# The paper's Table 5: distance -> (accuracy, precision, recall).
+PAPER_TABLE5 = {"4.88": (1.0, 1.0, 1.0), "3.66": (0.995, 1.0, 0.99), "2.44": (0.995, 1.0, 0.99), "1.22": (0.995, 1.0, 0.99)}
+
+_CACHE: dict = {}
+
+
+def _seed(*parts) -> int:
+    return zlib.crc32("|".join(map(str, parts)).encode()) & 0x7FFFFFFF
+
+
+def dkey(distance: float) -> str:
+    """Distance key as in the summary, e.g. 1.22 -> "1.22"."""
+    return f"{distance:.2f}"
+
+
+# ---- scenes ---------------------------------------------------------------------------------
+
+def deep_room(spec) -> None:
+    """extra_builders entry: move the room's back wall to 6.6 m and lengthen the side walls."""
+    wall = spec.geom("room/back_wall")
+    wall.pos = [6.6, 0.0, wall.pos[2]]
+    for side in ("left", "right"):
+        g = spec.geom(f"room/side_wall_{side}")
+        g.size = [4.4, g.size[1], g.size[2]]
+        g.pos = [2.2, g.pos[1], g.pos[2]]
+
+
+def pointing_scene(with_objects: bool):
+    """The suite's Scene: webcam camera, lights over the person's area; the OOI table and objects
+    when `with_objects`."""
+    from scenes import SCENES_DIR
+    from sim.scene import (CameraConfig, LightConfig, PlanarObjectConfig, RobotConfig, Scene, TableConfig,
+                           TablePose)
+
+    look_at = OOI_LOOK_AT if with_objects else TABLE5_LOOK_AT
+    camera = CameraConfig(profile="ideal", mount="free", look_at_m=look_at, **CAMERA)
+    lights = [
+        LightConfig(position_m=(-0.5, 0.0, 2.6), direction=(1.0, 0.0, -0.35), diffuse=(0.5, 0.5, 0.5), directional=True),
+        LightConfig(position_m=(3.0, 0.0, 3.0), direction=(0.0, 0.0, -1.0), diffuse=(0.4, 0.4, 0.4)),
+    ]
+    objects = []
+    if with_objects:
+        for name, tex, w, h, t, lateral, attrs in OOI_OBJECTS:
+            objects.append(PlanarObjectConfig(name, w, h, t, SCENES_DIR / "textures" / tex, dict(attrs),
+                                              TablePose(lateral_m=lateral)))
+    table = TableConfig(enabled=with_objects, distance_m=OOI_TABLE_M, width_m=1.6, depth_m=0.6)
+    return Scene(objects=objects, camera=camera, lights=lights, table=table, robot=RobotConfig(enabled=False))
+
+
+def build_world(with_objects: bool, person_name: str = "user"):
+    """(World, Person) for the suite; the person stands 2.44 m away (moved per case)."""
+    from sim.human import Person, PersonConfig, person_builder
+    from sim.world import World
+
+    distance = OOI_PERSON_M if with_objects else 2.44
+    world = World(pointing_scene(with_objects),
+                  extra_builders=[deep_room, person_builder(PersonConfig(person_name, distance_m=distance))])
+    return world, Person(world, person_name)
+
+
+def _cached_world(with_objects: bool):
+    key = ("world", with_objects)
+    if key not in _CACHE:
+        _CACHE[key] = build_world(with_objects)
+    return _CACHE[key]
+
+
+def _landmarker():
+    if "pose" not in _CACHE:
+        from hri.landmarks.pose import PoseLandmarker
+
+        _CACHE["pose"] = PoseLandmarker()
+    return _CACHE["pose"]
+
+
+# ---- cases ------------------------------------------------------------------------------------
+
+class PointingSuite:
+    name = "pointing"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        reps = QUICK_REPEATS if options.quick else REPEATS
+        out = []
+        for d in DISTANCES:
+            gestures = [(p, h) for p in POINTING_PRESETS for h in HANDS] + [("not_pointing", None)] * 2
+            for r in range(reps):
+                for i, (preset, hand) in enumerate(gestures):
+                    cid = f"t5/{dkey(d)}/{preset}/{hand or 'none'}/{r}/{i}"
+                    rng = np.random.default_rng(_seed(options.seed, cid))
+                    out.append(dict(case_id=cid, part="table5", distance_m=d, preset=preset, hand=hand,
+                                    bearing_deg=float(rng.uniform(-4, 4)), yaw_deg=float(rng.uniform(-20, 20)),
+                                    seed=_seed(options.seed, cid, "s")))
+        oreps = QUICK_OOI_REPEATS if options.quick else OOI_REPEATS
+        for obj in OOI_OBJECTS:
+            for hand in HANDS:
+                for bent in (False, True):
+                    for r in range(oreps):
+                        cid = f"ooi/{obj[0]}/{hand}/{'bent' if bent else 'extended'}/{r}"
+                        rng = np.random.default_rng(_seed(options.seed, cid))
+                        out.append(dict(case_id=cid, part="ooi", target=obj[0], hand=hand, bent=bent,
+                                        bearing_deg=float(rng.uniform(-3, 3)), yaw_deg=float(rng.uniform(-10, 10)),
+                                        seed=_seed(options.seed, cid, "s")))
+        return out
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        from hri.landmarks import BodyKeypoints
+        from hri.pointing import PointingClassifier, object_of_interest
+
+        clf = PointingClassifier()
+        ooi = case["part"] == "ooi"
+        world, person = _cached_world(ooi)
+        distance = OOI_PERSON_M if ooi else case["distance_m"]
+        person.place(distance, case["bearing_deg"], case["yaw_deg"])
+        if ooi:
+            target = world.T_world_obj(case["target"])[:3, 3]
+            person.point_at(target, case["hand"], bent=case["bent"], target=case["target"])
+        else:
+            person.set_arm_preset(case["preset"], case["hand"] or "right", jitter_deg=JITTER_DEG, seed=case["seed"])
+        t0 = time.perf_counter()
+        frame = world.render(seed=case["seed"], noise=True)
+        t1 = time.perf_counter()
+        found = _landmarker().detect(frame.rgb)
+        t2 = time.perf_counter()
+        truth = person.truth(frame)
+        gt_body = BodyKeypoints.from_dict(truth.points_px)
+        rng = np.random.default_rng(case["seed"])
+        noisy = BodyKeypoints.from_arrays(gt_body.xy() + rng.normal(0.0, KEYPOINT_NOISE_PX, (9, 2)))
+        results = {"kp": clf.classify(noisy)}
+        t3 = time.perf_counter()
+        results["mp"] = clf.classify(found[0]) if found else None
+        t4 = time.perf_counter()
+        row = dict(case_id=case["case_id"], part=case["part"], distance_m=distance, preset=truth.preset,
+                   hand=truth.pointing_hand, bent=truth.bent, detected=bool(found),
+                   render_ms=(t1 - t0) * 1000, pose_ms=(t2 - t1) * 1000, classify_ms=(t4 - t3) * 1000)
+        for src, res in results.items():
+            for h in HANDS:
+                row[f"{src}_{h}_pointing"] = bool(res and res.hands[h].pointing)
+            row[f"{src}_hand"] = res.hand if res else None
+            row[f"{src}_kind"] = res.kind if res else None
+        if found:
+            for j in ("left_elbow", "right_elbow", "left_wrist", "right_wrist", "nose"):
+                row[f"err_{j}_px"] = float(np.linalg.norm(getattr(found[0], j).xy - truth.points_px[j]))
+        if ooi:
+            quads = {name: t.corners_px for name, t in frame.objects.items()}
+            row["target"] = case["target"]
+            for src, res in results.items():
+                row[f"{src}_ooi"] = object_of_interest(res.line, quads) if res and res.pointing else None
+        return row
+
+    # ---- summary ------------------------------------------------------------------------------
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        t5 = [r for r in rows if r["part"] == "table5"]
+        out: dict = {"mediapipe": {}, "keypoints": {}, "table5": {}}
+        for d in DISTANCES:
+            sel = [r for r in t5 if abs(r["distance_m"] - d) < 1e-6]
+            for src, name in (("mp", "mediapipe"), ("kp", "keypoints")):
+                stats = _table5_stats(sel, src)
+                out["table5"].setdefault(dkey(d), {})[name] = stats
+                # dotted gate keys split on ".": "pointing.mediapipe.1.22.accuracy" -> ["1"]["22"]
+                whole, frac = dkey(d).split(".")
+                out[name].setdefault(whole, {})[frac] = stats
+        ooi = [r for r in rows if r["part"] == "ooi"]
+        if ooi:
+            out["ooi_accuracy"] = _mean([r["mp_ooi"] == r["target"] for r in ooi])
+            out["ooi_accuracy_keypoints"] = _mean([r["kp_ooi"] == r["target"] for r in ooi])
+            out["ooi_frames"] = len(ooi)
+            out["ooi_ambiguous_rate"] = _mean([r["mp_ooi"] is None for r in ooi])
+        total = [r["render_ms"] + r["pose_ms"] for r in rows]
+        out["timing"] = {
+            "render_ms_median": _pct([r["render_ms"] for r in rows], 50),
+            "pose_ms_median": _pct([r["pose_ms"] for r in rows], 50),
+            "render_pose_ms_median": _pct(total, 50),
+            "render_pose_ms_p95": _pct(total, 95),
+            "classify_ms_median": _pct([r["classify_ms"] for r in rows], 50),
+        }
+        det = [r for r in t5 if r["detected"]]
+        out["keypoint_error_px_median"] = {
+            dkey(d): _pct([r[f"err_{j}_px"] for r in det if abs(r["distance_m"] - d) < 1e-6
+                           for j in ("left_elbow", "right_elbow", "left_wrist", "right_wrist")], 50)
+            for d in DISTANCES}
+        out["frames"] = len(t5)
+        return out
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        out_dir = Path(out_dir)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        plot = _plot(summary, out_dir)
+        lines = [
+            "## Pointing gestures (paper Section 4.4, Table 5)",
+            "",
+            f"Mannequin rendered by MuJoCo with a webcam-like camera ({CAMERA['width_px']}x{CAMERA['height_px']}, "
+            f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high); two samples per frame (one per "
+            "hand), TP/FP/TN/FN as in Section 4.4. *MediaPipe*: real MediaPipe pose (full model, static "
+            "image mode, mirror and zoom retries when nobody is found) on the render. *Keypoints*: projected "
+            f"ground-truth joints with N(0, {KEYPOINT_NOISE_PX:g} px) noise. Thresholds theta_t = 15 deg, rho_t = 0.8.",
+            "",
+            "| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe acc | prec | rec | detected | "
+            "median joint err (px) | Keypoints acc | prec | rec |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for d in DISTANCES:
+            k = dkey(d)
+            pa = PAPER_TABLE5[k]
+            m, g = summary["table5"][k]["mediapipe"], summary["table5"][k]["keypoints"]
+            lines.append(f"| {k} | {pa[0]:g} | {pa[1]:g} | {pa[2]:g} | {_f(m['accuracy'])} | {_f(m['precision'])} | "
+                         f"{_f(m['recall'])} | {_f(m['detection_rate'])} | {_f(summary['keypoint_error_px_median'][k], 1)} | "
+                         f"{_f(g['accuracy'])} | {_f(g['precision'])} | {_f(g['recall'])} |")
+        lines += ["", f"Frames: {summary['frames']} (x2 hand samples). Counts per distance (MediaPipe): " + "; ".join(
+            f"{dkey(d)}: TP {summary['table5'][dkey(d)]['mediapipe']['tp']} FP {summary['table5'][dkey(d)]['mediapipe']['fp']} "
+            f"TN {summary['table5'][dkey(d)]['mediapipe']['tn']} FN {summary['table5'][dkey(d)]['mediapipe']['fn']}"
+            for d in DISTANCES) + "."]
+        if "ooi_accuracy" in summary:
+            lines += ["", f"Object of interest (two books and a box on a table, person at {OOI_PERSON_M} m, "
+                      f"{summary['ooi_frames']} frames, Algorithm 3 over ground-truth face quadrilaterals): "
+                      f"MediaPipe {_f(summary['ooi_accuracy'])}, keypoints {_f(summary['ooi_accuracy_keypoints'])}, "
+                      f"ambiguous (no object hit) {_f(summary['ooi_ambiguous_rate'])}."]
+        t = summary["timing"]
+        lines += ["", f"Timing (shared 2-core machine, noisy): render {_f(t['render_ms_median'], 1)} ms, MediaPipe "
+                  f"{_f(t['pose_ms_median'], 1)} ms, render + pose median {_f(t['render_pose_ms_median'], 1)} ms "
+                  f"(p95 {_f(t['render_pose_ms_p95'], 1)} ms), classification {_f(t['classify_ms_median'], 3)} ms.",
+                  "", f"![pointing accuracy by distance]({plot})", ""]
+        return "\n".join(lines)
+
+
+def _table5_stats(rows: list[dict], src: str) -> dict:
+    tp = fp = tn = fn = 0
+    kind_ok = kind_n = 0
+    for r in rows:
+        for h in HANDS:
+            label = r["hand"] == h
+            pred = r[f"{src}_{h}_pointing"]
+            tp += label and pred
+            fn += label and not pred
+            fp += (not label) and pred
+            tn += (not label) and not pred
+        if r["hand"] is not None and r[f"{src}_hand"] == r["hand"]:
+            kind_n += 1
+            kind_ok += r[f"{src}_kind"] == _expected_kind(r["preset"])
+    n = tp + fp + tn + fn
+    return {
+        "accuracy": (tp + tn) / n if n else None,
+        "precision": tp / (tp + fp) if tp + fp else None,
+        "recall": tp / (tp + fn) if tp + fn else None,
+        "tp": tp, "fp": fp, "tn": tn, "fn": fn,
+        "detection_rate": _mean([r["detected"] for r in rows]),
+        "kind_accuracy": kind_ok / kind_n if kind_n else None,
+    }
+
+
+def _expected_kind(preset: str) -> str:
+    return "straight" if preset == "straight" else preset.split("_")[1]
+
+
+def _mean(values) -> float | None:
+    values = list(values)
+    return float(np.mean(values)) if values else None
+
+
+def _pct(values, q) -> float | None:
+    values = [v for v in values if v is not None]
+    return float(np.percentile(values, q)) if values else None
+
+
+def _f(x, nd: int = 3) -> str:
+    return "n/a" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{nd}f}"
+
+
+def _plot(summary: dict, out_dir: Path) -> str:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = [dkey(d) for d in DISTANCES]
+    x = np.arange(len(keys))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 3.6))
+    for i, (label, vals) in enumerate((
+        ("paper (AlphaPose)", [PAPER_TABLE5[k][0] for k in keys]),
+        ("MediaPipe", [summary["table5"][k]["mediapipe"]["accuracy"] or 0 for k in keys]),
+        ("GT keypoints + noise", [summary["table5"][k]["keypoints"]["accuracy"] or 0 for k in keys]),
+    )):
+        ax.bar(x + (i - 1) * 0.27, vals, 0.27, label=label)
+    ax.set_xticks(x, keys)
+    ax.set_xlabel("distance (m)")
+    ax.set_ylabel("accuracy")
+    ax.set_ylim(min(0.8, ax.get_ylim()[0]), 1.02)
+    ax.legend(fontsize=8, loc="lower left")
+    ax.set_title("Table 5 accuracy")
+    ax2.plot(keys, [summary["keypoint_error_px_median"][k] or np.nan for k in keys], "o-")
+    ax2.set_xlabel("distance (m)")
+    ax2.set_ylabel("median elbow/wrist error (px)")
+    ax2.set_title("MediaPipe joint error")
+    fig.tight_layout()
+    name = "pointing_accuracy.png"
+    fig.savefig(out_dir / name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+SUITE = PointingSuite()

@@ -1,0 +1,230 @@
+"""Suite `rotation`: recognition and pose accuracy under out-of-plane rotation (paper Table 1, Fig. 14).
+
+Every object of the chosen scenes is placed alone at 1 m on the head camera's optical axis, facing
+it upright, and turned about its vertical axis (yaw) or its horizontal axis (pitch), both signs,
+0-85 deg in 5 deg steps, rendered with several noise seeds of the scene's camera profile
+(kinect_v1 in the bundled scenes). The other objects of the scene are parked out of view, but
+their templates stay in the detector, so recognising the wrong object is possible.
+
+One case = one rendered frame x one descriptor. The frame is rendered once per group (all
+descriptors of that frame run in the same worker, one after the other) and each descriptor's
+detection is scored with all three pose estimators from the same homography. A case is
+recognised when the right object is detected with a mean corner error <= 5 px.
+
+The maximum out-of-plane rotation follows the paper's Table 1: per (object, axis, sign, seed)
+series, the largest angle with every tested angle from 0 up to it recognised
+(`evaluation.metrics.max_out_of_plane_deg`); reported as mean and sd over the series.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+from evaluation import metrics, scoring
+from evaluation.suite import SuiteOptions
+from hri.errors import InputError
+
+DESCRIPTORS = ("sift", "akaze", "brisk", "orb", "kaze", "asift")
+QUICK_DESCRIPTORS = ("sift", "brisk")
+POSE_METHODS = ("paper", "ippe", "depth_plane")
+ANGLES = tuple(range(0, 90, 5))
+QUICK_ANGLES = (0, 20, 40, 50, 60, 70)
+AXES = ("yaw", "pitch")
+SIGNS = (1, -1)
+SEEDS = 1
+QUICK_SEEDS = 1
+QUICK_OBJECTS = 2
+DISTANCE_M = 1.0
+POSE_MAX_ANGLE = 45  # pose error medians use recognised cases up to this angle (issue 4)
+DEFAULT_SCENE = "six_objects"
+
+# The paper's Table 1: max out-of-plane rotation mean, sd (deg) and execution time (s).
+PAPER_TABLE1 = {"sift": (48, 2, 0.21), "surf": (37, 2, 0.27), "akaze": (18, 1, 0.05), "brisk": (22, 2, 0.06)}
+
+_FRAME: dict = {"key": None, "frame": None}
+_DETECTORS: dict = {}
+_POSES: dict = {}
+
+
+def _descriptors(options: SuiteOptions) -> tuple[str, ...]:
+    from hri.perception.features import DESCRIPTORS as KNOWN, SURF_MESSAGE
+
+    names = options.descriptors or (QUICK_DESCRIPTORS if options.quick else DESCRIPTORS)
+    for d in names:
+        if d == "surf":
+            raise InputError(f"--descriptor surf: {SURF_MESSAGE}")
+        if d not in KNOWN:
+            raise InputError(f"--descriptor {d!r}: unknown descriptor; choose from {', '.join(KNOWN)}")
+    return tuple(names)
+
+
+def _frame_seed(*parts) -> int:
+    return zlib.crc32("|".join(map(str, parts)).encode()) & 0x7FFFFFFF
+
+
+class RotationSuite:
+    name = "rotation"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        descriptors = _descriptors(options)
+        extra = options.extra
+        angles = scoring.int_list_option(extra, "angles", QUICK_ANGLES if options.quick else ANGLES, 0, 89)
+        if angles[0] != 0:
+            raise InputError(f"--set angles={list(angles)}: must include 0 (the max-angle rule starts there)")
+        n_seeds = scoring.int_option(extra, "seeds", QUICK_SEEDS if options.quick else SEEDS)
+        max_objects = scoring.int_option(extra, "objects", QUICK_OBJECTS if options.quick else None)
+        cases = []
+        for si, path in enumerate(scoring.scene_paths(options.scenes, DEFAULT_SCENE)):
+            scene = scoring.load(path)
+            if not scene.objects:
+                raise InputError(f"--scene {path}: the rotation suite needs at least one object")
+            for obj in scene.objects[:max_objects]:
+                for axis in AXES:
+                    for sign in SIGNS:
+                        for angle in angles:
+                            for s in range(n_seeds):
+                                key = f"{si}|{obj.name}|{axis}|{'+' if sign > 0 else '-'}|{angle:02d}|s{s}"
+                                seed = _frame_seed(options.seed, key)
+                                for d in descriptors:
+                                    cases.append({
+                                        "case_id": f"{key}|{d}", "group": key, "scene": str(path),
+                                        "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
+                                        "seed_index": s, "seed": seed, "descriptor": d,
+                                    })
+        return cases
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        frame = _render(case)
+        detector, templates, thickness = _detector(case["scene"], case["descriptor"])
+        truth = frame.objects[case["object"]]
+        t0 = time.perf_counter()
+        result = detector.run(frame.rgb, frame.depth, frame.K)
+        time_ms = (time.perf_counter() - t0) * 1000.0
+        ours = [d for d in result.detections if d.name == case["object"]]
+        det = max(ours, key=lambda d: d.inliers) if ours else None
+        row = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
+                                    "descriptor")}
+        corner = scoring.corner_error(det, truth) if det is not None else math.nan
+        row.update({
+            "detected": det is not None,
+            "recognised": bool(det is not None and corner <= scoring.RECOGNISED_CORNER_PX),
+            "corner_err_px": corner,
+            "inliers": det.inliers if det is not None else 0,
+            "matches": det.matches if det is not None else 0,
+            "false_detections": len(result.detections) - len(ours),
+            "visible_fraction": float(truth.visible_fraction),
+            "time_ms": time_ms,
+            "epsilon": math.nan,
+        })
+        for method in POSE_METHODS:
+            pose, reason, ms = None, "not detected", math.nan
+            if det is not None and method == "paper":  # the detector's own estimator
+                pose, reason, ms = det.pose, det.pose_reason, result.timings_ms["pose"]
+            elif det is not None:
+                t1 = time.perf_counter()
+                pose, reason = _POSES[method].estimate(det.homography, templates[case["object"]], frame.K, frame.depth,
+                                                       det.corners_px)
+                ms = (time.perf_counter() - t1) * 1000.0
+            scores = scoring.pose_scores(None if pose is None else pose.T_cam_obj, truth, frame.K,
+                                         thickness[case["object"]])
+            row.update({f"{method}_{k}": v for k, v in scores.items()})
+            row[f"{method}_reason"] = reason
+            row[f"{method}_ms"] = ms
+            if method == "paper" and pose is not None and pose.epsilon is not None:
+                row["epsilon"] = float(pose.epsilon)
+        return row
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        out: dict = {
+            "angles_deg": sorted({r["angle_deg"] for r in rows}),
+            "objects": sorted({r["object"] for r in rows}),
+            "seeds": len({r["seed_index"] for r in rows}),
+            "distance_m": DISTANCE_M,
+        }
+        for d in sorted({r["descriptor"] for r in rows}, key=_order):
+            mine = [r for r in rows if r["descriptor"] == d]
+            s: dict = {"max_out_of_plane_deg": {}, "max_out_of_plane_sd_deg": {}}
+            for axis in AXES:
+                vals = _max_angles(mine, axis)
+                s["max_out_of_plane_deg"][axis] = float(np.mean(vals)) if vals else math.nan
+                s["max_out_of_plane_sd_deg"][axis] = float(np.std(vals, ddof=1)) if len(vals) > 1 else 0.0
+            rec = [r for r in mine if r["recognised"]]
+            s["recognition_rate"] = len(rec) / len(mine) if mine else math.nan
+            s["false_detections"] = int(sum(r["false_detections"] for r in mine))
+            s["epsilon_median"] = scoring.median(r["epsilon"] for r in rec)
+            s["epsilon_eq18"] = metrics.epsilon_aggregate([r["epsilon"] for r in rec])
+            s["time_ms_median"] = scoring.median(r["time_ms"] for r in mine)
+            low = [r for r in rec if r["angle_deg"] <= POSE_MAX_ANGLE]
+            for m in POSE_METHODS:
+                s[m] = {
+                    "rot_err_deg_median": scoring.median(r[f"{m}_rot_err_deg"] for r in low),
+                    "trans_err_mm_median": scoring.median(r[f"{m}_trans_err_mm"] for r in low),
+                    "mssd_mm_median": scoring.median(r[f"{m}_mssd_mm"] for r in low),
+                    "mspd_px_median": scoring.median(r[f"{m}_mspd_px"] for r in low),
+                    "pose_rate": (sum(math.isfinite(r[f"{m}_rot_err_deg"]) for r in low) / len(low)) if low else math.nan,
+                    "time_ms_median": scoring.median(r[f"{m}_ms"] for r in low),
+                }
+            out[d] = s
+        return out
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        from evaluation.suites import rotation_report
+
+        return rotation_report.report(rows, summary, Path(out_dir))
+
+
+def _order(descriptor: str) -> int:
+    return DESCRIPTORS.index(descriptor) if descriptor in DESCRIPTORS else len(DESCRIPTORS)
+
+
+def _max_angles(rows: list[dict], axis: str) -> list[float]:
+    """Max out-of-plane angle of every (object, sign, seed) series of one axis."""
+    series: dict[tuple, dict[int, bool]] = {}
+    for r in rows:
+        if r["axis"] == axis:
+            series.setdefault((r["object"], r["sign"], r["seed_index"]), {})[r["angle_deg"]] = r["recognised"]
+    return [metrics.max_out_of_plane_deg(table) for _, table in sorted(series.items()) if 0 in table]
+
+
+def place(world, scene, name: str, axis: str, signed_angle: float) -> None:
+    """Put `name` at 1 m in front of the camera turned by the angle, everything else out of view."""
+    for i, obj in enumerate(scene.objects):
+        if obj.name != name:
+            world.set_object_pose(obj.name, scoring.park_pose(world, i))
+    yaw, pitch = (signed_angle, 0.0) if axis == "yaw" else (0.0, signed_angle)
+    world.place_in_front_of_camera(name, DISTANCE_M, yaw_deg=yaw, pitch_deg=pitch)
+
+
+def _render(case: dict):
+    """The case's frame, rendered once per group and reused by the group's other descriptors."""
+    if _FRAME["key"] != (case["scene"], case["group"]):
+        world = scoring.world_for(Path(case["scene"]), tag="rotation")
+        scene = scoring.load(Path(case["scene"]))
+        place(world, scene, case["object"], case["axis"], case["sign"] * case["angle_deg"])
+        _FRAME["frame"] = world.render(seed=case["seed"], noise=True)
+        _FRAME["key"] = (case["scene"], case["group"])
+    return _FRAME["frame"]
+
+
+def _detector(scene_path: str, descriptor: str):
+    """Per-process cached (ObjectDetector, templates by name, thickness by name) for a scene."""
+    key = (scene_path, descriptor)
+    if key not in _DETECTORS:
+        from hri.perception import ObjectDetector
+        from hri.perception.pose import make_pose_estimator
+
+        scene = scoring.load(Path(scene_path))
+        templates = scoring.templates_for(scene.objects)
+        detector = ObjectDetector(templates, descriptor=descriptor, matcher="shared", pose="paper")
+        _DETECTORS[key] = (detector, {t.name: t for t in templates}, {o.name: o.thickness_m for o in scene.objects})
+        for m in POSE_METHODS[1:]:
+            _POSES.setdefault(m, make_pose_estimator(m))
+    return _DETECTORS[key]
+
+
+SUITE = RotationSuite()

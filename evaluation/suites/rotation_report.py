@@ -1,0 +1,162 @@
+"""The rotation suite's report section: Table 1 beside the paper's, pose accuracy, plots, overlays."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from evaluation import scoring
+from evaluation.suites.rotation import AXES, PAPER_TABLE1, POSE_MAX_ANGLE, POSE_METHODS, place
+
+OVERLAY_ANGLES = (0, 30, 60)
+
+
+def _fmt(v, spec=".1f") -> str:
+    return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
+
+
+def _by_angle(rows, descriptor, axis, value):
+    """(angles, per-angle values) for one descriptor and axis; `value(rows_at_angle)` -> float."""
+    angles = sorted({r["angle_deg"] for r in rows})
+    sel = [r for r in rows if r["descriptor"] == descriptor and r["axis"] == axis]
+    return angles, [value([r for r in sel if r["angle_deg"] == a]) for a in angles]
+
+
+def _plots(rows: list[dict], descriptors: list[str], out_dir: Path) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    files = []
+
+    def rate(rs):
+        return float(np.mean([r["recognised"] for r in rs])) if rs else math.nan
+
+    def eps(rs):
+        vals = scoring.finite(r["epsilon"] for r in rs if r["recognised"])
+        return float(vals.mean()) if vals.size else math.nan  # Eq. 18: the mean over frames
+
+    for fname, fn, ylabel, title in (
+        ("rotation_recognition.png", rate, "recognition rate", "Recognition vs out-of-plane rotation"),
+        ("rotation_epsilon.png", eps, "epsilon (Eq. 18)", "Out-of-plane rotation vs epsilon (cf. paper Fig. 14)"),
+    ):
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+        for ax, axis in zip(axes, AXES):
+            for d in descriptors:
+                x, y = _by_angle(rows, d, axis, fn)
+                ax.plot(x, y, marker="o", ms=3, label=d)
+            ax.set_title(f"{axis}")
+            ax.set_xlabel("out-of-plane rotation (deg, both signs pooled)")
+            ax.grid(alpha=0.3)
+        axes[0].set_ylabel(ylabel)
+        axes[1].legend(fontsize=8)
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out_dir / fname, dpi=90)
+        plt.close(fig)
+        files.append(fname)
+
+    d0 = descriptors[0]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    for col, axis in enumerate(AXES):
+        for row, (metric, label) in enumerate((("rot_err_deg", "rotation error (deg)"),
+                                               ("trans_err_mm", "translation error (mm)"))):
+            ax = axes[row, col]
+            for m in POSE_METHODS:
+                x, y = _by_angle(rows, d0, axis, lambda rs, m=m, metric=metric: scoring.median(
+                    r[f"{m}_{metric}"] for r in rs if r["recognised"]))
+                ax.plot(x, y, marker="o", ms=3, label=m)
+            ax.set_yscale("log")
+            ax.grid(alpha=0.3, which="both")
+            ax.set_ylabel(label)
+            if row == 0:
+                ax.set_title(f"{axis} ({d0}, median over recognised frames)")
+            else:
+                ax.set_xlabel("out-of-plane rotation (deg)")
+    axes[0, 1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / "rotation_pose_error.png", dpi=90)
+    plt.close(fig)
+    files.append("rotation_pose_error.png")
+    return files
+
+
+def _overlays(rows: list[dict], descriptor: str, out_dir: Path) -> list[str]:
+    """Render a few yaw poses of the first object again and draw the detection and its axes."""
+    import cv2
+
+    from hri.perception.overlay import draw_detections
+    from evaluation.suites.rotation import _detector
+
+    first = sorted(rows, key=lambda r: r["case_id"])[0]
+    scene_path = Path(first["scene"])
+    scene = scoring.load(scene_path)
+    world = scoring.world_for(scene_path, tag="rotation")
+    detector, templates, _ = _detector(str(scene_path), descriptor)
+    files = []
+    for angle in OVERLAY_ANGLES:
+        place(world, scene, first["object"], "yaw", angle)
+        frame = world.render(seed=0, noise=True)
+        image = draw_detections(frame.rgb, detector.detect(frame.rgb, frame.depth, frame.K), templates, frame.K)
+        name = f"rotation_overlay_{descriptor}_{first['object']}_yaw{angle:02d}.png"
+        cv2.imwrite(str(out_dir / name), cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+        files.append(name)
+    return files
+
+
+def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
+    """Markdown for report.md; writes the plots and overlays into `out_dir`."""
+    if not rows:
+        return "## Rotation\n\nNo cases ran.\n"
+    descriptors = [d for d in summary if isinstance(summary[d], dict) and "max_out_of_plane_deg" in summary[d]]
+    lines = [
+        "## Rotation: out-of-plane limit, pose accuracy (paper Table 1, Fig. 14)", "",
+        f"Objects {', '.join(summary['objects'])} alone at {summary['distance_m']:g} m on the head camera's axis, "
+        f"turned about yaw and pitch, both signs, angles {summary['angles_deg'][0]}-{summary['angles_deg'][-1]} deg "
+        f"({len(summary['angles_deg'])} angles), {summary['seeds']} noise seed(s). Recognised = right object with mean "
+        f"corner error <= {scoring.RECOGNISED_CORNER_PX:g} px. Max out-of-plane = largest angle with every tested angle "
+        "from 0 up to it recognised, mean +- sd over objects x signs x seeds. Times are the detector's wall time per "
+        "frame (features, matching, homography, `paper` pose), in one worker process; the machine is shared, so "
+        "they are noisy and inflated.", "",
+        "### Table 1: ours beside the paper's", "",
+        "| descriptor | max yaw (deg) | max pitch (deg) | paper max (deg) | time (s) | paper time (s) | recognised | false det. |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for d in descriptors + [d for d in PAPER_TABLE1 if d not in descriptors]:
+        paper = PAPER_TABLE1.get(d)
+        paper_max = f"{paper[0]} +- {paper[1]}" if paper else "-"
+        paper_t = f"{paper[2]:.2f}" if paper else "-"
+        if d not in summary:
+            why = "SURF is patented and in no OpenCV pip wheel: not run" if d == "surf" else "not run"
+            lines.append(f"| {d.upper()} | {why} | | {paper_max} | | {paper_t} | | |")
+            continue
+        s = summary[d]
+        mx, sd = s["max_out_of_plane_deg"], s["max_out_of_plane_sd_deg"]
+        lines.append(
+            f"| {d.upper()} | {_fmt(mx['yaw'])} +- {_fmt(sd['yaw'])} | {_fmt(mx['pitch'])} +- {_fmt(sd['pitch'])} | "
+            f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {paper_t} | {_fmt(100 * s['recognition_rate'], '.0f')}% "
+            f"| {s['false_detections']} |")
+    lines += [
+        "", f"### Pose accuracy (recognised frames up to {POSE_MAX_ANGLE} deg, medians)", "",
+        "| descriptor | pose | rot err (deg) | trans err (mm) | MSSD (mm) | MSPD (px) | pose found | epsilon median |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for d in descriptors:
+        for m in POSE_METHODS:
+            p = summary[d][m]
+            lines.append(
+                f"| {d} | {m} | {_fmt(p['rot_err_deg_median'], '.2f')} | {_fmt(p['trans_err_mm_median'], '.1f')} | "
+                f"{_fmt(p['mssd_mm_median'], '.1f')} | {_fmt(p['mspd_px_median'], '.1f')} | "
+                f"{_fmt(100 * p['pose_rate'], '.0f')}% | {_fmt(summary[d]['epsilon_median'], '.4f') if m == 'paper' else ''} |")
+    lines += ["", "MSSD / MSPD: BOP 2020 definitions on the box's 8 corners, symmetry set = identity only "
+              "(the texture makes every box asymmetric). epsilon: the paper's Eq. 18 quantity per frame "
+              "(||x'/|x'| - x/|x|||, unit vectors), `paper` estimator only.", ""]
+    for f in _plots(rows, descriptors, out_dir):
+        lines += [f"![{f}]({f})", ""]
+    overlays = _overlays(rows, descriptors[0], out_dir)
+    lines += ["Detections with projected axes (x red, y green, z blue), " + descriptors[0] + ":", ""]
+    lines += [" ".join(f"![{f}]({f})" for f in overlays), ""]
+    return "\n".join(lines)

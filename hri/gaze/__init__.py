@@ -1,0 +1,11 @@
+"""Gaze (Section 3.6, Algorithm 4): head pose by solvePnP, pupils, gaze line, object of interest."""
+
+from hri.gaze.estimator import METHODS, GazeEstimator, GazeResult
+from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
+from hri.gaze.model import GENERIC_FACE, FaceModel
+from hri.gaze.ooi import gaze_distances, gaze_object
+
+__all__ = [
+    "GENERIC_FACE", "METHODS", "FaceModel", "GazeEstimator", "GazeResult", "gaze_distances", "gaze_object",
+    "image_to_model_affine", "project", "solve_head_pose",
+]

@@ -1,0 +1,128 @@
+"""Gaze from head pose and pupils (Algorithm 4, Eqs. 14-17)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from hri.errors import InputError
+from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
+from hri.gaze.model import GENERIC_FACE, FaceModel
+from hri.landmarks.face import FaceLandmarks
+from hri.uoi.weights import recency_weights
+
+METHODS = ("paper", "sphere")
+
+
+@dataclass
+class GazeResult:
+    """Gaze of one face in one frame (or voted over frames).
+
+    T_cam_face: 4x4 head pose (model frame of `hri.gaze.model`). head_euler_deg: (phi, theta, psi).
+    pupils_px: (2, 2) iris centres, rows (person's left, person's right) — Algorithm 4's P.
+    gaze_points_px: (2, 2) head-compensated gaze points g of Eq. 16, same rows; D_g = [P, g].
+    origin_px, direction_px: the 2D gaze line (pupil midpoint, unit direction in the image).
+    origin_cam, direction_cam: the 3D gaze ray in the camera frame (metres, unit vector).
+    """
+
+    T_cam_face: np.ndarray
+    head_euler_deg: np.ndarray
+    pupils_px: np.ndarray
+    gaze_points_px: np.ndarray
+    origin_px: np.ndarray
+    direction_px: np.ndarray
+    origin_cam: np.ndarray
+    direction_cam: np.ndarray
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.maximum(n, 1e-12)
+
+
+class GazeEstimator:
+    """Algorithm 4 on MediaPipe face landmarks.
+
+    K: 3x3 intrinsics. method: "paper" maps the pupil pixels into the model by the image-to-model
+    affine (Algorithm 4, lines 11-13); "sphere" back-projects each pupil pixel through the head pose
+    onto the model's eyeball sphere, which keeps the pupil's depth. gaze_distance: d of Eq. 15
+    (model units are metres; any value > 1 works, it only lengthens the line).
+    n_frames, alpha, base: the Eq. 17 weighted vote of `estimate_sequence`.
+    """
+
+    def __init__(self, K: np.ndarray, method: str = "paper", face_model: FaceModel = GENERIC_FACE,
+                 gaze_distance: float = 10.0, n_frames: int = 5, alpha: float = 0.1, base: float = 2.0):
+        K = np.asarray(K, dtype=np.float64)
+        if K.shape != (3, 3):
+            raise InputError(f"camera matrix K must be 3x3, got shape {K.shape}")
+        if method not in METHODS:
+            raise InputError(f"unknown gaze method {method!r}; choose one of {', '.join(METHODS)}")
+        self.K = K
+        self.method = method
+        self.face_model = face_model
+        self.gaze_distance = gaze_distance
+        self.n_frames = n_frames
+        self.alpha = alpha
+        self.base = base
+
+    def _pupils_in_model(self, P: np.ndarray, f: np.ndarray, T: np.ndarray) -> np.ndarray:
+        m = self.face_model
+        if self.method == "paper":
+            A = image_to_model_affine(f, m.points)
+            return np.c_[P, np.zeros(len(P)), np.ones(len(P))] @ A.T
+        R, t = T[:3, :3], T[:3, 3]
+        origin = -R.T @ t
+        rays = _unit(np.c_[P, np.ones(len(P))] @ np.linalg.inv(self.K).T @ R)  # model frame, (2, 3)
+        out = np.empty((len(P), 3))
+        for i, (d, c) in enumerate(zip(rays, m.eye_centers)):
+            oc = origin - c
+            b = d @ oc
+            disc = b * b - (oc @ oc - m.eye_radius**2)
+            if disc >= 0:
+                out[i] = origin + (-b - np.sqrt(disc)) * d
+            else:  # ray misses the sphere: nearest point of the sphere to the ray
+                q = origin - b * d
+                out[i] = c + m.eye_radius * _unit(q - c)
+        return out
+
+    def estimate(self, face: FaceLandmarks) -> GazeResult:
+        """Gaze of one face in one frame."""
+        m = self.face_model
+        f = face.points_px[list(m.landmarks), :2]
+        T = solve_head_pose(m.points, f, self.K)
+        P = face.points_px[list(m.iris), :2]
+        Pw = self._pupils_in_model(P, f, T)
+        G = m.eye_centers + (Pw - m.eye_centers) * self.gaze_distance  # Eq. 15
+        g = project(G, T, self.K)
+        p_i = project(Pw, T, self.K)
+        g = P + (g - P) - (p_i - P)  # Eq. 16: head-motion compensation
+        direction_cam = _unit(_unit(Pw - m.eye_centers).mean(axis=0) @ T[:3, :3].T)
+        euler = Rotation.from_matrix(T[:3, :3]).as_euler("ZYX", degrees=True)[::-1]
+        return GazeResult(
+            T_cam_face=T,
+            head_euler_deg=euler,
+            pupils_px=P,
+            gaze_points_px=g,
+            origin_px=P.mean(axis=0),
+            direction_px=_unit((g - P).mean(axis=0)),
+            origin_cam=T[:3, :3] @ m.eye_centers.mean(axis=0) + T[:3, 3],
+            direction_cam=direction_cam,
+        )
+
+    def estimate_sequence(self, faces: list[FaceLandmarks]) -> GazeResult:
+        """The newest frame's gaze with directions replaced by the Eq. 17 vote over the last n frames.
+
+        faces: one face's landmarks over consecutive frames, oldest to newest.
+        """
+        if not faces:
+            raise InputError("estimate_sequence needs at least one frame of face landmarks")
+        results = [self.estimate(f) for f in faces[-self.n_frames :]]
+        w = recency_weights(len(results), self.alpha, self.base)
+        return dataclasses.replace(
+            results[-1],
+            direction_cam=_unit(w @ np.stack([r.direction_cam for r in results])),
+            direction_px=_unit(w @ np.stack([r.direction_px for r in results])),
+        )

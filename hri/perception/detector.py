@@ -1,0 +1,184 @@
+"""`ObjectDetector`: Algorithm 1 end to end on one RGB(-D) frame.
+
+Templates are described once at construction (and the matching index built once); each call
+describes the frame once for all objects, matches, fits a homography per template, checks it and
+estimates the pose. The detector keeps no state between calls: reuse one across frames.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from hri.errors import InputError
+from hri.perception.features import AsiftFeatures, make_features
+from hri.perception.homography import HomographyEstimator
+from hri.perception.matching import FeatureMatcher
+from hri.perception.pose import PlanarPose, make_pose_estimator
+from hri.perception.template import Template, as_rgb_image
+
+_MATCHER_PARAMS = {"ratio", "knn", "same_point_px", "flann_trees", "flann_checks", "binary_index", "seed"}
+_HOMOGRAPHY_PARAMS = {
+    "homography_method": "method",
+    "reproj_threshold_px": "reproj_threshold_px",
+    "min_matches": "min_matches",
+    "min_inliers": "min_inliers",
+    "min_inlier_ratio": "min_inlier_ratio",
+    "min_area_px": "min_area_px",
+    "max_iters": "max_iters",
+    "confidence": "confidence",
+    "refine": "refine",
+    "ecc_iterations": "ecc_iterations",
+    "ecc_max_shift_px": "ecc_max_shift_px",
+}
+
+
+@dataclass
+class Detection:
+    """One detected template. ``corners_px`` (4, 2) TL, TR, BR, BL in frame pixels; ``inliers``
+    and ``matches`` (good matches after the ratio test); ``homography`` (3, 3) template px ->
+    frame px; ``pose`` or None with ``pose_reason``."""
+
+    name: str
+    corners_px: np.ndarray
+    inliers: int
+    matches: int
+    homography: np.ndarray
+    pose: PlanarPose | None
+    pose_reason: str | None
+
+
+@dataclass
+class Rejection:
+    """A template that was not detected, and why."""
+
+    name: str
+    reason: str
+
+
+@dataclass
+class DetectionResult:
+    """Detections, rejections and wall-clock milliseconds per stage (features, matching,
+    homography, pose, total)."""
+
+    detections: list[Detection] = field(default_factory=list)
+    rejected: list[Rejection] = field(default_factory=list)
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+
+def validate_K(K) -> np.ndarray:
+    """K as a float (3, 3) array; InputError unless it is a finite pinhole matrix."""
+    try:
+        K = np.asarray(K, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("K must be a 3x3 matrix of numbers") from None
+    if K.shape != (3, 3) or not np.all(np.isfinite(K)):
+        raise InputError(f"K must be a finite 3x3 matrix, got shape {K.shape}")
+    if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0, 0, 1]) or K[1, 0] != 0:
+        raise InputError("K must be [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0")
+    return K
+
+
+def validate_depth(depth, shape: tuple[int, int]) -> np.ndarray:
+    """Depth as float32 (H, W) metres matching the RGB size; non-positive values become NaN."""
+    depth = np.asarray(depth)
+    if depth.ndim != 2 or not np.issubdtype(depth.dtype, np.number):
+        raise InputError(f"depth must be a numeric (H, W) array, got shape {depth.shape} dtype {depth.dtype}")
+    if depth.shape != tuple(shape):
+        raise InputError(f"depth size {depth.shape[1]}x{depth.shape[0]} does not match the RGB size {shape[1]}x{shape[0]}")
+    depth = depth.astype(np.float32, copy=True)
+    depth[~(depth > 0)] = np.nan
+    return depth
+
+
+class ObjectDetector:
+    """Detects planar templates in RGB(-D) frames and estimates their poses.
+
+    ``descriptor``: sift, akaze, brisk, orb, kaze, asift (`hri.perception.features`);
+    ``matcher``: shared or per_template (`hri.perception.matching`); ``pose``: paper, ippe,
+    depth_plane (`hri.perception.pose`) or None for detection only.
+    ``feature_params``: OpenCV parameters of the descriptor (plus ``template_max_side``; asift:
+    ``base``, ``tilts``, ``rotation_step_deg``); ``pose_params``: the estimator's parameters.
+    Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
+    binary_index, seed) and homography (homography_method, reproj_threshold_px, min_matches,
+    min_inliers, min_inlier_ratio, min_area_px, max_iters, confidence, refine=None|"ecc",
+    ecc_iterations, ecc_max_shift_px; see `hri.perception.homography`).
+    """
+
+    def __init__(
+        self,
+        templates: list[Template],
+        descriptor: str = "sift",
+        matcher: str = "shared",
+        pose: str | None = "paper",
+        *,
+        feature_params: dict | None = None,
+        pose_params: dict | None = None,
+        **params,
+    ) -> None:
+        templates = list(templates)
+        if not templates:
+            raise InputError("ObjectDetector needs at least one template")
+        names = [t.name for t in templates]
+        if len(set(names)) != len(names):
+            raise InputError(f"template names must be unique, got {names}")
+        unknown = set(params) - _MATCHER_PARAMS - set(_HOMOGRAPHY_PARAMS)
+        if unknown:
+            known = sorted(_MATCHER_PARAMS | set(_HOMOGRAPHY_PARAMS))
+            raise InputError(f"unknown detector parameter(s) {sorted(unknown)}; known: {known}")
+        self.templates = templates
+        self.descriptor = descriptor
+        self.features = make_features(descriptor, **(feature_params or {}))
+        self.matcher = FeatureMatcher(matcher, **{k: v for k, v in params.items() if k in _MATCHER_PARAMS})
+        self.homography = HomographyEstimator(**{_HOMOGRAPHY_PARAMS[k]: v for k, v in params.items() if k in _HOMOGRAPHY_PARAMS})
+        self.pose_estimator = None if pose is None else make_pose_estimator(pose, **(pose_params or {}))
+        self.template_features = [self.features.describe_template(t.gray) for t in templates]
+        views = len(self.features.views()) if isinstance(self.features, AsiftFeatures) else 1
+        self.matcher.fit(self.template_features, views_per_point=views)
+
+    def run(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> DetectionResult:
+        """Detections in one frame: RGB uint8 (H, W, 3), depth float32 (H, W) metres (NaN = none),
+        K (3, 3). Templates found with an implausible or unsupported homography go to
+        ``rejected``; a detection whose pose cannot be computed has ``pose`` None and a reason."""
+        t0 = time.perf_counter()
+        rgb = as_rgb_image(rgb, "rgb frame")
+        K = None if K is None else validate_K(K)
+        depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
+        result = DetectionResult()
+        gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        frame = self.features.describe(gray)
+        t1 = time.perf_counter()
+        all_matches = self.matcher.match(frame)
+        t2 = time.perf_counter()
+        accepted = []
+        for template, feats, m in zip(self.templates, self.template_features, all_matches):
+            hom = self.homography.estimate(
+                feats.xy[m.template_idx], frame.xy[m.frame_idx], template.corners_px, template.gray, gray
+            )
+            if hom.reason is not None:
+                result.rejected.append(Rejection(template.name, hom.reason))
+            else:
+                accepted.append((template, hom))
+        t3 = time.perf_counter()
+        for template, hom in accepted:
+            if self.pose_estimator is None:
+                pose, reason = None, "pose estimation disabled"
+            else:
+                pose, reason = self.pose_estimator.estimate(hom.H, template, K, depth, hom.corners_px)
+            result.detections.append(Detection(template.name, hom.corners_px, hom.inliers, hom.matches, hom.H, pose, reason))
+        t4 = time.perf_counter()
+        result.timings_ms = {
+            "features": 1000 * (t1 - t0),
+            "matching": 1000 * (t2 - t1),
+            "homography": 1000 * (t3 - t2),
+            "pose": 1000 * (t4 - t3),
+            "total": 1000 * (t4 - t0),
+        }
+        return result
+
+    def detect(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> list[Detection]:
+        """``run(rgb, depth, K).detections``."""
+        return self.run(rgb, depth, K).detections

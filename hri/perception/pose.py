@@ -1,0 +1,271 @@
+"""Planar pose estimators (Section 3.2.3-3.2.4): a 4x4 T_cam_obj in the paper's object frame.
+
+Object frame: origin at the centre of the textured face, x toward the texture's right edge, y
+toward its top edge, z = x cross y out of the face toward the viewer. Camera frame: OpenCV.
+Every estimator has ``estimate(H, template, K, depth, corners_px) -> (PlanarPose | None, reason)``:
+exactly one of the two is None. Euler angles follow Eq. 8 (R = Rz Ry Rx, `hri.geometry.euler`).
+
+- `PaperPose` (``"paper"``): Eq. 1-8 as written, with epsilon (Eq. 18) per frame.
+- `IppePose` (``"ippe"``): RGB only, OpenCV's IPPE planar PnP on the 4 corners.
+- `DepthPlanePose` (``"depth_plane"``): robust plane fit to the depth inside the quadrilateral,
+  in-plane axes from the homography.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from hri.errors import InputError
+from hri.geometry.camera import back_project, depth_to_points, intersect_rays_with_plane, pixel_rays
+from hri.geometry.euler import euler_deg_from_rotation
+from hri.geometry.transforms import apply_homography, make_transform
+from hri.perception.template import Template
+
+POSE_METHODS = ("paper", "ippe", "depth_plane")
+
+
+@dataclass
+class PlanarPose:
+    """``T_cam_obj`` 4x4 (metres); ``euler_deg`` (phi, theta, psi) of its rotation by Eq. 8;
+    ``epsilon`` the Eq. 18 per-frame quantity (``paper`` only, else None); ``method``."""
+
+    T_cam_obj: np.ndarray
+    euler_deg: np.ndarray
+    epsilon: float | None
+    method: str
+
+
+def _pose(R: np.ndarray, t: np.ndarray, method: str, epsilon: float | None = None) -> PlanarPose:
+    return PlanarPose(make_transform(R, t), euler_deg_from_rotation(R), epsilon, method)
+
+
+def _unit(v: np.ndarray) -> np.ndarray | None:
+    n = float(np.linalg.norm(v))
+    return v / n if n > 1e-12 and np.isfinite(n) else None
+
+
+def _inside_image(p: np.ndarray, shape: tuple[int, int]) -> bool:
+    return bool(np.all(np.isfinite(p)) and -0.5 <= p[0] < shape[1] - 0.5 and -0.5 <= p[1] < shape[0] - 0.5)
+
+
+def eq3_points(template: Template) -> np.ndarray:
+    """Eq. 3 in template pixels (3, 2): p_c = (w/2, h/2), p_x = (w, h/2), p_y = (w/2, 0)."""
+    w, h = template.size_px
+    return np.array([[w / 2, h / 2], [w, h / 2], [w / 2, 0.0]])
+
+
+class PaperPose:
+    """The paper's estimator (Algorithm 1, lines 27-42; Eq. 1-8).
+
+    p_c, p_x, p_y (Eq. 3) are mapped into the frame through H (Eq. 1-2) and lifted to 3D points
+    c, X, Y from the depth in a (2 r + 1)^2 pixel window around each (r = ``window_px``),
+    counting only valid readings inside the detected quadrilateral (p_x and p_y lie on the face's
+    edges, where half the window sees the background). ``lift="plane"`` (default): the window's
+    pixels are back-projected and the ray through the exact sub-pixel point is intersected with
+    their least-squares plane; ``lift="median"``: the point is back-projected at the median depth
+    of the window. The median is biased at the edge points, where only the inner half of the
+    window counts (about 0.5 deg of rotation error at 30-40 deg of tilt on exact depth); the
+    plane is exact on planar depth. Then x = X - c, y = Y - c, z = x cross y, x' = y cross z,
+    Eq. 4 (j = y/|y|, k = z/|z|, i = x'/|x'|), Eq. 5 R = [i j k], translation c.
+
+    epsilon (Eq. 18, per frame): ||x'/|x'| - x/|x||| between the UNIT vectors of the recomputed
+    and the original x, dimensionless, = 2 sin(delta/2) for the angle delta between them (0 when
+    the lifted x and y are orthogonal). Unit vectors because x' = y cross (x cross y) has length
+    |y|^2 |x| sin(angle), not a length comparable with |x|. Averaging over frames is the caller's.
+    """
+
+    name = "paper"
+    needs_depth = True
+
+    def __init__(self, window_px: int = 2, lift: str = "plane") -> None:
+        if window_px < 0:
+            raise InputError(f"window_px must be >= 0, got {window_px}")
+        if lift not in ("plane", "median"):
+            raise InputError(f"lift must be 'plane' or 'median', got {lift!r}")
+        self.window_px = int(window_px)
+        self.lift = lift
+
+    def _lift(self, depth: np.ndarray, K: np.ndarray, p: np.ndarray, quad: np.ndarray) -> np.ndarray | None:
+        r = self.window_px
+        u, v = int(round(p[0])), int(round(p[1]))
+        u0, u1 = max(0, u - r), min(depth.shape[1], u + r + 1)
+        v0, v1 = max(0, v - r), min(depth.shape[0], v + r + 1)
+        patch = depth[v0:v1, u0:u1]
+        vv, uu = np.mgrid[v0:v1, u0:u1]
+        inside = np.array(
+            [cv2.pointPolygonTest(quad, (float(a), float(b)), False) >= 0 for a, b in zip(uu.ravel(), vv.ravel())]
+        ).reshape(patch.shape)
+        ok = np.isfinite(patch) & (patch > 0) & inside
+        if not ok.any():
+            return None
+        if self.lift == "plane" and ok.sum() >= 3:
+            pts = back_project(np.column_stack([uu[ok], vv[ok]]), patch[ok], K)
+            centroid = pts.mean(axis=0)
+            _, sing, vt = np.linalg.svd(pts - centroid, full_matrices=False)
+            ray = pixel_rays(p[None], K)[0]
+            n = vt[2]
+            if sing[1] > 1e-9 and abs(n @ ray) > 0.1 * np.linalg.norm(ray):
+                return ray * (n @ centroid) / (n @ ray)
+        return back_project(p[None], np.median(patch[ok]), K)[0]
+
+    def estimate(self, H, template, K, depth=None, corners_px=None):
+        if K is None:
+            return None, "pose 'paper' needs the camera intrinsics K"
+        if depth is None:
+            return None, "pose 'paper' needs a depth image"
+        pts = apply_homography(H, eq3_points(template))
+        quad = np.asarray(corners_px if corners_px is not None else apply_homography(H, template.corners_px), np.float32)
+        lifted = []
+        for name, p in zip(("p_c", "p_x", "p_y"), pts):
+            if not _inside_image(p, depth.shape):
+                return None, f"{name} ({p[0]:.0f}, {p[1]:.0f}) is outside the frame"
+            q = self._lift(depth, K, p, quad)
+            if q is None:
+                return None, f"no valid depth within {self.window_px} px of {name} ({p[0]:.0f}, {p[1]:.0f})"
+            lifted.append(q)
+        c, X, Y = lifted
+        x, y = X - c, Y - c
+        z = np.cross(x, y)
+        x_new = np.cross(y, z)
+        i, j, k, x_unit = _unit(x_new), _unit(y), _unit(z), _unit(x)
+        if i is None or j is None or k is None or x_unit is None:
+            return None, "degenerate axes: the lifted points p_c, p_x, p_y coincide or are collinear"
+        R = np.column_stack([i, j, k])
+        return _pose(R, c, self.name, float(np.linalg.norm(i - x_unit))), None
+
+
+class IppePose:
+    """RGB-only planar PnP: OpenCV's IPPE (Collins and Bartoli) on the 4 corners mapped by H and
+    the template's physical corners (width_m x height_m); depth is ignored."""
+
+    name = "ippe"
+    needs_depth = False
+
+    def estimate(self, H, template, K, depth=None, corners_px=None):
+        if K is None:
+            return None, "pose 'ippe' needs the camera intrinsics K"
+        img = apply_homography(H, template.corners_px)
+        obj = template.corners_obj
+        K = np.asarray(K, float)
+        best = None
+        try:
+            # OpenCV 4.14's IPPE is off by up to a few degrees even on exact corners (and wrong on
+            # float64 input): take both IPPE solutions from float32 input, refine each with
+            # Levenberg-Marquardt in double precision, keep the lower reprojection error.
+            _, rvecs, tvecs, _ = cv2.solvePnPGeneric(
+                obj.astype(np.float32), img.astype(np.float32), K, None, flags=cv2.SOLVEPNP_IPPE
+            )
+            for rvec, tvec in zip(rvecs, tvecs):
+                rvec, tvec = cv2.solvePnPRefineLM(obj, img, K, None, rvec.astype(float), tvec.astype(float))
+                err = np.linalg.norm(cv2.projectPoints(obj, rvec, tvec, K, None)[0].reshape(-1, 2) - img, axis=1).mean()
+                if tvec[2, 0] > 0 and np.all(np.isfinite(tvec)) and (best is None or err < best[0]):
+                    best = (err, rvec, tvec)
+        except cv2.error as err:
+            return None, f"IPPE failed: {str(err).strip()[-80:]}"
+        if best is None:
+            return None, "IPPE found no pose in front of the camera"
+        return _pose(cv2.Rodrigues(best[1])[0], best[2].ravel(), self.name), None
+
+
+class DepthPlanePose:
+    """Plane fitted to the depth points inside the quadrilateral, axes from the homography.
+
+    Pixels inside the quadrilateral shrunk by ``margin`` (fraction of the template size on each
+    side, to keep off the edges) with a valid depth are back-projected (at most ``max_points``,
+    evenly subsampled); RANSAC (``iterations``, inlier distance ``threshold_m``, seeded) finds
+    the plane, refined by least squares (SVD) on its inliers, twice. The normal, turned toward the
+    camera, is z. Rays through H(p_c), H(p_x), H(p_y) (Eq. 3) meet the plane at c, X, Y; with
+    a = (X - c)/|X - c| and b = (Y - c)/|Y - c|: x = unit(a + b cross z) (the in-plane direction
+    agreeing best with both), y = z cross x, translation c.
+    """
+
+    name = "depth_plane"
+    needs_depth = True
+
+    def __init__(
+        self,
+        margin: float = 0.1,
+        min_points: int = 50,
+        max_points: int = 3000,
+        iterations: int = 100,
+        threshold_m: float = 0.01,
+        seed: int = 0,
+    ) -> None:
+        if not 0 <= margin < 0.5:
+            raise InputError(f"margin must be in [0, 0.5), got {margin}")
+        if min_points < 3:
+            raise InputError(f"min_points must be >= 3, got {min_points}")
+        self.margin = float(margin)
+        self.min_points = int(min_points)
+        self.max_points = int(max_points)
+        self.iterations = int(iterations)
+        self.threshold_m = float(threshold_m)
+        self.seed = int(seed)
+
+    def _fit_plane(self, pts: np.ndarray) -> tuple[np.ndarray, float] | None:
+        rng = np.random.default_rng(self.seed)
+        tri = pts[rng.integers(0, len(pts), size=(self.iterations, 3))]
+        normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        norms = np.linalg.norm(normals, axis=1)
+        ok = norms > 1e-12
+        if not ok.any():
+            return None
+        normals = normals[ok] / norms[ok, None]
+        offsets = -np.einsum("ij,ij->i", normals, tri[ok, 0])
+        counts = (np.abs(pts @ normals.T + offsets) < self.threshold_m).sum(axis=0)
+        n, d = normals[counts.argmax()], offsets[counts.argmax()]
+        for _ in range(2):
+            inl = pts[np.abs(pts @ n + d) < self.threshold_m]
+            if len(inl) < 3:
+                return None
+            centroid = inl.mean(axis=0)
+            n = np.linalg.svd(inl - centroid, full_matrices=False)[2][2]
+            d = -float(n @ centroid)
+        if d < 0:  # make n point toward the camera: n . X + d = 0 with the camera at the origin on the n side
+            n, d = -n, -d
+        return n, d
+
+    def estimate(self, H, template, K, depth=None, corners_px=None):
+        if K is None:
+            return None, "pose 'depth_plane' needs the camera intrinsics K"
+        if depth is None:
+            return None, "pose 'depth_plane' needs a depth image"
+        w, h = template.size_px
+        m = self.margin
+        inner = apply_homography(H, np.array([[m * w, m * h], [(1 - m) * w, m * h], [(1 - m) * w, (1 - m) * h], [m * w, (1 - m) * h]]))
+        mask = np.zeros(depth.shape, np.uint8)
+        cv2.fillConvexPoly(mask, np.round(inner * 16).astype(np.int32), 1, lineType=cv2.LINE_8, shift=4)
+        pts, _ = depth_to_points(depth, K, mask.astype(bool))
+        if len(pts) < self.min_points:
+            return None, f"only {len(pts)} valid depth points inside the quadrilateral (< {self.min_points})"
+        if len(pts) > self.max_points:
+            pts = pts[np.linspace(0, len(pts) - 1, self.max_points).astype(int)]
+        plane = self._fit_plane(pts)
+        if plane is None:
+            return None, "no plane fits the depth inside the quadrilateral"
+        k, d = plane
+        c, X, Y = intersect_rays_with_plane(pixel_rays(apply_homography(H, eq3_points(template)), K), k, d)
+        if not (np.all(np.isfinite([c, X, Y])) and min(c[2], X[2], Y[2]) > 0):
+            return None, "the fitted plane is edge-on to the camera rays"
+        a, b = _unit(X - c), _unit(Y - c)
+        if a is None or b is None:
+            return None, "degenerate in-plane axes"
+        i = _unit(a + np.cross(b, k))
+        if i is None:
+            return None, "degenerate in-plane axes"
+        R = np.column_stack([i, np.cross(k, i), k])
+        return _pose(R, c, self.name), None
+
+
+def make_pose_estimator(name: str, **params):
+    """The estimator registered under ``name`` (paper, ippe, depth_plane)."""
+    classes = {"paper": PaperPose, "ippe": IppePose, "depth_plane": DepthPlanePose}
+    if name not in classes:
+        raise InputError(f"unknown pose method {name!r}; choose one of: {', '.join(POSE_METHODS)}")
+    try:
+        return classes[name](**params)
+    except TypeError as err:
+        raise InputError(f"pose {name!r}: {err}") from None

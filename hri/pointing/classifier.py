@@ -1,0 +1,121 @@
+"""Pointing state, hand, direction and line from body keypoints (Section 3.5, Eq. 10 and 12).
+
+Rules per hand (the paper's): theta_a (Eq. 10, forearm vs the image's down direction) above
+theta_t means pointing; otherwise, a forearm much shorter in the image than the other one
+(rho_a = |forearm| / |other forearm| < rho_t) means pointing straight toward the camera.
+The reference length for rho_a is the OTHER forearm, as in the paper: it assumes one hand
+points at a time, so the other arm is not foreshortened (both arms toward the camera are missed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.landmarks.types import BodyKeypoints
+from hri.pointing.geometry import forearm_angle_deg, pointing_line
+
+
+@dataclass
+class HandPointing:
+    """One hand's assessment. theta_deg: Eq. 10; rho: forearm length ratio (None without a
+    usable other forearm); visible: elbow and wrist both at least min_visibility."""
+
+    hand: str
+    visible: bool
+    pointing: bool
+    theta_deg: float | None
+    rho: float | None
+    direction: str | None
+    kind: str | None
+
+
+@dataclass
+class PointingResult:
+    """The gesture of one person.
+
+    pointing: a hand points; hand: "left" | "right" (the person's); direction: "left" | "right"
+    (toward the person's own left/right, judged against the shoulder line) or "straight";
+    kind: "outward" (toward the pointing hand's side), "across" or "straight";
+    line: (elbow (2,), wrist - elbow (2,)) in pixels (Eq. 12) or None; hands: both assessments.
+    """
+
+    pointing: bool
+    hand: str | None
+    direction: str | None
+    kind: str | None
+    line: tuple[np.ndarray, np.ndarray] | None
+    hands: dict[str, HandPointing]
+
+
+class PointingClassifier:
+    """theta_t_deg: angle threshold (paper: 15); rho_t: forearm ratio threshold (paper: 0.8);
+    min_visibility: keypoints below this visibility are treated as missing (0 = use every
+    keypoint, as the paper did; MediaPipe's visibilities are unreliable on crossed arms);
+    one_hand: the paper's assumption that one hand points at a time — when both forearms pass
+    theta_t only the larger theta_a counts."""
+
+    def __init__(self, theta_t_deg: float = 15.0, rho_t: float = 0.8, min_visibility: float = 0.0,
+                 one_hand: bool = True):
+        if not 0.0 < theta_t_deg < 180.0:
+            raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
+        if not 0.0 < rho_t <= 1.0:
+            raise InputError(f"PointingClassifier: rho_t={rho_t} must be in (0, 1]")
+        self.theta_t_deg, self.rho_t, self.min_visibility = theta_t_deg, rho_t, min_visibility
+        self.one_hand = one_hand
+
+    def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
+        """Both hands' HandPointing (keys "left", "right").
+
+        A hand whose theta_a exceeds theta_t points (outward or across). Only when neither does,
+        the shorter forearm points straight when rho_a = shorter / longer < rho_t: unequal
+        forearms mean a gesture only while no arm is raised sideways (the paper's Fig. 10b-c).
+        """
+        lat = _lateral_axis(body, self.min_visibility)
+        arms = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
+        ok = {h: min(e.visibility, w.visibility) >= self.min_visibility for h, (e, w) in arms.items()}
+        length = {h: float(np.linalg.norm(w.xy - e.xy)) for h, (e, w) in arms.items()}
+        theta = {h: forearm_angle_deg(e.xy, w.xy) if ok[h] else float("nan") for h, (e, w) in arms.items()}
+        rho = {h: length[h] / length[o] if ok[h] and ok[o] and length[o] > 0 else None
+               for h, o in (("left", "right"), ("right", "left"))}
+        raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg) for h in arms}
+        if self.one_hand and all(raised.values()):
+            raised[min(raised, key=lambda h: theta[h])] = False
+        out = {}
+        for hand in ("left", "right"):
+            th = None if np.isnan(theta[hand]) else theta[hand]
+            if raised[hand]:
+                elbow, wrist = arms[hand]
+                direction = "left" if float((wrist.xy - elbow.xy) @ lat) > 0 else "right"
+                kind = "outward" if direction == hand else "across"
+                out[hand] = HandPointing(hand, True, True, th, rho[hand], direction, kind)
+            elif not any(raised.values()) and rho[hand] is not None and rho[hand] < self.rho_t:
+                out[hand] = HandPointing(hand, True, True, th, rho[hand], "straight", "straight")
+            else:
+                out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
+        return out
+
+    def classify(self, body: BodyKeypoints) -> PointingResult:
+        """The person's gesture (with one_hand=False and both hands pointing, the larger theta_a)."""
+        hands = self.assess(body)
+        cands = [h for h in hands.values() if h.pointing]
+        if not cands:
+            return PointingResult(False, None, None, None, None, hands)
+        best = max(cands, key=lambda h: h.theta_deg or 0.0)
+        e, w = getattr(body, f"{best.hand}_elbow"), getattr(body, f"{best.hand}_wrist")
+        line = pointing_line(e.xy, w.xy)
+        return PointingResult(True, best.hand, best.direction, best.kind, line, hands)
+
+
+def _lateral_axis(body: BodyKeypoints, min_visibility: float) -> np.ndarray:
+    """Unit image vector toward the person's own left: right shoulder -> left shoulder when both
+    are visible and apart, else +x (a person facing the camera has their left on the image right)."""
+    ls, rs = body.left_shoulder, body.right_shoulder
+    if min(ls.visibility, rs.visibility) >= min_visibility:
+        d = ls.xy - rs.xy
+        n = float(np.linalg.norm(d))
+        if n > 1.0:
+            return d / n
+    return np.array([1.0, 0.0])

@@ -1,0 +1,48 @@
+"""Speaking state from lip motion (Algorithm 2, lines 14-33, and Eq. 9)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.uoi.weights import recency_weights
+
+
+class SpeakingDetector:
+    """Speaking when the recency-weighted vote of per-frame lip decisions reaches `threshold`.
+
+    theta_s: per-frame threshold on `lip_distance` (mouth opening in units of the face's extent);
+        a frame votes 1 (speaking) when its distance is >= theta_s. The paper used ~0.009 on its
+        own scaling; the default here is calibrated on rendered mannequin faces (see the `uoi` suite).
+    n_frames: length n of the decision vector. alpha, base: Eq. 9. threshold: 0.5 in the paper.
+    A lip closure (b, p, m) in a few frames lowers the vote only by those frames' weights, so it does
+    not flip a speaking decision.
+    """
+
+    def __init__(self, theta_s: float = 0.03, n_frames: int = 10, alpha: float = 0.1, base: float = 2.0, threshold: float = 0.5):
+        if theta_s <= 0:
+            raise InputError(f"theta_s must be > 0, got {theta_s}")
+        if n_frames < 1:
+            raise InputError(f"n_frames must be >= 1, got {n_frames}")
+        self.theta_s = theta_s
+        self.n_frames = n_frames
+        self.alpha = alpha
+        self.base = base
+        self.threshold = threshold
+
+    def score(self, lip_distances: np.ndarray) -> np.ndarray:
+        """Weighted vote in [0, 1] from the last n per-frame lip distances.
+
+        lip_distances: (m,) or (N, m), oldest to newest; with m < n_frames only the m frames seen
+        so far vote (weights of length m). Returns () or (N,).
+        """
+        d = np.asarray(lip_distances, dtype=np.float64)
+        if d.ndim not in (1, 2) or d.shape[-1] == 0:
+            raise InputError(f"lip distances must have shape (m,) or (N, m) with m >= 1, got {d.shape}")
+        d = d[..., -self.n_frames :]
+        votes = (d >= self.theta_s).astype(np.float64)
+        return votes @ recency_weights(d.shape[-1], self.alpha, self.base)
+
+    def predict(self, lip_distances: np.ndarray) -> np.ndarray:
+        """Speaking (True) or not for (m,) or (N, m) lip distances, oldest to newest."""
+        return self.score(lip_distances) >= self.threshold

@@ -1,0 +1,99 @@
+"""Users of interest (Algorithm 2): facing the camera AND speaking, per tracked face."""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hri.landmarks.face import FaceLandmarks
+from hri.uoi.facing import FacingClassifier
+from hri.uoi.features import lip_distance
+from hri.uoi.speaking import SpeakingDetector
+
+
+@dataclass
+class UserState:
+    """One tracked face after the latest frame.
+
+    track_id: stable id while the face stays in view. facing: None until n_frames frames are seen.
+    speaking_score: the Eq. 9 weighted vote in [0, 1]. center_px: face centre in the latest frame.
+    """
+
+    track_id: int
+    center_px: np.ndarray
+    facing: bool | None
+    speaking: bool
+    speaking_score: float
+    lip_distance: float
+
+    @property
+    def is_user_of_interest(self) -> bool:
+        return bool(self.facing) and self.speaking
+
+
+@dataclass
+class _Track:
+    track_id: int
+    center_px: np.ndarray
+    frames: deque
+    lips: deque
+    missed: int = 0
+    facing: bool | None = field(default=None)
+
+
+class UserOfInterest:
+    """Streams frames of face landmarks and reports each face's facing, speaking and UOI state.
+
+    facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `SpeakingDetector`.
+    max_jump: a face matches the previous frame's track whose centre is nearest, if within this
+    fraction of the face's width; max_missed: frames a track survives without a face.
+    """
+
+    def __init__(self, facing: FacingClassifier | None = None, speaking: SpeakingDetector | None = None,
+                 max_jump: float = 1.0, max_missed: int = 5):
+        self.facing = facing if facing is not None else FacingClassifier.load()
+        self.speaking = speaking if speaking is not None else SpeakingDetector()
+        self.max_jump = max_jump
+        self.max_missed = max_missed
+        self._tracks: list[_Track] = []
+        self._next_id = 0
+
+    def reset(self) -> None:
+        self._tracks, self._next_id = [], 0
+
+    def _match(self, faces: list[FaceLandmarks]) -> list[_Track]:
+        free = list(self._tracks)
+        out = []
+        for face in faces:
+            width = face.bbox_px[2] - face.bbox_px[0]
+            best = min(free, key=lambda t: np.linalg.norm(t.center_px - face.center_px), default=None)
+            if best is not None and np.linalg.norm(best.center_px - face.center_px) <= self.max_jump * width:
+                free.remove(best)
+            else:
+                best = _Track(self._next_id, face.center_px, deque(maxlen=self.facing.n_frames),
+                              deque(maxlen=self.speaking.n_frames))
+                self._next_id += 1
+                self._tracks.append(best)
+            out.append(best)
+        for t in free:
+            t.missed += 1
+        self._tracks = [t for t in self._tracks if t.missed <= self.max_missed]
+        return out
+
+    def update(self, faces: list[FaceLandmarks]) -> list[UserState]:
+        """Add one frame's faces; returns their states in the order given."""
+        states = []
+        tracks = self._match(faces)
+        for face, track in zip(faces, tracks):
+            track.missed, track.center_px = 0, face.center_px
+            track.frames.append(face.mesh)
+            track.lips.append(float(lip_distance(face.points_px)))
+            if len(track.frames) == self.facing.n_frames:
+                track.facing = bool(self.facing.predict(np.stack(track.frames)[None])[0])
+            lips = np.array(track.lips)
+            score = float(self.speaking.score(lips))
+            states.append(UserState(track.track_id, face.center_px, track.facing,
+                                    score >= self.speaking.threshold, score, float(lips[-1])))
+        return states

@@ -1,0 +1,149 @@
+"""Speech to text with pocketsphinx and a command language model built from the dataset generator.
+
+pocketsphinx's general English language model does poorly on short robot commands, so the
+recognizer decodes with a trigram model (absolute discounting with back-off, ARPA format) estimated
+from sentences of the command generator's training families, over only the words those sentences
+use. Audio is mixed to mono, resampled to 16 kHz with soxr, padded with silence and dithered.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+import wave
+from collections import Counter
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
+
+MODEL_RATE = 16000
+
+
+def arpa_trigram(sentences: Iterable[list[str]], discount: float = 0.5) -> str:
+    """ARPA text of a back-off trigram model of token lists (absolute discounting)."""
+    c1, c2, c3 = Counter(), Counter(), Counter()
+    for toks in sentences:
+        w = ["<s>", *toks, "</s>"]
+        c1.update(w[1:])
+        c2.update(zip(w, w[1:]))
+        c3.update(zip(w, w[1:], w[2:]))
+    total = sum(c1.values())
+    p1 = {w: c / total for w, c in c1.items()}
+
+    def conditional(counts, order):
+        ctx_total, ctx_types = Counter(), Counter()
+        for gram, c in counts.items():
+            ctx_total[gram[:order - 1]] += c
+            ctx_types[gram[:order - 1]] += 1
+        probs = {g: (c - discount) / ctx_total[g[:-1]] for g, c in counts.items()}
+        return probs, ctx_total, ctx_types
+
+    p2, t2, n2 = conditional(c2, 2)
+    p3, t3, n3 = conditional(c3, 3)
+
+    def backoffs(ctx_total, ctx_types, probs, lower):
+        seen_lower = Counter()
+        for g in probs:
+            seen_lower[g[:-1]] += lower(g)
+        return {ctx: (discount * ctx_types[ctx] / ctx_total[ctx]) / max(1e-12, 1.0 - seen_lower[ctx]) for ctx in ctx_total}
+
+    bo1 = backoffs(t2, n2, p2, lambda g: p1[g[-1]])
+    bo2 = backoffs(t3, n3, p3, lambda g: p2[g[1:]])
+    log = lambda x: math.log10(x) if x > 0 else -99.0  # noqa: E731
+    lines = ["\\data\\", f"ngram 1={len(p1) + 1}", f"ngram 2={len(p2)}", f"ngram 3={len(p3)}", "", "\\1-grams:"]
+    lines.append(f"-99.0000 <s> {log(bo1.get(('<s>',), 1.0)):.4f}")
+    for w, p in sorted(p1.items()):
+        lines.append(f"{log(p):.4f} {w}" + (f" {log(bo1[(w,)]):.4f}" if (w,) in bo1 else ""))
+    lines += ["", "\\2-grams:"]
+    for g, p in sorted(p2.items()):
+        lines.append(f"{log(p):.4f} {' '.join(g)}" + (f" {log(bo2[g]):.4f}" if g in bo2 else ""))
+    lines += ["", "\\3-grams:"]
+    lines += [f"{log(p):.4f} {' '.join(g)}" for g, p in sorted(p3.items())]
+    lines += ["", "\\end\\", ""]
+    return "\n".join(lines)
+
+
+def command_sentences(n: int = 30000, seed: int = 1) -> list[list[str]]:
+    """Token lists of ``n`` generated commands from the training (not held-out) families."""
+    families = tuple(f for f in FAMILIES if f not in HELDOUT_FAMILIES)
+    return [tokenize(s.text) for s in CommandGenerator(seed=seed).generate(n, families)]
+
+
+def load_audio(audio) -> tuple[np.ndarray, int]:
+    """(mono float32 samples, rate) from a 16-bit PCM WAV path or a (samples, rate) pair."""
+    if isinstance(audio, (str, Path)):
+        try:
+            with wave.open(str(audio)) as w:
+                if w.getsampwidth() != 2:
+                    raise InputError(f"{audio}: only 16-bit PCM WAV is supported (sample width {w.getsampwidth()} bytes)")
+                rate, channels = w.getframerate(), w.getnchannels()
+                data = np.frombuffer(w.readframes(w.getnframes()), dtype=np.int16)
+        except (OSError, wave.Error, EOFError) as err:
+            raise InputError(f"{audio}: cannot read WAV audio: {err}") from None
+        samples = data.reshape(-1, channels).mean(axis=1).astype(np.float32) / 32768.0
+        return samples, rate
+    try:
+        samples, rate = audio
+    except (TypeError, ValueError):
+        raise InputError("audio must be a WAV path or a (samples, rate) pair") from None
+    samples = np.asarray(samples)
+    if samples.dtype == np.int16:
+        samples = samples.astype(np.float32) / 32768.0
+    if samples.ndim == 2:
+        samples = samples.mean(axis=1)
+    if samples.ndim != 1 or int(rate) <= 0:
+        raise InputError(f"audio samples must be (N,) or (N, channels) with a positive rate, got {samples.shape} at {rate}")
+    return samples.astype(np.float32), int(rate)
+
+
+class SpeechRecognizer:
+    """pocketsphinx recogniser constrained to robot commands.
+
+    sentences: token lists the language model is estimated from (default: `command_sentences()`).
+    pad_s: silence added before and after the audio (seconds); dither: std of the added noise
+    (full scale 1.0) so digital silence does not upset the feature normalisation.
+    """
+
+    def __init__(self, sentences: Iterable[list[str]] | None = None, pad_s: float = 0.5,
+                 dither: float = 1e-4, seed: int = 0):
+        from pocketsphinx import Decoder, get_model_path
+
+        self.pad_s, self.dither, self.seed = pad_s, dither, seed
+        sentences = [list(s) for s in (sentences if sentences is not None else command_sentences())]
+        full_dict = Path(get_model_path("en-us/cmudict-en-us.dict"))
+        pron: dict[str, list[str]] = {}
+        for line in full_dict.read_text(errors="replace").splitlines():
+            head, _, phones = line.partition(" ")
+            pron.setdefault(head.split("(")[0], []).append(phones.strip())
+        words = {w for s in sentences for w in s}
+        self.words = frozenset(w for w in words if w in pron)
+        sentences = [s for s in sentences if all(w in self.words for w in s)]
+        if not sentences:
+            raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")
+        self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
+        lm, dic = Path(self._tmp.name) / "commands.lm", Path(self._tmp.name) / "commands.dict"
+        lm.write_text(arpa_trigram(sentences))
+        dic.write_text("".join(f"{w}{'' if i == 0 else f'({i + 1})'} {p}\n"
+                               for w in sorted(self.words) for i, p in enumerate(pron[w])))
+        self._decoder = Decoder(hmm=get_model_path("en-us/en-us"), lm=str(lm), dict=str(dic), loglevel="FATAL")
+
+    def transcribe(self, audio) -> str:
+        """Text of a WAV path or (samples, rate) pair; "" when nothing is recognised."""
+        import soxr
+
+        samples, rate = load_audio(audio)
+        if rate != MODEL_RATE:
+            samples = soxr.resample(samples, rate, MODEL_RATE)
+        pad = np.zeros(int(self.pad_s * MODEL_RATE), np.float32)
+        x = np.concatenate([pad, samples.astype(np.float32), pad])
+        x = x + np.random.default_rng(self.seed).normal(0.0, self.dither, x.shape).astype(np.float32)
+        pcm = (np.clip(x, -1.0, 1.0) * 32767).astype(np.int16).tobytes()
+        self._decoder.start_utt()
+        self._decoder.process_raw(pcm, full_utt=True)
+        self._decoder.end_utt()
+        hyp = self._decoder.hyp()
+        return " ".join(tokenize(hyp.hypstr)) if hyp is not None else ""

@@ -1,0 +1,1 @@
+"""Small MjSpec builders, each adding one part of the world to a `mujoco.MjSpec`."""

@@ -1,0 +1,239 @@
+"""The MuJoCo world of a scene: compiled once from an MjSpec, posed at run time, rendered with one
+reused renderer into RGB-D frames with per-object ground truth."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Iterable
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.spatial.transform import Rotation  # noqa: E402
+
+from sim.builders import planar_object, robot, room  # noqa: E402
+from sim.camera import T_world_cvcam, intrinsics, pose_matrix, project, transform  # noqa: E402
+from sim.errors import SceneError  # noqa: E402
+from sim.frame import Frame, ObjectTruth  # noqa: E402
+from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
+from sim.sensor import SensorProfile, apply_depth_noise, apply_rgb_noise, resolve_profile  # noqa: E402
+
+# T_cam_obj of an object squarely facing the camera, upright (COMMON conventions).
+FACING_CAMERA = np.diag([1.0, -1.0, -1.0])
+# R_world_obj of an object facing the robot (world -x), upright: x = world -y, y = world z, z = world -x.
+FACING_ROBOT = np.array([[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+
+
+def sensor_of(scene: Scene) -> SensorProfile:
+    """The scene camera's sensor profile with the scene's overrides applied."""
+    c = scene.camera
+    return resolve_profile(c.profile, width_px=c.width_px, height_px=c.height_px, fovy_deg=c.fovy_deg,
+                           rgb_noise_sigma=c.rgb_noise_sigma, depth_noise=c.depth_noise,
+                           disparity_quantisation=c.disparity_quantisation)
+
+
+def turn(yaw_deg: float, pitch_deg: float) -> np.ndarray:
+    """3x3 rotation in the object frame: yaw about its vertical axis y, then pitch about its x.
+    Positive yaw moves the right edge away from a viewer in front; positive pitch moves the top
+    edge toward it."""
+    return Rotation.from_euler("YX", [yaw_deg, pitch_deg], degrees=True).as_matrix()
+
+
+def configure_visual(spec: mujoco.MjSpec, sensor: SensorProfile) -> None:
+    """Offscreen buffer size, multisampling, shadows map size and clipping planes."""
+    g = spec.visual.global_
+    g.offwidth, g.offheight = max(sensor.width_px, 640), max(sensor.height_px, 480)
+    spec.visual.quality.offsamples = 0  # multisampling would blend segmentation ids at edges
+    spec.visual.quality.shadowsize = 2048
+    spec.stat.extent = 2.0
+    spec.visual.map.znear = 0.02 / 2.0  # 2 cm
+    spec.visual.map.zfar = 30.0 / 2.0  # 30 m
+
+
+def build_spec(scene: Scene, sensor: SensorProfile) -> mujoco.MjSpec:
+    """The scene's MjSpec: room, lights, table, backdrop, robot with its camera, objects."""
+    spec = mujoco.MjSpec()
+    spec.modelname = "hri_scene"
+    spec.compiler.degree = False  # joint ranges in radians
+    configure_visual(spec, sensor)
+    room.add_floor_and_walls(spec)
+    room.add_lights(spec, scene.lights)
+    if scene.table.enabled:
+        room.add_table(spec, scene.table)
+    if scene.backdrop.enabled:
+        room.add_backdrop(spec, scene.backdrop)
+    cam = scene.camera
+    if scene.robot.enabled:
+        robot.add_robot(spec, cam.tilt_deg if cam.mount == "head" else None)
+    if cam.mount == "free":
+        robot.add_camera(spec.worldbody, cam.position_m, robot.look_at_rotation(cam.position_m, cam.look_at_m))
+    for obj in scene.objects:
+        planar_object.add_planar_object(spec, obj)
+    spec.camera(robot.CAMERA_NAME).fovy = sensor.fovy_deg
+    return spec
+
+
+class World:
+    """A compiled scene: pose objects and joints, render frames.
+
+    Parameters: ``scene``; ``extra_builders``: callables ``(spec) -> None`` applied to the MjSpec
+    before compiling (e.g. people). Members: ``model``, ``data``, ``K`` (3x3), ``sensor``.
+    """
+
+    def __init__(self, scene: Scene, extra_builders: Iterable[Callable[[mujoco.MjSpec], None]] = ()):
+        self.scene = scene
+        self.sensor = sensor_of(scene)
+        spec = build_spec(scene, self.sensor)
+        for builder in extra_builders:
+            builder(spec)
+        try:
+            self.model = spec.compile()
+        except ValueError as err:
+            where = scene.path or "scene"
+            raise SceneError(f"{where}: MuJoCo cannot build the scene: {err}") from None
+        self.data = mujoco.MjData(self.model)
+        self.K = intrinsics(self.sensor.width_px, self.sensor.height_px, self.sensor.fovy_deg)
+        self._cam_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, robot.CAMERA_NAME)
+        self._objects = {o.name: o for o in scene.objects}
+        self._body = {o.name: self.model.body(planar_object.body_name(o.name)).id for o in scene.objects}
+        # geom id + 1 -> object index + 1 (0: not a planar object), for the whole box and the face only
+        self._geom_object = np.zeros(self.model.ngeom + 1, np.int32)
+        self._geom_face = np.zeros(self.model.ngeom + 1, np.int32)
+        for i, obj in enumerate(scene.objects):
+            body = self._body[obj.name]
+            self._geom_object[1:][self.model.geom_bodyid == body] = i + 1
+            self._geom_face[self.model.geom(planar_object.face_geom_name(obj.name)).id + 1] = i + 1
+        if scene.robot.enabled:
+            for side, sign in (("left", 1.0), ("right", -1.0)):
+                for joint, value in robot.REST_POSE.items():
+                    self.set_joint(f"{side}_{joint}", value * (sign if joint[1] == "0" else 1.0))
+            self.set_joint("head_pan", math.radians(scene.robot.head_pan_deg))
+        self._forward()
+        for obj in scene.objects:
+            self._place_initial(obj)
+        self._renderer = mujoco.Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
+
+    # -- posing -----------------------------------------------------------------------------
+
+    @property
+    def object_names(self) -> list[str]:
+        return list(self._objects)
+
+    def _forward(self) -> None:
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_camlight(self.model, self.data)
+
+    def _mocap(self, name: str) -> int:
+        if name not in self._objects:
+            raise SceneError(f"object: no object named {name!r}; objects: {self.object_names}")
+        return int(self.model.body_mocapid[self._body[name]])
+
+    def T_world_cam(self) -> np.ndarray:
+        """4x4 pose of the camera (OpenCV convention) in the world, for the current joints."""
+        self._forward()
+        return T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
+
+    def T_world_obj(self, name: str) -> np.ndarray:
+        """4x4 pose of object ``name`` (its face frame) in the world."""
+        mocap = self._mocap(name)
+        R = Rotation.from_quat(self.data.mocap_quat[mocap], scalar_first=True).as_matrix()
+        return pose_matrix(R, self.data.mocap_pos[mocap])
+
+    def set_object_pose(self, name: str, T_world_obj: np.ndarray) -> None:
+        """Move object ``name`` so its face frame is at ``T_world_obj`` (4x4, metres)."""
+        mocap = self._mocap(name)
+        T = np.asarray(T_world_obj, float)
+        self.data.mocap_pos[mocap] = T[:3, 3]
+        self.data.mocap_quat[mocap] = Rotation.from_matrix(T[:3, :3]).as_quat(scalar_first=True)
+
+    def place_in_front_of_camera(self, name: str, distance_m: float, yaw_deg: float = 0.0, pitch_deg: float = 0.0,
+                                 offset_m: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Face centre on the optical axis at ``distance_m`` (shifted by ``offset_m`` = (right, down)
+        in the camera frame), facing the camera upright, then turned by ``yaw_deg`` about the
+        object's vertical axis and ``pitch_deg`` about its horizontal axis (see `turn`)."""
+        T_cam_obj = pose_matrix(FACING_CAMERA @ turn(yaw_deg, pitch_deg), [offset_m[0], offset_m[1], distance_m])
+        self.set_object_pose(name, self.T_world_cam() @ T_cam_obj)
+
+    def _place_initial(self, obj: PlanarObjectConfig) -> None:
+        pose = obj.pose
+        if isinstance(pose, CameraRelativePose):
+            self.place_in_front_of_camera(obj.name, pose.distance_m, pose.yaw_deg, pose.pitch_deg, pose.offset_m)
+        elif isinstance(pose, TablePose):
+            table = self.scene.table
+            R = FACING_ROBOT @ turn(pose.yaw_deg, pose.pitch_deg)
+            bottom_edge = np.array([table.distance_m + pose.depth_m, -pose.lateral_m, table.height_m])
+            self.set_object_pose(obj.name, pose_matrix(R, bottom_edge + R @ [0.0, obj.height_m / 2, 0.0]))
+        elif isinstance(pose, WorldPose):
+            phi, theta, psi = pose.euler_deg
+            R = Rotation.from_euler("ZYX", [psi, theta, phi], degrees=True).as_matrix()
+            self.set_object_pose(obj.name, pose_matrix(R, pose.position_m))
+        else:
+            raise SceneError(f"object {obj.name!r}: pose: unsupported pose {pose!r}")
+
+    def set_joint(self, name: str, value_rad: float) -> None:
+        """Set hinge/slide joint ``name`` (radians or metres); SceneError outside its range."""
+        jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if jid < 0:
+            raise SceneError(f"joint: no joint named {name!r}")
+        if self.model.jnt_limited[jid]:
+            lo, hi = self.model.jnt_range[jid]
+            if not lo - 1e-9 <= value_rad <= hi + 1e-9:
+                raise SceneError(f"joint {name!r}: {value_rad:.4f} is outside its range [{lo:.4f}, {hi:.4f}]")
+        self.data.qpos[self.model.jnt_qposadr[jid]] = value_rad
+
+    # -- rendering --------------------------------------------------------------------------
+
+    def render(self, seed: int = 0, noise: bool = True) -> Frame:
+        """Render the head camera: RGB, depth, instance masks and ground truth.
+
+        ``noise``: apply the sensor profile's seeded depth and RGB noise (same seed, same frame);
+        False gives the noise-free frame, whose depth is NaN only where nothing was hit.
+        """
+        self._forward()
+        r = self._renderer
+        r.update_scene(self.data, camera=self._cam_id)
+        r.disable_depth_rendering()
+        r.disable_segmentation_rendering()
+        rgb = r.render()
+        r.enable_depth_rendering()
+        depth = r.render()
+        r.enable_segmentation_rendering()
+        seg = r.render()
+        r.disable_segmentation_rendering()
+
+        geom = np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1) + 1
+        depth[geom == 0] = np.nan
+        if noise:
+            rng = np.random.default_rng(seed)
+            depth = apply_depth_noise(depth, self.K, self.sensor, rng)
+            rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma, rng)
+        owner, face = self._geom_object[geom], self._geom_face[geom]
+        T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
+        T_cam_world = np.linalg.inv(T_world_cam)
+        masks, face_masks, truths = {}, {}, {}
+        for i, obj in enumerate(self.scene.objects):
+            masks[obj.name] = owner == i + 1
+            face_masks[obj.name] = face == i + 1
+            truths[obj.name] = self._truth(obj, T_cam_world, int(face_masks[obj.name].sum()))
+        return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
+                     profile=self.sensor.name, seed=seed, face_masks=face_masks)
+
+    def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
+        T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)
+        corners_cam = transform(T_cam_obj, planar_object.face_corners(obj.width_m, obj.height_m))
+        corners_px = project(self.K, corners_cam)
+        if np.all(corners_cam[:, 2] > 1e-6):
+            x, y = corners_px[:, 0], corners_px[:, 1]
+            area = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+            fraction = min(1.0, visible_px / area) if area > 0 else 0.0
+        else:
+            fraction = 0.0 if visible_px == 0 else 1.0
+        return ObjectTruth(name=obj.name, T_cam_obj=T_cam_obj, corners_px=corners_px, visible_fraction=float(fraction),
+                           width_m=obj.width_m, height_m=obj.height_m, texture_path=obj.texture,
+                           attributes=dict(obj.attributes))
+
+    def close(self) -> None:
+        """Free the renderer's GL resources."""
+        self._renderer.close()
