@@ -29,6 +29,13 @@ app.command("fuse")(fuse_command)
 from hri.perception.cli import detect_command  # noqa: E402
 
 app.command("detect")(detect_command)
+from hri.pointing.cli import point_command  # noqa: E402
+
+app.command("point")(point_command)
+from hri.verbal.cli import parse_command, verbal_app  # noqa: E402
+
+app.command("parse")(parse_command)
+app.add_typer(verbal_app, name="verbal")
 
 
 def main() -> None:

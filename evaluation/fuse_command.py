@@ -107,7 +107,7 @@ def _print(record: dict, as_json: bool) -> None:
         return
     result = record["result"]
     head = f"[{record['scenario']}] " if "scenario" in record else ""
-    typer.echo(f"{head}{record['text']!r}" + (f"  (transcribed from audio)" if record.get("transcript") else ""))
+    typer.echo(f"{head}{record['text']!r}" + ("  (transcribed from audio)" if record.get("transcript") else ""))
     if result["type"] == "task":
         typer.echo(f"  task: {result['action']} object={result['object_id']} ({result['object']}) destination={result['destination']} "
                    f"position={result['position']} decided_by={result['decided_by']} cues={','.join(result['cues'])}")

@@ -16,30 +16,33 @@ import typer
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 
-def frames_per_second(scene_name: str, frames: int, noise: bool) -> tuple[float, tuple[int, int]]:
-    """Mean RGB-D frames/s of ``frames`` renders of bundled scene ``scene_name`` (after one warm-up)."""
+def frames_per_second(scene_name: str, frames: int, noise: bool) -> tuple[float, float, tuple[int, int]]:
+    """(wall-clock frames/s, CPU ms per frame summed over all threads, (width, height)) of ``frames``
+    renders of bundled scene ``scene_name`` after one warm-up. On a shared machine the CPU time is
+    the steadier number; on an idle one, frames/s is what a user gets."""
     from scenes import bundled_scene
     from sim.scene import load_scene
     from sim.world import World
 
     world = World(load_scene(bundled_scene(scene_name)))
     world.render(seed=0, noise=noise)
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     for seed in range(frames):
         world.render(seed=seed, noise=noise)
-    elapsed = time.perf_counter() - start
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     size = (world.sensor.width_px, world.sensor.height_px)
     world.close()
-    return frames / elapsed, size
+    return frames / elapsed, 1000.0 * cpu / frames, size
 
 
 def main(frames: int = typer.Option(100, min=1, help="Frames per measurement.")) -> None:
     """Print RGB-D frames/s for single_object and six_objects."""
     for name in ("single_object", "six_objects"):
         for noise in (True, False):
-            fps, (w, h) = frames_per_second(name, frames, noise)
+            fps, cpu_ms, (w, h) = frames_per_second(name, frames, noise)
             label = "kinect_v1 noise" if noise else "no noise"
-            typer.echo(f"{name:14s} {w}x{h} {label:15s} {fps:6.1f} frames/s ({1000 / fps:5.1f} ms/frame)")
+            typer.echo(f"{name:14s} {w}x{h} {label:15s} {fps:6.1f} frames/s ({1000 / fps:5.1f} ms/frame wall, "
+                       f"{cpu_ms:5.1f} ms CPU)")
 
 
 if __name__ == "__main__":

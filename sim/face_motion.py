@@ -24,6 +24,7 @@ import numpy as np  # noqa: E402
 from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame  # noqa: E402
 from sim.human import Person  # noqa: E402
+from sim.sensor import apply_rgb_noise  # noqa: E402
 
 LOOKS = ("camera", "point")
 
@@ -154,7 +155,11 @@ class FaceMotion:
 
     def play(self, scripts: dict[str, FaceScript], n_frames: int, seed: int, noise: bool = True
              ) -> Iterator[tuple[Frame, dict[str, FaceTruth]]]:
-        """Yield (frame, {name: FaceTruth}) for `n_frames` frames; deterministic for `seed`."""
+        """Yield (frame, {name: FaceTruth}) for `n_frames` frames; deterministic for `seed`.
+
+        noise: the sensor's RGB noise; the depth stays noise-free (faces are read from RGB, and
+        the depth noise model would triple the cost of a frame).
+        """
         unknown = set(scripts) - set(self.people)
         if unknown:
             raise SceneError(f"FaceMotion.play: no person named {sorted(unknown)} in this world")
@@ -169,7 +174,9 @@ class FaceMotion:
                 else:
                     person.set_eyes(0.0, 0.0)
                 person.set_jaw(float(jaws[name][i]))
-            frame = self.world.render(seed=int(rng.integers(2**31)), noise=noise)
+            frame = self.world.render(seed=0, noise=False)
+            if noise:
+                frame.rgb = apply_rgb_noise(frame.rgb, self.world.sensor.rgb_noise_sigma, rng)
             truths = {}
             for name, script in scripts.items():
                 t = self.people[name].truth(frame)

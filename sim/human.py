@@ -50,9 +50,6 @@ FACE_POINTS = (
 # Extra 3D points reported in the ground truth (no MediaPipe counterpart needed).
 EXTRA_POINTS = ("neck", "head_centre", "left_eye", "right_eye", "left_index_tip", "right_index_tip")
 
-# MuJoCo cameras look along -z with y up; OpenCV looks along +z with y down.
-_MJ_TO_CV = np.diag([1.0, -1.0, -1.0])
-
 
 @dataclass
 class PersonConfig:
@@ -538,14 +535,6 @@ def project(K: np.ndarray, p_cam: np.ndarray) -> np.ndarray:
     p = np.asarray(p_cam, float)
     uvw = p @ np.asarray(K, float).T
     return uvw[..., :2] / uvw[..., 2:3]
-
-
-def cv_from_mujoco_camera(xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
-    """T_world_cam (OpenCV convention) from a MuJoCo camera's world position and 3x3 orientation."""
-    T = np.eye(4)
-    T[:3, :3] = np.asarray(xmat).reshape(3, 3) @ _MJ_TO_CV
-    T[:3, 3] = xpos
-    return T
 
 
 def _jitter(d: np.ndarray, rng: np.random.Generator, max_deg: float) -> np.ndarray:

@@ -203,18 +203,21 @@ class Scene:
 
 
 class _Section:
-    """Typed, strict access to one TOML table; ``done()`` rejects keys nobody read."""
+    """Typed, strict access to one TOML table whose keys must all be in ``allowed``."""
 
-    def __init__(self, raw: Any, where: str):
+    def __init__(self, raw: Any, where: str, allowed: tuple[str, ...]):
+        self.where = where
         if not isinstance(raw, dict):
             raise SceneError(f"{where}: must be a table, got {type(raw).__name__}")
-        self.raw, self.where, self.used = raw, where, set()
+        unknown = sorted(set(raw) - set(allowed))
+        if unknown:
+            raise SceneError(f"{self.key(unknown[0])}: unknown key; allowed keys here: {', '.join(allowed)}")
+        self.raw = raw
 
     def key(self, key: str) -> str:
         return f"{self.where}.{key}" if self.where else key
 
     def get(self, key: str, default: Any = None) -> Any:
-        self.used.add(key)
         return self.raw.get(key, default)
 
     def number(self, key: str, default: float | None = None, positive: bool = False, required: bool = False) -> float | None:
@@ -263,13 +266,22 @@ class _Section:
             raise SceneError(f"{self.key(key)}: must be a list of {n} numbers, got {value!r}")
         return tuple(float(v) for v in value)
 
-    def section(self, key: str) -> _Section:
-        return _Section(self.get(key, {}), self.key(key))
+    def section(self, key: str, allowed: tuple[str, ...]) -> _Section:
+        return _Section(self.get(key, {}), self.key(key), allowed)
 
-    def done(self) -> None:
-        unknown = sorted(set(self.raw) - self.used)
-        if unknown:
-            raise SceneError(f"{self.key(unknown[0])}: unknown key; allowed keys here: {', '.join(sorted(self.used))}")
+
+CAMERA_KEYS = ("profile", "mount", "tilt_deg", "position_m", "look_at_m", "width_px", "height_px", "fovy_deg",
+               "rgb_noise_sigma", "depth_noise", "disparity_quantisation")
+LIGHT_KEYS = ("position_m", "direction", "diffuse", "ambient", "specular", "directional", "cast_shadow")
+TABLE_KEYS = ("enabled", "distance_m", "height_m", "width_m", "depth_m", "rgba")
+BACKDROP_KEYS = ("enabled", "distance_m", "width_m", "height_m", "bottom_m", "texture", "rgba")
+OBJECT_KEYS = ("name", "texture", "width_m", "height_m", "thickness_m", "attributes", "pose")
+POSE_KINDS = {
+    "in_front_of_camera": ("kind", "distance_m", "yaw_deg", "pitch_deg", "offset_m"),
+    "on_table": ("kind", "lateral_m", "depth_m", "yaw_deg", "pitch_deg"),
+    "world": ("kind", "position_m", "euler_deg"),
+}
+POSE_KEYS = tuple(dict.fromkeys(k for keys in POSE_KINDS.values() for k in keys))
 
 
 def _texture_path(sec: _Section, key: str, base: Path, required: bool) -> Path | None:
@@ -285,7 +297,7 @@ def _texture_path(sec: _Section, key: str, base: Path, required: bool) -> Path |
 def _image_aspect(path: Path, key: str) -> float:
     import cv2
 
-    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    image = cv2.imread(str(path), cv2.IMREAD_COLOR)
     if image is None:
         raise SceneError(f"{key}: not a readable image: {path}")
     return image.shape[0] / image.shape[1]
@@ -315,7 +327,6 @@ def _camera(sec: _Section) -> CameraConfig:
         raise SceneError(f"{sec.key('fovy_deg')}: must be below 180, got {config.fovy_deg}")
     if config.rgb_noise_sigma is not None and config.rgb_noise_sigma < 0:
         raise SceneError(f"{sec.key('rgb_noise_sigma')}: must be >= 0, got {config.rgb_noise_sigma}")
-    sec.done()
     return config
 
 
@@ -330,7 +341,6 @@ def _light(sec: _Section) -> LightConfig:
         directional=sec.boolean("directional", d.directional),
         cast_shadow=sec.boolean("cast_shadow", d.cast_shadow),
     )
-    sec.done()
     return light
 
 
@@ -344,33 +354,35 @@ def _table(sec: _Section) -> TableConfig:
         depth_m=sec.number("depth_m", d.depth_m, positive=True),
         rgba=sec.vector("rgba", 4, d.rgba),
     )
-    sec.done()
     return table
 
 
 def _backdrop(sec: _Section, base: Path) -> BackdropConfig:
     d = BackdropConfig()
+    texture = _texture_path(sec, "texture", base, required=False)
+    if texture is not None:
+        _image_aspect(texture, sec.key("texture"))
     backdrop = BackdropConfig(
         enabled=sec.boolean("enabled", d.enabled),
         distance_m=sec.number("distance_m", d.distance_m, positive=True),
         width_m=sec.number("width_m", d.width_m, positive=True),
         height_m=sec.number("height_m", d.height_m, positive=True),
         bottom_m=sec.number("bottom_m", d.bottom_m),
-        texture=_texture_path(sec, "texture", base, required=False),
+        texture=texture,
         rgba=sec.vector("rgba", 4, d.rgba),
     )
-    sec.done()
     return backdrop
 
 
 def _robot(sec: _Section) -> RobotConfig:
     robot = RobotConfig(enabled=sec.boolean("enabled", True), head_pan_deg=sec.number("head_pan_deg", 0.0))
-    sec.done()
     return robot
 
 
 def _pose(sec: _Section) -> ObjectPose:
     kind = sec.string("kind", required=True)
+    if kind in POSE_KINDS:
+        _Section(sec.raw, sec.where + f" (kind {kind!r})", POSE_KINDS[kind])
     if kind == "in_front_of_camera":
         pose = CameraRelativePose(
             distance_m=sec.number("distance_m", positive=True, required=True),
@@ -390,7 +402,6 @@ def _pose(sec: _Section) -> ObjectPose:
                          euler_deg=sec.vector("euler_deg", 3, (0.0, 0.0, 0.0)))
     else:
         raise SceneError(f"{sec.key('kind')}: must be 'in_front_of_camera', 'on_table' or 'world', got {kind!r}")
-    sec.done()
     return pose
 
 
@@ -401,16 +412,15 @@ def _object(sec: _Section, base: Path) -> PlanarObjectConfig:
     texture = _texture_path(sec, "texture", base, required=True)
     width = sec.number("width_m", positive=True, required=True)
     height = sec.number("height_m", positive=True)
-    if height is None:
-        height = width * _image_aspect(texture, sec.key("texture"))
+    aspect = _image_aspect(texture, sec.key("texture"))  # also checks that the image is readable
+    height = width * aspect if height is None else height
     thickness = sec.number("thickness_m", 0.03, positive=True)
     if thickness < 0.002:
         raise SceneError(f"{sec.key('thickness_m')}: must be >= 0.002 m, got {thickness}")
     attrs = sec.get("attributes", {})
     if not isinstance(attrs, dict) or not all(isinstance(v, str) for v in attrs.values()):
         raise SceneError(f"{sec.key('attributes')}: must be a table of strings, e.g. {{ color = \"red\" }}, got {attrs!r}")
-    pose = _pose(sec.section("pose"))
-    sec.done()
+    pose = _pose(sec.section("pose", POSE_KEYS))
     return PlanarObjectConfig(name=name, width_m=width, height_m=height, thickness_m=thickness, texture=texture,
                               attributes=dict(attrs), pose=pose)
 
@@ -432,21 +442,20 @@ def load_scene(path: str | Path) -> Scene:
         raise SceneError(f"{path}: malformed TOML: {err}") from None
     base = path.resolve().parent
     try:
-        root = _Section(raw, "")
-        camera = _camera(root.section("camera"))
+        root = _Section(raw, "", ("camera", "light", "table", "backdrop", "robot", "object"))
+        camera = _camera(root.section("camera", CAMERA_KEYS))
         lights_raw = root.get("light")
         lights_raw = [] if lights_raw is None else lights_raw
         if not isinstance(lights_raw, list):
             raise SceneError("light: must be an array of tables ([[light]])")
-        lights = [_light(_Section(item, f"light[{i}]")) for i, item in enumerate(lights_raw)] or list(DEFAULT_LIGHTS)
-        table = _table(root.section("table"))
-        backdrop = _backdrop(root.section("backdrop"), base)
-        robot = _robot(root.section("robot"))
+        lights = [_light(_Section(item, f"light[{i}]", LIGHT_KEYS)) for i, item in enumerate(lights_raw)] or list(DEFAULT_LIGHTS)
+        table = _table(root.section("table", TABLE_KEYS))
+        backdrop = _backdrop(root.section("backdrop", BACKDROP_KEYS), base)
+        robot = _robot(root.section("robot", ("enabled", "head_pan_deg")))
         objects_raw = root.get("object", [])
         if not isinstance(objects_raw, list):
             raise SceneError("object: must be an array of tables ([[object]])")
-        objects = [_object(_Section(item, f"object[{i}]"), base) for i, item in enumerate(objects_raw)]
-        root.done()
+        objects = [_object(_Section(item, f"object[{i}]", OBJECT_KEYS), base) for i, item in enumerate(objects_raw)]
         return Scene(objects=objects, camera=camera, lights=lights, table=table, backdrop=backdrop, robot=robot,
                      path=path.resolve())
     except SceneError as err:

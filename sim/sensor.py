@@ -14,7 +14,7 @@ of a 7.5 cm baseline.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.special import ndtri
@@ -76,49 +76,64 @@ def lateral_sigma_px(theta: np.ndarray) -> np.ndarray:
 
 def incidence_angle(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     """Angle (rad, float32) between the surface normal and the viewing ray, from a noise-free
-    depth image (H, W) in metres (NaN = nothing).
+    depth image (H, W) in metres (NaN = nothing); pixels on the image border or next to a
+    missing reading get pi/2.
 
-    Normals are the cross product of central differences of the back-projected points; pixels
-    on the image border or next to a missing reading get pi/2.
+    With rays r = (a, b, 1), a = (u - cx) / f, b = (v - cy) / f, and central differences z_u,
+    z_v (per pixel), the normal of the back-projected surface is n = (-z_u, -z_v, a z_u + b z_v
+    + z / f) and n . r = z / f, so cos(theta) = (z / f) / (|n| |r|) (square pixels).
     """
     h, w = depth.shape
-    a = ((np.arange(w, dtype=np.float32) - np.float32(K[0, 2])) / np.float32(K[0, 0]))[None, :]
-    b = ((np.arange(h, dtype=np.float32) - np.float32(K[1, 2])) / np.float32(K[1, 1]))[:, None]
+    f = np.float32(K[0, 0])
+    a = ((np.arange(1, w - 1, dtype=np.float32) - np.float32(K[0, 2])) / f)[None, :]
+    b = ((np.arange(1, h - 1, dtype=np.float32) - np.float32(K[1, 2])) / np.float32(K[1, 1]))[:, None]
     z = depth.astype(np.float32, copy=False)
-    x, y = z * a, z * b
-    c = (slice(1, -1), slice(1, -1))
-    ux, uy, uz = (q[1:-1, 2:] - q[1:-1, :-2] for q in (x, y, z))  # d/du
-    vx, vy, vz = (q[2:, 1:-1] - q[:-2, 1:-1] for q in (x, y, z))  # d/dv
-    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
-    px, py, pz = x[c], y[c], z[c]
-    dot = np.abs(nx * px + ny * py + nz * pz)
-    norm = np.sqrt((nx * nx + ny * ny + nz * nz) * (px * px + py * py + pz * pz))
+    zc = z[1:-1, 1:-1]
+    zu = (z[1:-1, 2:] - z[1:-1, :-2]) * np.float32(0.5)
+    zv = (z[2:, 1:-1] - z[:-2, 1:-1]) * np.float32(0.5)
+    nz = a * zu + b * zv + zc / f
     with np.errstate(invalid="ignore", divide="ignore"):
-        cos = dot / norm
+        cos = (zc / f) / np.sqrt((zu * zu + zv * zv + nz * nz) * (a * a + b * b + np.float32(1.0)))
     theta = np.full((h, w), np.pi / 2, np.float32)
     inner = np.arccos(np.clip(cos, 0.0, 1.0))
-    theta[c] = np.where(np.isfinite(inner), inner, np.float32(np.pi / 2))
+    theta[1:-1, 1:-1] = np.where(np.isfinite(inner), inner, np.float32(np.pi / 2))
     return theta
 
 
 def lateral_jitter(depth: np.ndarray, theta: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Lateral noise: each pixel reads the depth (and incidence angle) of a pixel displaced by
-    rint(N(0, sigma_L^2)) px in u and v when that pixel lies across a depth discontinuity, so
-    edges jitter while smooth surfaces stay on themselves (their scatter is the axial term)."""
+    """Lateral noise: a pixel near a depth discontinuity reads the depth (and incidence angle) of
+    the pixel displaced by rint(N(0, sigma_L^2)) px in u and v when that pixel lies across the
+    discontinuity, so edges jitter while smooth surfaces stay on themselves (their scatter is
+    the axial term). Pixels more than 4 px from any discontinuity are left alone."""
+    import cv2
+
     h, w = depth.shape
-    sigma = lateral_sigma_px(theta)
-    du = np.rint(sigma * standard_normal(rng, (h, w))).astype(np.int32)
-    dv = np.rint(sigma * standard_normal(rng, (h, w))).astype(np.int32)
-    su = np.clip(np.arange(w, dtype=np.int32)[None, :] + du, 0, w - 1)
-    sv = np.clip(np.arange(h, dtype=np.int32)[:, None] + dv, 0, h - 1)
-    source = depth[sv, su]
-    gu = np.full_like(depth, np.nan)
-    gv = np.full_like(depth, np.nan)
-    gu[:, 1:-1] = (depth[:, 2:] - depth[:, :-2]) * 0.5
-    gv[1:-1] = (depth[2:] - depth[:-2]) * 0.5
-    residual = np.abs(source - (depth + gu * du + gv * dv))
-    same_surface = (residual <= 0.01 + 0.02 * depth) | ((du == 0) & (dv == 0))
-    return np.where(same_surface, depth, source), np.where(same_surface, theta, theta[sv, su])
+    jump_threshold = 0.01 + 0.02 * np.nan_to_num(depth, nan=0.0)
+    finite = np.isfinite(depth)
+    jump = np.zeros((h, w), np.uint8)
+    with np.errstate(invalid="ignore"):
+        ju = (np.abs(depth[:, 1:] - depth[:, :-1]) > jump_threshold[:, 1:]) | (finite[:, 1:] != finite[:, :-1])
+        jv = (np.abs(depth[1:] - depth[:-1]) > jump_threshold[1:]) | (finite[1:] != finite[:-1])
+    jump[:, 1:] |= ju
+    jump[:, :-1] |= ju
+    jump[1:] |= jv
+    jump[:-1] |= jv
+    near = cv2.dilate(jump, np.ones((9, 9), np.uint8)).astype(bool)
+    vs, us = np.nonzero(near)
+    sigma = lateral_sigma_px(theta[vs, us])
+    du = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int32)
+    dv = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int32)
+    su, sv = np.clip(us + du, 0, w - 1), np.clip(vs + dv, 0, h - 1)
+    own, source = depth[vs, us], depth[sv, su]
+    gu = (depth[vs, np.clip(us + 1, 0, w - 1)] - depth[vs, np.clip(us - 1, 0, w - 1)]) * 0.5
+    gv = (depth[np.clip(vs + 1, 0, h - 1), us] - depth[np.clip(vs - 1, 0, h - 1), us]) * 0.5
+    with np.errstate(invalid="ignore"):
+        same_surface = (np.abs(source - (own + gu * du + gv * dv)) <= 0.01 + 0.02 * own) | ((du == 0) & (dv == 0))
+    take = ~same_surface
+    depth, theta = depth.copy(), theta.copy()
+    depth[vs[take], us[take]] = source[take]
+    theta[vs[take], us[take]] = theta[sv[take], su[take]]
+    return depth, theta
 
 
 def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, rng: np.random.Generator) -> np.ndarray:
@@ -128,6 +143,9 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
     N(0, sigma_z^2) per pixel; then the optional disparity quantisation, the working range and
     the grazing-incidence limit.
     """
+    grazing_limit = profile.max_incidence_deg < 90.0
+    if not (profile.depth_noise or grazing_limit or profile.disparity_quantisation) and math.isinf(profile.max_depth_m):
+        return np.where(depth >= profile.min_depth_m, depth, np.float32(np.nan)).astype(np.float32)
     theta = incidence_angle(depth, K)
     h, w = depth.shape
     if profile.depth_noise:
@@ -139,7 +157,7 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
             disparity = np.round(fb / depth / profile.disparity_step_px) * profile.disparity_step_px
             depth = (fb / disparity).astype(np.float32)
     valid = (depth >= profile.min_depth_m) & (depth <= profile.max_depth_m)
-    if profile.max_incidence_deg < 90.0:
+    if grazing_limit:
         valid &= theta <= math.radians(profile.max_incidence_deg)
     return np.where(valid, depth, np.float32(np.nan)).astype(np.float32)
 
@@ -156,6 +174,4 @@ def apply_rgb_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> 
 
 def resolve_profile(name: str, **overrides) -> SensorProfile:
     """The profile ``name`` with the non-None ``overrides`` (SensorProfile field names) applied."""
-    from dataclasses import replace
-
     return replace(PROFILES[name], **{k: v for k, v in overrides.items() if v is not None})

@@ -92,7 +92,7 @@ class World:
             self.model = spec.compile()
         except ValueError as err:
             where = scene.path or "scene"
-            raise SceneError(f"{where}: MuJoCo cannot build the scene: {err}") from None
+            raise SceneError(f"{where}: MuJoCo cannot build the scene: {' '.join(str(err).split())}") from None
         self.data = mujoco.MjData(self.model)
         self.K = intrinsics(self.sensor.width_px, self.sensor.height_px, self.sensor.fovy_deg)
         self._cam_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, robot.CAMERA_NAME)
@@ -106,9 +106,13 @@ class World:
             self._geom_object[1:][self.model.geom_bodyid == body] = i + 1
             self._geom_face[self.model.geom(planar_object.face_geom_name(obj.name)).id + 1] = i + 1
         if scene.robot.enabled:
-            for side, sign in (("left", 1.0), ("right", -1.0)):
+            for side in ("left", "right"):
                 for joint, value in robot.REST_POSE.items():
-                    self.set_joint(f"{side}_{joint}", value * (sign if joint[1] == "0" else 1.0))
+                    self.set_joint(f"{side}_{joint}", value)
+            lo, hi = np.degrees(robot.HEAD_PAN_RANGE)
+            if not lo <= scene.robot.head_pan_deg <= hi:
+                raise SceneError(f"{scene.path or 'scene'}: robot.head_pan_deg: must be within [{lo:.0f}, {hi:.0f}], "
+                                 f"got {scene.robot.head_pan_deg}")
             self.set_joint("head_pan", math.radians(scene.robot.head_pan_deg))
         self._forward()
         for obj in scene.objects:
@@ -197,13 +201,8 @@ class World:
         r.disable_depth_rendering()
         r.disable_segmentation_rendering()
         rgb = r.render()
-        r.enable_depth_rendering()
-        depth = r.render()
-        r.enable_segmentation_rendering()
-        seg = r.render()
-        r.disable_segmentation_rendering()
+        geom, depth = self._segmentation_and_depth()
 
-        geom = np.where(seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM), seg[..., 0], -1) + 1
         depth[geom == 0] = np.nan
         if noise:
             rng = np.random.default_rng(seed)
@@ -219,6 +218,39 @@ class World:
             truths[obj.name] = self._truth(obj, T_cam_world, int(face_masks[obj.name].sum()))
         return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
                      profile=self.sensor.name, seed=seed, face_masks=face_masks)
+
+    def _segmentation_and_depth(self) -> tuple[np.ndarray, np.ndarray]:
+        """(H, W) int32 geom id + 1 (0: nothing or not a geom) and (H, W) float32 depth (m) of the
+        current scene, from ONE segmentation pass.
+
+        mujoco.Renderer's depth mode and segmentation mode render the identical pass (segment and
+        id-colour flags on) and read one buffer each; here the pass is rendered once through the
+        same renderer's context and both buffers are read, with the renderer's own conversions:
+        reversed-Z depth to metres along the optical axis and the id colours to geom ids.
+        """
+        r = self._renderer
+        h, w = r.height, r.width
+        flags = r.scene.flags.copy()
+        r.scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        r.scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        colours, buffer = np.empty((h, w, 3), np.uint8), np.empty((h, w), np.float32)
+        try:
+            mujoco.mjr_render(r._rect, r.scene, r._mjr_context)
+            mujoco.mjr_readPixels(colours, buffer, r._rect, r._mjr_context)
+        finally:
+            np.copyto(r.scene.flags, flags)
+        extent = self.model.stat.extent
+        far, near = np.float32(self.model.vis.map.zfar * extent), np.float32(self.model.vis.map.znear * extent)
+        c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
+        d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
+        depth = (d / (buffer[::-1].astype(np.float64) + c)).astype(np.float32)  # EGL images are bottom-up
+        c3 = colours[::-1].astype(np.int32)
+        segid = c3[..., 0] + (c3[..., 1] << 8) + (c3[..., 2] << 16)  # 0 = background, else geom segid + 1
+        lut = np.zeros(r.scene.ngeom + 2, np.int32)
+        for g in r.scene.geoms[: r.scene.ngeom]:
+            if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                lut[g.segid + 1] = g.objid + 1
+        return lut[np.minimum(segid, len(lut) - 1)], depth
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
         T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)

@@ -40,7 +40,7 @@ def _paper_case(case: dict) -> dict:
         "kind": "paper",
         "scenario": scenario.id,
         "source": scenario.source,
-        "commands": " | ".join(scenario.commands),
+        "commands": " / ".join(scenario.commands),
         "pointed": scenario.pointed,
         "gazed": ",".join(scenario.gazed) or None,
         "expected": expected,
@@ -57,6 +57,10 @@ def _paper_case(case: dict) -> dict:
 # ---- end to end on rendered scenes ------------------------------------------------------------
 
 THETA_D_M = 0.12  # gaze: objects whose centre is within this distance (m) of the 3D gaze ray
+# Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
+# guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
+# "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
+POINTING_MIN_VISIBILITY = 0.65
 PERSON = "user"
 E2E_PERSON_M = {"pointing": 2.3, "gaze": 1.25}  # the mannequin stands behind the table, this far from the camera
 
@@ -86,8 +90,11 @@ E2E_OBJECTS = (
     E2EObject("cracker_box", "box", "orange", "large", "coffee.png", "CRACKERS", (235, 120, 20), 0.21, 0.29),
     E2EObject("tea_box", "box", "green", "small", "motorcycle.png", "TEA", (30, 140, 60), 0.16, 0.20),
 )
-# lateral positions on the table (m, + = the robot's right = image right), left to right
-E2E_LAYOUT = {"red_book": -0.68, "cracker_box": -0.42, "tea_box": 0.42, "blue_book": 0.68}
+# lateral positions on the table per layout (m, + = the robot's right = image right)
+E2E_LAYOUT = {
+    "pointing": {"red_book": -0.68, "cracker_box": -0.42, "tea_box": 0.42, "blue_book": 0.68},
+    "gaze": {"red_book": -0.31, "cracker_box": -0.13, "tea_box": 0.11, "blue_book": 0.29},
+}
 
 
 def _cover(obj: E2EObject):
@@ -138,17 +145,18 @@ def e2e_scene(layout: str = "pointing"):
 
     "pointing": a table at 1.35 m with the objects spread out, the head camera tilted to see the
     whole person standing behind it. "gaze": MediaPipe face mesh needs the face within ~1.2 m,
-    so a tall table at 0.8 m with the objects at 0.8 scale, the person at 1.25 m behind it.
+    so a tall table (1.35 m, below the eyes) at 0.8 m with the objects at 0.7 scale, the person at
+    1.25 m behind it looking at an object with the eyes (a pitched-down head loses the face).
     """
     from sim.scene import CameraConfig, PlanarObjectConfig, Scene, TableConfig, TablePose
 
     textures = _textures()
-    scale, spread, camera, table = {
-        "pointing": (1.0, 1.0, CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
-        "gaze": (0.8, 0.53, CameraConfig(tilt_deg=20.0), TableConfig(distance_m=0.8, height_m=1.2, width_m=1.2, depth_m=0.4)),
+    scale, camera, table = {
+        "pointing": (1.0, CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
+        "gaze": (0.7, CameraConfig(tilt_deg=16.0), TableConfig(distance_m=0.8, height_m=1.35, width_m=1.0, depth_m=0.4)),
     }[layout]
     objects = [PlanarObjectConfig(o.name, scale * o.width_m, scale * o.height_m, 0.03, textures[o.name], o.attributes,
-                                  TablePose(lateral_m=spread * E2E_LAYOUT[o.name])) for o in E2E_OBJECTS]
+                                  TablePose(lateral_m=E2E_LAYOUT[layout][o.name])) for o in E2E_OBJECTS]
     return Scene(objects=objects, camera=camera, table=table)
 
 
@@ -177,8 +185,8 @@ def _e2e_models():
         templates = [Template.from_file(o.name, textures[o.name], o.width_m, o.height_m) for o in E2E_OBJECTS]
         _CACHE["models"] = {
             "detector": ObjectDetector(templates, descriptor="sift", matcher="shared", pose="paper"),
-            "pose": PoseLandmarker(), "face": FaceMeshLandmarker(max_faces=1), "pointing": PointingClassifier(),
-            "speech": SpeechRecognizer(), "parser": _parser(),
+            "pose": PoseLandmarker(), "face": FaceMeshLandmarker(max_faces=1),
+            "pointing": PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY), "speech": SpeechRecognizer(), "parser": _parser(),
         }
     return _CACHE["models"]
 
@@ -236,10 +244,10 @@ def _e2e_cases(options: SuiteOptions) -> list[dict]:
         ("gaze", "cracker_box", "bring me that thing", "cracker_box"),
         ("gaze", "camera", "give me that", "feedback"),
     ]
-    if options.quick:
-        specs = [specs[i] for i in (0, 2, 6, 7, 12, 13, 17, 21)]
     cases = []
     for i, (cue, target, text, truth) in enumerate(specs):
+        if options.quick and i not in (0, 2, 6, 7, 12, 13, 17, 21):
+            continue
         slug = text.replace(" ", "_")
         cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}", "kind": "e2e", "cue": cue,
                       "target": target, "command": text, "truth": truth, "seed": options.seed * 1000 + i, "group": "e2e"})
@@ -289,7 +297,7 @@ def _observe(case: dict, models: dict) -> dict:
     out["detect_ms"] = 1000 * (time.perf_counter() - t)
 
     t = time.perf_counter()
-    out.update(pointed=None, gazed=None, gaze_state=None, pointing_state="no person found")
+    out.update(pointed=None, gazed=None, gazed_truth=None, gaze_state=None, pointing_state="no person found")
     bodies = models["pose"].detect(frame.rgb)
     if bodies:
         gesture = models["pointing"].classify(bodies[0])
@@ -298,6 +306,10 @@ def _observe(case: dict, models: dict) -> dict:
             quads = {o.id: o.corners_px for o in out["objects"]}
             out["pointed"] = object_of_interest(gesture.line, quads, forward_only=True)
     if case["cue"] == "gaze":
+        truth = person.truth(frame)  # the rendered gaze ray: what a perfect gaze estimate would find
+        true_dist = gaze_distances(truth.gaze_origin_cam, truth.gaze_dir_cam,
+                                   {n: o.T_cam_obj[:3, 3] for n, o in frame.objects.items()})
+        out["gazed_truth"] = ",".join(sorted((n for n in true_dist if true_dist[n] <= THETA_D_M), key=true_dist.get)) or None
         faces = models["face"].detect(frame.rgb)
         out["gaze_state"] = "no face found"
         if faces:
@@ -308,6 +320,19 @@ def _observe(case: dict, models: dict) -> dict:
             out["gaze_state"] = " ".join(f"{n}:{dist[n]:.2f}" for n in sorted(dist, key=dist.get))
     out["cues_ms"] = 1000 * (time.perf_counter() - t)
     return out
+
+
+def _outcome(result) -> str:
+    """The identified object id, "feedback" when no unique object was identified, or "no action
+    (<id>)" when the object was identified but the command had no action (neither a task nor an
+    answer to ambiguity: the object was singled out)."""
+    from hri.fusion import NEED_ACTION, Feedback
+
+    if not isinstance(result, Feedback):
+        return result.object_id
+    if result.message == NEED_ACTION and len(result.candidates) == 1:
+        return f"no action ({result.candidates[0]})"
+    return "feedback"
 
 
 def _e2e_case(case: dict, options: SuiteOptions) -> dict:
@@ -330,14 +355,13 @@ def _e2e_case(case: dict, options: SuiteOptions) -> dict:
     # the same scene with the command's text instead of the transcript: what speech recognition costs
     from_text = Fuser().fuse(objects, models["parser"].parse(case["command"]), pointed, gazed)
 
-    got = "feedback" if isinstance(result, Feedback) else result.object_id
-    got_text = "feedback" if isinstance(from_text, Feedback) else from_text.object_id
+    got, got_text = _outcome(result), _outcome(from_text)
     return {
         "case_id": case["case_id"], "kind": "e2e", "cue": case["cue"], "target": case["target"], "command": case["command"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
         "detected_all": len(objects) == len(E2E_OBJECTS), "pointing_state": seen["pointing_state"], "pointed": pointed,
-        "gaze_state": seen["gaze_state"], "gazed": ",".join(gazed) if gazed else None,
+        "gaze_state": seen["gaze_state"], "gazed": ",".join(gazed) if gazed else None, "gazed_truth": seen["gazed_truth"],
         "truth": case["truth"], "ambiguous": case["truth"] == "feedback", "got": got,
         "correct": got == case["truth"], "got_from_text": got_text, "correct_from_text": got_text == case["truth"],
         "decided_by": None if isinstance(result, Feedback) else result.decided_by,
@@ -392,6 +416,8 @@ class FusionSuite:
                                                  if r["cue"] == "pointing" and r["target"] != "nothing"),
                 "gaze_object_accuracy": rate((r["gazed"] or "").split(",")[0] == r["target"] for r in e2e
                                              if r["cue"] == "gaze" and r["target"] != "camera"),
+                "gaze_object_accuracy_true_ray": rate((r["gazed_truth"] or "").split(",")[0] == r["target"] for r in e2e
+                                                      if r["cue"] == "gaze" and r["target"] != "camera"),
                 "time_ms_median": {k: float(np.median([r[k] for r in e2e])) for k in
                                    ("render_ms", "detect_ms", "cues_ms", "speech_ms", "fuse_ms")},
             })
@@ -432,16 +458,17 @@ class FusionSuite:
                 f"of {summary['e2e_ambiguous_cases']} (from text: {pct(summary['ambiguity_detected_rate_from_text'])})",
                 f"- transcripts exactly right: {pct(summary['transcript_exact_rate'])}; all four objects detected: "
                 f"{pct(summary['detection_all_found_rate'])}; pointed object right: {pct(summary['pointing_object_accuracy'])}; "
-                f"gazed object right: {pct(summary['gaze_object_accuracy'])}",
+                f"gazed object right: {pct(summary['gaze_object_accuracy'])} (from the rendered true gaze ray: "
+                f"{pct(summary['gaze_object_accuracy_true_ray'])})",
                 f"- median ms per stage: {', '.join(f'{k[:-3]} {v:.0f}' for k, v in summary['time_ms_median'].items())}",
-                "", "| case | cue | command | transcript | pointing state / gaze distances (m) | pointed / gazed | truth | got | got from text | reason / conflicts |",
+                "", "| case | cue | command | transcript | pointing state; gaze distances (m) | pointed / gazed | truth | got | got from text | reason / conflicts |",
                 "|---|---|---|---|---|---|---|---|---|---|",
             ]
             for r in e2e:
-                cue_obj = r["pointed"] if r["cue"] != "gaze" else r["gazed"]
+                cue_obj = " / ".join(filter(None, (r["pointed"], r["gazed"])))
                 lines.append(
                     f"| {r['case_id']} | {r['cue']} | {r['command']} | {r['transcript']} | "
-                    f"{r['gaze_state'] if r['cue'] == 'gaze' else r['pointing_state']} | {cue_obj or '-'} | {r['truth']} | {r['got']} {'ok' if r['correct'] else 'WRONG'} | "
+                    f"{r['pointing_state']}{'; gaze ' + str(r['gaze_state']) if r['cue'] == 'gaze' else ''} | {cue_obj or '-'} | {r['truth']} | {r['got']} {'ok' if r['correct'] else 'WRONG'} | "
                     f"{r['got_from_text']} {'ok' if r['correct_from_text'] else 'WRONG'} | {r['reason'] or ''} |"
                 )
         return "\n".join(lines) + "\n"

@@ -15,10 +15,16 @@ pointing = FP, else TN. A frame where MediaPipe finds nobody predicts "not point
 hands (it counts; the detection rate is reported separately). Scored twice: through real
 MediaPipe pose on the render, and from the projected ground-truth joints with N(0, 3 px) noise.
 
-Object of interest part: two books and a box stand on a table 1.7 m from the camera; the person
-stands behind it at 2.45 m and points (either hand, extended or bent) at one object's face centre
-(`Person.point_at`); Algorithm 3 runs over the objects' ground-truth face quadrilaterals in the
-image. Correct = the predicted object is the pointed one.
+Object of interest part: two books and a box stand on a table 1.6 m from the camera, 0.45 m
+apart; the person stands behind it at 3.0 m and points (either hand, extended or bent) at one
+object's face centre (`Person.point_at`); Algorithm 3 runs over the objects' ground-truth face
+quadrilaterals in the image. Correct = the predicted object is the pointed one (a gesture missed
+or a line that meets no object counts as wrong). Also scored with the line drawn from the elbow
+through the index fingertip (`PointingClassifier(line_end="index")`, not the paper's).
+
+Summary keys: `mediapipe.<d>.accuracy|precision|recall` and `keypoints.<d>...` with the distance
+split at its dot (gate key "pointing.mediapipe.1.22.accuracy" = summary["mediapipe"]["1"]["22"]),
+the same numbers under `table5["1.22"]`, `ooi_accuracy` (MediaPipe, paper line), timings.
 """
 
 from __future__ import annotations
@@ -36,15 +42,15 @@ DISTANCES = (1.22, 2.44, 3.66, 4.88)
 POINTING_PRESETS = ("extended_outward", "extended_across", "bent_outward", "bent_across", "straight")
 HANDS = ("left", "right")
 REPEATS = 8  # per (distance, pointing preset, hand); not-pointing frames: 2 * REPEATS per distance
-QUICK_REPEATS = 1
+QUICK_REPEATS = 1  # --quick: 5 pointing frames (one hand per preset) + 1 not pointing per distance
 OOI_REPEATS = 3  # per (object, hand, bent)
-QUICK_OOI_REPEATS = 1
+QUICK_OOI_REPEATS = 1  # --quick: one arm shape per (object, hand)
 KEYPOINT_NOISE_PX = 3.0
 JITTER_DEG = 12.0
 CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0)
 TABLE5_LOOK_AT = (5.0, 0.0, 1.25)
 OOI_LOOK_AT = (5.0, 0.0, 0.9)
-OOI_TABLE_M, OOI_PERSON_M = 1.7, 2.45
+OOI_TABLE_M, OOI_PERSON_M = 1.6, 3.0
 # name, texture, width, height, thickness, lateral (robot's right, m), attributes
 OOI_OBJECTS = (
     ("book-1", "astronaut.png", 0.19, 0.243, 0.03, -0.45, {"color": "orange", "category": "book"}),
@@ -134,8 +140,11 @@ class PointingSuite:
     def cases(self, options: SuiteOptions) -> list[dict]:
         reps = QUICK_REPEATS if options.quick else REPEATS
         out = []
-        for d in DISTANCES:
-            gestures = [(p, h) for p in POINTING_PRESETS for h in HANDS] + [("not_pointing", None)] * 2
+        for k, d in enumerate(DISTANCES):
+            if options.quick:  # one hand per preset, alternating with the distance, and one non-pointing frame
+                gestures = [(p, HANDS[(k + j) % 2]) for j, p in enumerate(POINTING_PRESETS)] + [("not_pointing", None)]
+            else:
+                gestures = [(p, h) for p in POINTING_PRESETS for h in HANDS] + [("not_pointing", None)] * 2
             for r in range(reps):
                 for i, (preset, hand) in enumerate(gestures):
                     cid = f"t5/{dkey(d)}/{preset}/{hand or 'none'}/{r}/{i}"
@@ -144,9 +153,9 @@ class PointingSuite:
                                     bearing_deg=float(rng.uniform(-4, 4)), yaw_deg=float(rng.uniform(-20, 20)),
                                     seed=_seed(options.seed, cid, "s")))
         oreps = QUICK_OOI_REPEATS if options.quick else OOI_REPEATS
-        for obj in OOI_OBJECTS:
-            for hand in HANDS:
-                for bent in (False, True):
+        for k, obj in enumerate(OOI_OBJECTS):
+            for j, hand in enumerate(HANDS):
+                for bent in ((bool((k + j) % 2),) if options.quick else (False, True)):
                     for r in range(oreps):
                         cid = f"ooi/{obj[0]}/{hand}/{'bent' if bent else 'extended'}/{r}"
                         rng = np.random.default_rng(_seed(options.seed, cid))
@@ -156,10 +165,10 @@ class PointingSuite:
         return out
 
     def run_case(self, case: dict, options: SuiteOptions) -> dict:
-        from hri.landmarks import BodyKeypoints
+        from hri.landmarks import BodyKeypoints, Keypoint
         from hri.pointing import PointingClassifier, object_of_interest
 
-        clf = PointingClassifier()
+        clf, clf_index = PointingClassifier(), PointingClassifier(line_end="index")
         ooi = case["part"] == "ooi"
         world, person = _cached_world(ooi)
         distance = OOI_PERSON_M if ooi else case["distance_m"]
@@ -177,11 +186,14 @@ class PointingSuite:
         truth = person.truth(frame)
         gt_body = BodyKeypoints.from_dict(truth.points_px)
         rng = np.random.default_rng(case["seed"])
-        noisy = BodyKeypoints.from_arrays(gt_body.xy() + rng.normal(0.0, KEYPOINT_NOISE_PX, (9, 2)))
+        noise = rng.normal(0.0, KEYPOINT_NOISE_PX, (11, 2))
+        tips = tuple(Keypoint(*(getattr(gt_body, n).xy + noise[9 + i])) for i, n in enumerate(("left_index", "right_index")))
+        noisy = BodyKeypoints.from_arrays(gt_body.xy() + noise[:9], index=tips)
         results = {"kp": clf.classify(noisy)}
         t3 = time.perf_counter()
         results["mp"] = clf.classify(found[0]) if found else None
         t4 = time.perf_counter()
+        index_lines = {"kp": clf_index.classify(noisy), "mp": clf_index.classify(found[0]) if found else None}
         row = dict(case_id=case["case_id"], part=case["part"], distance_m=distance, preset=truth.preset,
                    hand=truth.pointing_hand, bent=truth.bent, detected=bool(found),
                    render_ms=(t1 - t0) * 1000, pose_ms=(t2 - t1) * 1000, classify_ms=(t4 - t3) * 1000)
@@ -198,6 +210,8 @@ class PointingSuite:
             row["target"] = case["target"]
             for src, res in results.items():
                 row[f"{src}_ooi"] = object_of_interest(res.line, quads) if res and res.pointing else None
+            for src, res in index_lines.items():
+                row[f"{src}_ooi_index"] = object_of_interest(res.line, quads) if res and res.pointing else None
         return row
 
     # ---- summary ------------------------------------------------------------------------------
@@ -219,6 +233,13 @@ class PointingSuite:
             out["ooi_accuracy_keypoints"] = _mean([r["kp_ooi"] == r["target"] for r in ooi])
             out["ooi_frames"] = len(ooi)
             out["ooi_ambiguous_rate"] = _mean([r["mp_ooi"] is None for r in ooi])
+            out["ooi_accuracy_index"] = _mean([r["mp_ooi_index"] == r["target"] for r in ooi])
+            out["ooi_accuracy_index_keypoints"] = _mean([r["kp_ooi_index"] == r["target"] for r in ooi])
+            out["ooi_by_object"] = {
+                name: {"mediapipe": _mean([r["mp_ooi"] == name for r in ooi if r["target"] == name]),
+                       "keypoints": _mean([r["kp_ooi"] == name for r in ooi if r["target"] == name]),
+                       "mediapipe_index": _mean([r["mp_ooi_index"] == name for r in ooi if r["target"] == name])}
+                for name, *_ in OOI_OBJECTS}
         total = [r["render_ms"] + r["pose_ms"] for r in rows]
         out["timing"] = {
             "render_ms_median": _pct([r["render_ms"] for r in rows], 50),
@@ -267,7 +288,15 @@ class PointingSuite:
             lines += ["", f"Object of interest (two books and a box on a table, person at {OOI_PERSON_M} m, "
                       f"{summary['ooi_frames']} frames, Algorithm 3 over ground-truth face quadrilaterals): "
                       f"MediaPipe {_f(summary['ooi_accuracy'])}, keypoints {_f(summary['ooi_accuracy_keypoints'])}, "
-                      f"ambiguous (no object hit) {_f(summary['ooi_ambiguous_rate'])}."]
+                      f"ambiguous (no object hit) {_f(summary['ooi_ambiguous_rate'])}. Per pointed object "
+                      "(MediaPipe / keypoints): " + ", ".join(
+                          f"{n} {_f(v['mediapipe'])} / {_f(v['keypoints'])}" for n, v in summary["ooi_by_object"].items())
+                      + ". The middle object is straight in front of the person: the forearm points at the camera and "
+                      "down, so its image is short and its direction (Eq. 12) is dominated by keypoint error — a "
+                      "limitation of the paper's 2D elbow-wrist line. With the line drawn from the elbow through "
+                      f"MediaPipe's index fingertip instead (not the paper's): {_f(summary['ooi_accuracy_index'])} "
+                      f"(keypoints {_f(summary['ooi_accuracy_index_keypoints'])}; middle object "
+                      f"{_f(summary['ooi_by_object']['cheez-it']['mediapipe_index'])})."]
         t = summary["timing"]
         lines += ["", f"Timing (shared 2-core machine, noisy): render {_f(t['render_ms_median'], 1)} ms, MediaPipe "
                   f"{_f(t['pose_ms_median'], 1)} ms, render + pose median {_f(t['render_pose_ms_median'], 1)} ms "

@@ -99,8 +99,9 @@ def match_face(faces, head_px: np.ndarray):
 def random_face_spec(rng: np.random.Generator) -> dict:
     """One person's face sequence: distance 0.3-1.2 m, anywhere across the view, facing or not.
 
-    Not facing: the head turned 25-65 deg from the camera, or toward another person 0.6-1.5 m to
-    the side; facing: within 6 deg of the camera. Speaking or silent either way.
+    Facing: the head within 6 deg of the camera. Not facing: turned 20-65 deg to either side
+    (toward someone or something beside the robot), or looking 20-40 deg down/up (at a table, a
+    screen) turned up to 30 deg. Speaking or silent either way.
     """
     facing = bool(rng.random() < 0.5)
     spec = {
@@ -110,15 +111,14 @@ def random_face_spec(rng: np.random.Generator) -> dict:
         "height_m": float(HEIGHTS_M[int(rng.integers(len(HEIGHTS_M)))]),
         "speaking": bool(rng.random() < 0.5),
         "facing": facing,
-        "pitch_deg": float(rng.uniform(-8.0, 8.0)),
     }
+    sign = float(rng.choice([-1.0, 1.0]))
     if facing:
-        spec.update(look="camera", yaw_deg=float(rng.uniform(-6.0, 6.0)), pitch_deg=float(rng.uniform(-6.0, 6.0)))
-    elif rng.random() < 0.5:
-        spec.update(look="camera", yaw_deg=float(rng.choice([-1, 1]) * rng.uniform(25.0, 65.0)))
+        spec.update(yaw_deg=float(rng.uniform(-6.0, 6.0)), pitch_deg=float(rng.uniform(-6.0, 6.0)))
+    elif rng.random() < 0.7:
+        spec.update(yaw_deg=sign * float(rng.uniform(20.0, 65.0)), pitch_deg=float(rng.uniform(-10.0, 10.0)))
     else:
-        spec.update(look="point", yaw_deg=0.0, other_lateral_m=float(rng.choice([-1, 1]) * rng.uniform(0.6, 1.5)),
-                    other_depth_m=float(rng.uniform(-0.4, 0.6)))
+        spec.update(yaw_deg=float(rng.uniform(-30.0, 30.0)), pitch_deg=sign * float(rng.uniform(20.0, 40.0)))
     return spec
 
 
@@ -133,16 +133,7 @@ def render_face_sequence(spec: dict, n_frames: int, seed: int) -> tuple[list, li
     person = st.people["left"]
     person.place(spec["distance_m"] + FACE_OFFSET_M, spec["bearing_deg"], spec["body_yaw_deg"])
     st.people["right"].place(3.0, 180.0, 0.0)
-    point = None
-    if spec["look"] == "point":
-        head = person.points_world()["head_centre"]
-        to_cam = st.world.T_world_cam()[:3, 3] - head
-        to_cam[2] = 0.0
-        to_cam /= np.linalg.norm(to_cam)
-        side = np.cross([0.0, 0.0, 1.0], to_cam)
-        point = head + spec["other_lateral_m"] * side - spec["other_depth_m"] * to_cam
-    script = FaceScript(look=spec["look"], point=point, yaw_deg=spec["yaw_deg"], pitch_deg=spec["pitch_deg"],
-                        speaking=spec["speaking"])
+    script = FaceScript(look="camera", yaw_deg=spec["yaw_deg"], pitch_deg=spec["pitch_deg"], speaking=spec["speaking"])
     faces, truths = [], []
     mesh = landmarker()
     for frame, truth in st.motion.play({"left": script}, n_frames, seed):
@@ -163,6 +154,8 @@ def build_facing_dataset(n_sequences: int, seed: int) -> dict:
         spec = random_face_spec(rng)
         s = int(rng.integers(2**31))
         faces, truths = render_face_sequence(spec, N_FACING_FRAMES, s)
+        if i % 25 == 0:
+            print(f"facing dataset: {i}/{n_sequences} sequences", flush=True)
         if any(f is None for f in faces):
             continue
         pts = np.stack([f.mesh for f in faces])
@@ -187,6 +180,8 @@ def build_speaking_dataset(n_sequences: int, n_frames: int, seed: int) -> dict:
         spec = random_face_spec(rng)
         s = int(rng.integers(2**31))
         faces, truths = render_face_sequence(spec, n_frames, s)
+        if i % 10 == 0:
+            print(f"speaking dataset: {i}/{n_sequences} sequences", flush=True)
         rows["lips"].append([float(lip_distance(f.points_px)) if f is not None else np.nan for f in faces])
         rows["jaw"].append([t.jaw_open for t in truths])
         rows["speaking"].append(spec["speaking"])
@@ -243,17 +238,21 @@ def speaking_split(d: dict) -> tuple[np.ndarray, np.ndarray]:
 THETAS = np.round(np.linspace(0.01, 0.4, 40), 3)
 
 
-def build(facing_sequences: int = 600, speaking_sequences: int = 160, speaking_frames: int = 30, seed: int = 7) -> dict:
-    """Render both datasets, write them under hri/uoi/data/, train and save the facing model."""
+def build(facing_sequences: int, speaking_sequences: int, speaking_frames: int, seed: int) -> dict:
+    """Render the datasets asked for (0 sequences: keep the stored one), write them under
+    hri/uoi/data/, then train and save the facing model on the stored facing dataset."""
     from hri.uoi import CLASSIFIERS, FacingClassifier
 
-    t0 = time.time()
-    facing = build_facing_dataset(facing_sequences, seed)
-    np.savez_compressed(FACING_DATA, **facing)
-    t1 = time.time()
-    speaking = build_speaking_dataset(speaking_sequences, speaking_frames, seed + 1)
-    np.savez_compressed(SPEAKING_DATA, **speaking)
-    t2 = time.time()
+    out = {}
+    if facing_sequences:
+        t0 = time.time()
+        np.savez_compressed(FACING_DATA, **build_facing_dataset(facing_sequences, seed))
+        out["facing_render_s"] = time.time() - t0
+    if speaking_sequences:
+        t0 = time.time()
+        speaking = build_speaking_dataset(speaking_sequences, speaking_frames, seed + 1)
+        np.savez_compressed(SPEAKING_DATA, **speaking)
+        out.update(speaking_render_s=time.time() - t0, speaking_sequences=int(len(speaking["speaking"])))
     X, y, _ = load_facing_dataset()
     train, test = split_70_30(len(y), seed=0)
     scores = {}
@@ -262,16 +261,231 @@ def build(facing_sequences: int = 600, speaking_sequences: int = 160, speaking_f
         scores[name] = float((clf.predict(X[test]) == y[test]).mean())
     best = max(CLASSIFIERS, key=lambda n: (scores[n], n == "gaussian_process"))
     FacingClassifier(n_frames=N_FACING_FRAMES, classifier=best).fit(X[train], y[train]).save(FACING_MODEL)
-    return {"facing_samples": int(len(y)), "facing_positive": int(y.sum()), "facing_render_s": t1 - t0,
-            "speaking_sequences": int(len(speaking["speaking"])), "speaking_render_s": t2 - t1,
-            "scores": scores, "shipped": best}
+    out.update(facing_samples=int(len(y)), facing_positive=int(y.sum()), scores=scores, shipped=best)
+    return out
 
 
 def uoi_data_command(
-    facing_sequences: int = 600, speaking_sequences: int = 160, speaking_frames: int = 30, seed: int = 7
+    facing_sequences: int = 320, speaking_sequences: int = 70, speaking_frames: int = 30, seed: int = 7
 ) -> None:
-    """Render the facing and speaking landmark datasets through MediaPipe and retrain the shipped facing model."""
+    """Render the facing and speaking landmark datasets through MediaPipe and retrain the shipped facing model.
+
+    Pass 0 sequences to keep a stored dataset.
+    """
     import json
 
     os.environ.setdefault("MUJOCO_GL", "egl")
     print(json.dumps(build(facing_sequences, speaking_sequences, speaking_frames, seed), indent=2))
+
+
+# ---- the suite --------------------------------------------------------------------------------
+
+SCENARIOS = {
+    # Figure 23: (left script, right script, expected users of interest)
+    "a_both_face_robot_right_speaks": ({"look": "camera", "speaking": False}, {"look": "camera", "speaking": True}, ["right"]),
+    "b_right_faces_robot_and_speaks": ({"look": "other", "speaking": True}, {"look": "camera", "speaking": True}, ["right"]),
+    "c_face_each_other_both_speak": ({"look": "other", "speaking": True}, {"look": "other", "speaking": True}, []),
+}
+SCENARIO_FRAMES = 24
+SCENARIO_PLACES = {"left": (0.75, -14.0), "right": (1.05, 12.0)}  # face distance (m), bearing (deg)
+
+
+def _facing_case(case: dict) -> dict:
+    from hri.uoi import FacingClassifier
+
+    X, y, _ = _CACHE.setdefault("facing_data", load_facing_dataset())
+    train, test = split_70_30(len(y), case["seed"])
+    t0 = time.perf_counter()
+    clf = FacingClassifier(n_frames=N_FACING_FRAMES, classifier=case["classifier"]).fit(X[train], y[train])
+    fit_ms = (time.perf_counter() - t0) * 1e3
+    feats = clf._check(X[test])
+    pipe = clf.pipeline_
+    t0 = time.perf_counter()
+    pred = pipe.predict(feats).astype(bool)
+    per_sample_ms = (time.perf_counter() - t0) * 1e3 / len(test)
+    return {"case_id": case["case_id"], "kind": "facing", "classifier": case["classifier"],
+            "accuracy": float((pred == y[test]).mean()), "n_train": int(len(train)), "n_test": int(len(test)),
+            "n_components": clf.n_components, "fit_ms": fit_ms, "predict_per_sample_ms": per_sample_ms}
+
+
+def _speaking_data() -> dict:
+    if "speaking_data" not in _CACHE:
+        with np.load(SPEAKING_DATA, allow_pickle=False) as z:
+            _CACHE["speaking_data"] = {k: z[k] for k in z.files}
+    return _CACHE["speaking_data"]
+
+
+def _speaking_case(case: dict) -> dict:
+    from hri.uoi import SpeakingDetector
+
+    d = _speaking_data()
+    calib, test = speaking_split(d)
+    default = SpeakingDetector()
+    n = case.get("n_frames", default.n_frames)
+    theta = case.get("theta_s", default.theta_s)
+    row = {"case_id": case["case_id"], "kind": "speaking", "sweep": case["sweep"], "n_frames": n, "theta_s": theta,
+           "accuracy": speaking_accuracy(d["lips"][test], d["speaking"][test], n, theta)}
+    if case["sweep"] == "main":
+        best, _ = calibrate_theta_s(d["lips"][calib], d["speaking"][calib], n, THETAS)
+        facing = d["facing"][test]
+        row.update(
+            calibrated_theta_s=best, n_test_sequences=int(len(test)),
+            accuracy_facing=speaking_accuracy(d["lips"][test][facing], d["speaking"][test][facing], n, theta),
+            accuracy_not_facing=speaking_accuracy(d["lips"][test][~facing], d["speaking"][test][~facing], n, theta),
+            frame_accuracy=speaking_accuracy(d["lips"][test], d["speaking"][test], 1, theta),
+        )
+    return row
+
+
+def _facing_model():
+    if "model" not in _CACHE:
+        from hri.uoi import FacingClassifier
+
+        _CACHE["model"] = FacingClassifier.load(FACING_MODEL)
+    return _CACHE["model"]
+
+
+def _rerender_case(case: dict) -> dict:
+    spec = random_face_spec(np.random.default_rng(case["seed"]))
+    faces, truths = render_face_sequence(spec, N_FACING_FRAMES, case["seed"])
+    row = {"case_id": case["case_id"], "kind": "rerender", "truth_facing": bool(truths[-1].facing),
+           "facing_angle_deg": truths[-1].facing_angle_deg, "distance_m": spec["distance_m"], "detected": False,
+           "predicted_facing": None, "correct": None}
+    if all(f is not None for f in faces):
+        pred = bool(_facing_model().predict(np.stack([f.mesh for f in faces])[None])[0])
+        row.update(detected=True, predicted_facing=pred, correct=pred == row["truth_facing"])
+    return row
+
+
+def _scenario_case(case: dict) -> dict:
+    from sim.face_motion import FaceScript
+
+    from hri.uoi import UserOfInterest
+
+    left_s, right_s, expected = SCENARIOS[case["scenario"]]
+    st = stage(HEIGHTS_M[0])
+    rng = np.random.default_rng(case["seed"])
+    for name, (dist, bearing) in SCENARIO_PLACES.items():
+        st.people[name].place(dist + FACE_OFFSET_M + rng.uniform(-0.05, 0.05), bearing + rng.uniform(-2, 2), 0.0)
+    heads = {n: p.points_world()["head_centre"] for n, p in st.people.items()}
+    scripts = {}
+    for name, s, other in (("left", left_s, "right"), ("right", right_s, "left")):
+        look = "point" if s["look"] == "other" else "camera"
+        scripts[name] = FaceScript(look=look, point=heads[other] if look == "point" else None, speaking=s["speaking"])
+    uoi = UserOfInterest(facing=_facing_model())
+    mesh = landmarker()
+    states, truths = {}, {}
+    for frame, truth in st.motion.play(scripts, SCENARIO_FRAMES, case["seed"]):
+        faces = mesh.detect(frame.rgb)
+        found = uoi.update(faces)
+        states = {}
+        for name, t in truth.items():
+            face = match_face(faces, t.head_center_px)
+            states[name] = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
+        truths = truth
+    got = sorted(n for n, s in states.items() if s is not None and s.is_user_of_interest)
+    row = {"case_id": case["case_id"], "kind": "scenario", "scenario": case["scenario"], "expected": ",".join(expected),
+           "got": ",".join(got), "passed": got == sorted(expected)}
+    for name in PEOPLE:
+        s, t = states.get(name), truths[name]
+        row.update({f"{name}_facing_angle_deg": t.facing_angle_deg, f"{name}_detected": s is not None,
+                    f"{name}_facing": None if s is None else s.facing,
+                    f"{name}_speaking": None if s is None else s.speaking,
+                    f"{name}_speaking_score": None if s is None else s.speaking_score})
+    return row
+
+
+class UoiSuite:
+    name = "uoi"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        from hri.uoi import CLASSIFIERS
+
+        cases = [{"case_id": f"facing:{c}", "kind": "facing", "classifier": c, "seed": options.seed} for c in CLASSIFIERS]
+        cases.append({"case_id": "speaking:main", "kind": "speaking", "sweep": "main"})
+        cases += [{"case_id": f"speaking:length:{n:02d}", "kind": "speaking", "sweep": "length", "n_frames": n}
+                  for n in SPEAKING_LENGTHS]
+        cases += [{"case_id": f"speaking:theta:{t:.3f}", "kind": "speaking", "sweep": "theta", "theta_s": float(t)}
+                  for t in THETAS[:: 4 if options.quick else 1]]
+        n_rerender = 6 if options.quick else 40
+        cases += [{"case_id": f"rerender:{i:03d}", "kind": "rerender", "seed": 10_000 + 97 * options.seed + i}
+                  for i in range(n_rerender)]
+        seeds = 1 if options.quick else 3
+        cases += [{"case_id": f"scenario:{s}:{k}", "kind": "scenario", "scenario": s, "seed": 500 + 31 * options.seed + k}
+                  for s in SCENARIOS for k in range(seeds)]
+        return cases
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        run = {"facing": _facing_case, "speaking": _speaking_case, "rerender": _rerender_case, "scenario": _scenario_case}
+        return run[case["kind"]](case)
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        facing = {r["classifier"]: {"accuracy": r["accuracy"], "ms_per_sample": r["predict_per_sample_ms"],
+                                    "n_components": r["n_components"]} for r in rows if r["kind"] == "facing"}
+        main = next((r for r in rows if r.get("sweep") == "main"), None)
+        rer = [r for r in rows if r["kind"] == "rerender" and r["detected"]]
+        scen = [r for r in rows if r["kind"] == "scenario"]
+        out = {"facing": facing}
+        if rer:
+            facing["rerender_accuracy"] = float(np.mean([r["correct"] for r in rer]))
+            facing["rerender_detected"] = len(rer)
+        if main:
+            out["speaking"] = {k: main[k] for k in ("accuracy", "theta_s", "n_frames", "calibrated_theta_s",
+                                                      "accuracy_facing", "accuracy_not_facing", "frame_accuracy")}
+        out["scenarios_passed"] = int(sum(r["passed"] for r in scen))
+        out["scenarios_total"] = len(scen)
+        return out
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        lines = ["## Users of interest (`uoi`)", "",
+                 "Rendered mannequins (0.3-1.2 m, across the view, facing / turned 20-65 deg / looking 20-40 deg down "
+                 "or up, speaking or silent) read by MediaPipe face mesh; facing samples are "
+                 f"{N_FACING_FRAMES} consecutive frames of 468 landmarks, PCA to 95 % variance, 70/30 split.", "",
+                 "| classifier | paper accuracy % | ours accuracy % | paper ms/sample | ours ms/sample | PCA comps |",
+                 "|---|---|---|---|---|---|"]
+        for name, (pa, pt) in PAPER_TABLE4.items():
+            r = summary.get("facing", {}).get(name)
+            if r:
+                lines.append(f"| {name} | {pa:.2f} | {100 * r['accuracy']:.2f} | {pt:.6f} | {r['ms_per_sample']:.6f} | {r['n_components']} |")
+        f = summary.get("facing", {})
+        if "rerender_accuracy" in f:
+            lines += ["", f"Shipped facing model on freshly rendered sequences: {100 * f['rerender_accuracy']:.1f} % "
+                      f"of {f['rerender_detected']} (sequences where the face was found in every frame)."]
+        sp = summary.get("speaking")
+        if sp:
+            lines += ["", f"Speaking (test half of the sequences, decision at every frame from frame {SPEAKING_WARMUP}): "
+                      f"{100 * sp['accuracy']:.1f} % with n = {sp['n_frames']}, theta_s = {sp['theta_s']} "
+                      f"(calibration half picks {sp['calibrated_theta_s']}; the paper used ~0.009 on its own scaling); "
+                      f"facing {100 * sp['accuracy_facing']:.1f} %, not facing {100 * sp['accuracy_not_facing']:.1f} %, "
+                      f"single frame {100 * sp['frame_accuracy']:.1f} %."]
+        length = sorted((r for r in rows if r.get("sweep") == "length"), key=lambda r: r["n_frames"])
+        theta = sorted((r for r in rows if r.get("sweep") == "theta"), key=lambda r: r["theta_s"])
+        if length and theta:
+            fig, ax = plt.subplots(1, 2, figsize=(9, 3.2))
+            ax[0].plot([r["n_frames"] for r in length], [100 * r["accuracy"] for r in length], "o-")
+            ax[0].set(xlabel="sequence length n", ylabel="speaking accuracy %", title="(a) vs sequence length")
+            ax[1].plot([r["theta_s"] for r in theta], [100 * r["accuracy"] for r in theta], "o-")
+            ax[1].set(xlabel="theta_s", ylabel="speaking accuracy %", title="(b) vs theta_s")
+            fig.tight_layout()
+            fig.savefig(out_dir / "uoi_speaking.png", dpi=100)
+            plt.close(fig)
+            lines += ["", "![speaking accuracy (Figure 21)](uoi_speaking.png)"]
+        scen = [r for r in rows if r["kind"] == "scenario"]
+        if scen:
+            lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right.", "",
+                      "| case | expected UOI | got | left: angle, facing, speaking | right: angle, facing, speaking |",
+                      "|---|---|---|---|---|"]
+            for r in scen:
+                cells = [f"{r[f'{n}_facing_angle_deg']:.0f} deg, " + (
+                    f"{r[f'{n}_facing']}, {r[f'{n}_speaking']}" if r[f"{n}_detected"] else "no face") for n in PEOPLE]
+                lines.append(f"| {r['case_id']} | {r['expected'] or 'none'} | {r['got'] or 'none'} {'ok' if r['passed'] else 'WRONG'} | "
+                             f"{cells[0]} | {cells[1]} |")
+        return "\n".join(lines) + "\n"
+
+
+SUITE = UoiSuite()

@@ -135,7 +135,7 @@ def run_scenario(scenario: Scenario, fuser: Fuser | None = None, parser=None) ->
     gazed = list(scenario.gazed) or None
     result = fuser.fuse(scenario.objects, scenario.command(), scenario.pointed, gazed)
     problems = check_outcome(scenario, result)
-    outcomes = [ScenarioOutcome(scenario.id, "slots", " | ".join(scenario.commands), not problems, result.to_dict(), tuple(problems))]
+    outcomes = [ScenarioOutcome(scenario.id, "slots", " / ".join(scenario.commands), not problems, result.to_dict(), tuple(problems))]
     if parser is not None:
         for text in scenario.commands:
             command = parser.parse(text)

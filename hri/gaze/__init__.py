@@ -2,10 +2,10 @@
 
 from hri.gaze.estimator import METHODS, GazeEstimator, GazeResult
 from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
-from hri.gaze.model import GENERIC_FACE, FaceModel
+from hri.gaze.model import GENERIC_FACE, FaceModel, calibrate_face_model
 from hri.gaze.ooi import gaze_distances, gaze_object
 
 __all__ = [
-    "GENERIC_FACE", "METHODS", "FaceModel", "GazeEstimator", "GazeResult", "gaze_distances", "gaze_object",
+    "GENERIC_FACE", "METHODS", "FaceModel", "calibrate_face_model", "GazeEstimator", "GazeResult", "gaze_distances", "gaze_object",
     "image_to_model_affine", "project", "solve_head_pose",
 ]

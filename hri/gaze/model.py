@@ -12,12 +12,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hri.errors import InputError
 from hri.landmarks.face import (
     CHIN,
+    LEFT_EYE_INNER,
     LEFT_EYE_OUTER,
     LEFT_IRIS_CENTER,
     LEFT_MOUTH_CORNER,
     NOSE_TIP,
+    RIGHT_EYE_INNER,
     RIGHT_EYE_OUTER,
     RIGHT_IRIS_CENTER,
     RIGHT_MOUTH_CORNER,
@@ -55,3 +58,32 @@ GENERIC_FACE = FaceModel(
     iris=(LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER),
     eye_radius=12.0e-3,
 )
+
+def calibrate_face_model(face, K: np.ndarray, eye_span_m: float = 0.0866, eye_radius: float = 12.0e-3,
+                         landmarks: tuple[int, ...] = GENERIC_FACE.landmarks) -> FaceModel:
+    """A person's own face model from one frame in which they face and look at the camera.
+
+    face: `FaceLandmarks` of that frame; K: 3x3 intrinsics. MediaPipe's (x, y, z) points (z scaled
+    like x) form a near-orthographic 3D shape of the face; the `landmarks` points are centred on the
+    nose tip and scaled to metres so that the outer eye corners lie `eye_span_m` apart (the generic
+    model's span). The head pose of this frame is then solved with that model, and each eyeball
+    centre placed `eye_radius` behind its pupil along the camera ray through the pupil (the eyes
+    look at the camera), expressed in the model frame: the frame itself reads back as gazing at
+    the camera.
+    """
+    from hri.gaze.head_pose import solve_head_pose
+
+    pts = np.asarray(face.points_px, dtype=np.float64)
+    span = np.linalg.norm(pts[LEFT_EYE_OUTER] - pts[RIGHT_EYE_OUTER])
+    if span < 1e-6:
+        raise InputError("face calibration: the eye corners coincide; not a usable face")
+    model = (pts - pts[NOSE_TIP]) * (eye_span_m / span)
+    iris = (LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER)
+    points = model[list(landmarks)]
+    T = solve_head_pose(points, pts[list(landmarks), :2], K)
+    rays = np.c_[pts[list(iris), :2], np.ones(2)] @ np.linalg.inv(np.asarray(K, dtype=np.float64)).T
+    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+    pupil_depth = (model[list(iris)] @ T[:3, :3].T + T[:3, 3])[:, 2]
+    eyes_cam = rays * (pupil_depth / rays[:, 2])[:, None] + eye_radius * rays
+    eyes = (eyes_cam - T[:3, 3]) @ T[:3, :3]
+    return FaceModel(points=points, landmarks=tuple(landmarks), eye_centers=eyes, iris=iris, eye_radius=eye_radius)

@@ -24,6 +24,8 @@ MEDIAPIPE_INDEX: dict[str, int] = {
     "right_wrist": 16,
     "left_hip": 23,
     "right_hip": 24,
+    "left_index": 19,
+    "right_index": 20,
 }
 
 INSTALL_HINT = (
@@ -81,8 +83,7 @@ class PoseLandmarker:
                 continue
             found = self._run(np.ascontiguousarray(img[cy0:cy1, cx0:cx1]))
             if found is not None:
-                xy = found.xy() + np.array([cx0, cy0], float)
-                out.append(BodyKeypoints.from_arrays(xy, found.visibility()))
+                out.append(_shifted(found, cx0, cy0))
         return out
 
     def _search(self, img: np.ndarray) -> BodyKeypoints | None:
@@ -99,7 +100,7 @@ class PoseLandmarker:
         for x0, y0 in windows:
             found = self._run(np.ascontiguousarray(img[y0:y0 + wh, x0:x0 + ww]))
             if found is not None:
-                return BodyKeypoints.from_arrays(found.xy() + np.array([x0, y0], float), found.visibility())
+                return _shifted(found, x0, y0)
         return None
 
     def _run(self, img: np.ndarray) -> BodyKeypoints | None:
@@ -127,6 +128,14 @@ class PoseLandmarker:
     def close(self) -> None:
         """Free MediaPipe's graph."""
         self._pose.close()
+
+
+def _shifted(body: BodyKeypoints, dx: float, dy: float) -> BodyKeypoints:
+    """`body` with every keypoint moved by (dx, dy) pixels (crop -> full image)."""
+    def move(k: Keypoint | None) -> Keypoint | None:
+        return None if k is None else Keypoint(k.x_px + dx, k.y_px + dy, k.visibility)
+
+    return BodyKeypoints(**{f: move(getattr(body, f)) for f in MEDIAPIPE_INDEX})
 
 
 def _swap_side(name: str, swap: dict[str, str]) -> str:

@@ -24,7 +24,11 @@ class Keypoint:
 @dataclass(frozen=True)
 class BodyKeypoints:
     """The body joints pointing needs, in pixels. left/right are the PERSON's own left/right
-    (for a person facing the camera, the person's left appears on the image's right)."""
+    (for a person facing the camera, the person's left appears on the image's right).
+
+    The nine joints are required; the index fingertips are optional (None when the source has
+    no hand points; MediaPipe pose has them).
+    """
 
     nose: Keypoint
     left_shoulder: Keypoint
@@ -35,25 +39,39 @@ class BodyKeypoints:
     right_wrist: Keypoint
     left_hip: Keypoint
     right_hip: Keypoint
+    left_index: Keypoint | None = None
+    right_index: Keypoint | None = None
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
-        """Joint names in field order."""
-        return tuple(f.name for f in fields(cls))
+        """The nine required joint names in field order (the rows of `xy()`)."""
+        return tuple(f.name for f in fields(cls) if not f.name.endswith("_index"))
 
     @classmethod
-    def from_arrays(cls, xy: np.ndarray, visibility: np.ndarray | None = None) -> BodyKeypoints:
-        """Build from (9, 2) pixels and optional (9,) visibilities, rows in `names()` order."""
+    def from_arrays(cls, xy: np.ndarray, visibility: np.ndarray | None = None, index=None) -> BodyKeypoints:
+        """Build from (9, 2) pixels and optional (9,) visibilities, rows in `names()` order;
+        index: optional (left_index, right_index) Keypoints."""
         xy = np.asarray(xy, float).reshape(len(cls.names()), 2)
         vis = np.ones(len(xy)) if visibility is None else np.asarray(visibility, float).reshape(len(xy))
-        return cls(*(Keypoint(float(x), float(y), float(v)) for (x, y), v in zip(xy, vis, strict=True)))
+        left_index, right_index = index if index is not None else (None, None)
+        return cls(*(Keypoint(float(x), float(y), float(v)) for (x, y), v in zip(xy, vis, strict=True)),
+                   left_index=left_index, right_index=right_index)
 
     @classmethod
     def from_dict(cls, points_px: dict[str, np.ndarray], visibility: dict[str, float] | None = None) -> BodyKeypoints:
-        """Build from name -> (2,) pixels (extra names are ignored), visibility name -> [0, 1]."""
+        """Build from name -> (2,) pixels, visibility name -> [0, 1] (default 1). The index
+        fingertips are taken from "left_index"/"right_index" or "left_index_tip"/"right_index_tip"
+        when present; other extra names are ignored."""
         vis = visibility or {}
-        return cls(*(Keypoint(float(points_px[n][0]), float(points_px[n][1]), float(vis.get(n, 1.0)))
-                     for n in cls.names()))
+
+        def kp(key: str, name: str) -> Keypoint:
+            return Keypoint(float(points_px[key][0]), float(points_px[key][1]), float(vis.get(name, 1.0)))
+
+        extra = {}
+        for name in ("left_index", "right_index"):
+            key = next((k for k in (name, f"{name}_tip") if k in points_px), None)
+            extra[name] = None if key is None else kp(key, name)
+        return cls(*(kp(n, n) for n in cls.names()), **extra)
 
     def xy(self) -> np.ndarray:
         """(9, 2) pixels in `names()` order."""

@@ -85,8 +85,11 @@ def validate_K(K) -> np.ndarray:
 def validate_depth(depth, shape: tuple[int, int]) -> np.ndarray:
     """Depth as float32 (H, W) metres matching the RGB size; non-positive values become NaN."""
     depth = np.asarray(depth)
-    if depth.ndim != 2 or not np.issubdtype(depth.dtype, np.number):
-        raise InputError(f"depth must be a numeric (H, W) array, got shape {depth.shape} dtype {depth.dtype}")
+    if depth.ndim != 2 or not np.issubdtype(depth.dtype, np.floating):
+        raise InputError(
+            f"depth must be a float (H, W) array in metres, got shape {depth.shape} dtype {depth.dtype} "
+            "(convert uint16 millimetres with depth / 1000)"
+        )
     if depth.shape != tuple(shape):
         raise InputError(f"depth size {depth.shape[1]}x{depth.shape[0]} does not match the RGB size {shape[1]}x{shape[0]}")
     depth = depth.astype(np.float32, copy=True)

@@ -96,6 +96,8 @@ class _KnnIndex:
 def _ratio_select(idx, dist, labels, xy, label, ratio, same_point_px) -> Matches:
     """The ratio test of the module docstring for one template ``label`` over kNN results."""
     valid = idx >= 0
+    if len(labels) == 0 or not valid.any():
+        return Matches(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0))
     safe = np.where(valid, idx, 0)
     mask = valid & (labels[safe] == label)
     rows = np.nonzero(mask.any(axis=1))[0]
@@ -124,7 +126,7 @@ class FeatureMatcher:
     """Matches a frame's features against templates' features (see the module docstring).
 
     ``ratio``: Lowe's ratio. ``knn``: neighbours per query (default 3 per template for plain
-    descriptors, 8 for asift, shared: + 2 per further template). ``same_point_px``: template
+    descriptors, 8 for asift, shared: + 1 per further template). ``same_point_px``: template
     pixels within which two neighbours count as the same point. ``flann_trees``/``flann_checks``:
     kd-tree / LSH search effort. ``seed`` makes the randomised trees reproducible.
     """
@@ -136,7 +138,7 @@ class FeatureMatcher:
         knn: int | None = None,
         same_point_px: float = 3.0,
         flann_trees: int = 4,
-        flann_checks: int = 64,
+        flann_checks: int = 32,
         binary_index: str = "bf",
         seed: int = 0,
     ) -> None:
@@ -162,19 +164,21 @@ class FeatureMatcher:
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
         per_k = self.knn or (8 if views_per_point > 1 else 3)
-        self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + 2 * (len(templates) - 1))
-        build = lambda d: _KnnIndex(d, self.binary_, self.binary_index, self.flann_trees, self.flann_checks, self.seed)
+        self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
-            self.indexes_ = [build(t.descriptors) for t in templates]
+            self.indexes_ = [self._index(t.descriptors) for t in templates]
             self.labels_ = [np.zeros(len(t), np.int64) for t in templates]
             self.xy_ = [t.xy for t in templates]
         else:
             self.offsets_ = np.cumsum([0] + [len(t) for t in templates])
             desc = np.vstack([t.descriptors for t in templates]) if templates else np.zeros((0, 1))
-            self.indexes_ = [build(np.ascontiguousarray(desc))]
+            self.indexes_ = [self._index(np.ascontiguousarray(desc))]
             self.labels_ = [np.repeat(np.arange(len(templates)), [len(t) for t in templates])]
             self.xy_ = [np.vstack([t.xy for t in templates]) if templates else np.zeros((0, 2))]
         return self
+
+    def _index(self, descriptors: np.ndarray) -> _KnnIndex:
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.flann_trees, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
         """Good matches per template, in the order given to `fit`."""

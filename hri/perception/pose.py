@@ -63,12 +63,14 @@ class PaperPose:
     p_c, p_x, p_y (Eq. 3) are mapped into the frame through H (Eq. 1-2) and lifted to 3D points
     c, X, Y from the depth in a (2 r + 1)^2 pixel window around each (r = ``window_px``),
     counting only valid readings inside the detected quadrilateral (p_x and p_y lie on the face's
-    edges, where half the window sees the background). ``lift="plane"`` (default): the window's
-    pixels are back-projected and the ray through the exact sub-pixel point is intersected with
-    their least-squares plane; ``lift="median"``: the point is back-projected at the median depth
-    of the window. The median is biased at the edge points, where only the inner half of the
+    edges, where half the window sees the background). ``lift="plane"`` (default): the depth at
+    the exact sub-pixel point from a least-squares fit z = a + b du + c dv over the window's
+    readings (pixel offsets du, dv from the point); ``lift="median"``: the window's median depth.
+    The point is back-projected with K at that depth. The median is biased at the edge points, where only the inner half of the
     window counts (about 0.5 deg of rotation error at 30-40 deg of tilt on exact depth); the
-    plane is exact on planar depth. Then x = X - c, y = Y - c, z = x cross y, x' = y cross z,
+    plane fit is unbiased there (exact to second order on planar depth) and averages noise. Readings more than ``outlier_m`` from the window's median
+    depth are left out of the plane (background seen inside a slightly loose quadrilateral).
+    Then x = X - c, y = Y - c, z = x cross y, x' = y cross z,
     Eq. 4 (j = y/|y|, k = z/|z|, i = x'/|x'|), Eq. 5 R = [i j k], translation c.
 
     epsilon (Eq. 18, per frame): ||x'/|x'| - x/|x||| between the UNIT vectors of the recomputed
@@ -80,13 +82,14 @@ class PaperPose:
     name = "paper"
     needs_depth = True
 
-    def __init__(self, window_px: int = 2, lift: str = "plane") -> None:
+    def __init__(self, window_px: int = 2, lift: str = "plane", outlier_m: float = 0.03) -> None:
         if window_px < 0:
             raise InputError(f"window_px must be >= 0, got {window_px}")
         if lift not in ("plane", "median"):
             raise InputError(f"lift must be 'plane' or 'median', got {lift!r}")
         self.window_px = int(window_px)
         self.lift = lift
+        self.outlier_m = float(outlier_m)
 
     def _lift(self, depth: np.ndarray, K: np.ndarray, p: np.ndarray, quad: np.ndarray) -> np.ndarray | None:
         r = self.window_px
@@ -101,15 +104,15 @@ class PaperPose:
         ok = np.isfinite(patch) & (patch > 0) & inside
         if not ok.any():
             return None
+        median = float(np.median(patch[ok]))
+        ok &= np.abs(patch - median) <= self.outlier_m  # e.g. background pixels inside a loose quad
         if self.lift == "plane" and ok.sum() >= 3:
-            pts = back_project(np.column_stack([uu[ok], vv[ok]]), patch[ok], K)
-            centroid = pts.mean(axis=0)
-            _, sing, vt = np.linalg.svd(pts - centroid, full_matrices=False)
-            ray = pixel_rays(p[None], K)[0]
-            n = vt[2]
-            if sing[1] > 1e-9 and abs(n @ ray) > 0.1 * np.linalg.norm(ray):
-                return ray * (n @ centroid) / (n @ ray)
-        return back_project(p[None], np.median(patch[ok]), K)[0]
+            # Least-squares depth plane z = a + b du + c dv over the window, evaluated at p (du = dv = 0).
+            A = np.column_stack([np.ones(ok.sum()), uu[ok] - p[0], vv[ok] - p[1]])
+            coef, _, rank, _ = np.linalg.lstsq(A, patch[ok].astype(float), rcond=None)
+            if rank == 3 and coef[0] > 0:
+                return back_project(p[None], coef[0], K)[0]
+        return back_project(p[None], median, K)[0]
 
     def estimate(self, H, template, K, depth=None, corners_px=None):
         if K is None:

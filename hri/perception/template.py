@@ -11,12 +11,15 @@ from hri.errors import InputError
 
 
 def as_rgb_image(image: np.ndarray, what: str) -> np.ndarray:
-    """The image as RGB uint8 (H, W, 3); grey (H, W) is expanded. Raises InputError otherwise."""
+    """The image as RGB uint8 (H, W, 3); grey (H, W) is expanded and an alpha channel dropped.
+    Raises InputError otherwise."""
     image = np.asarray(image)
     if image.dtype != np.uint8:
         raise InputError(f"{what}: expected a uint8 image, got dtype {image.dtype}")
     if image.ndim == 2:
         image = np.repeat(image[:, :, None], 3, axis=2)
+    if image.ndim == 3 and image.shape[2] == 4:
+        image = image[:, :, :3]
     if image.ndim != 3 or image.shape[2] != 3:
         raise InputError(f"{what}: expected an RGB image of shape (H, W, 3), got shape {image.shape}")
     if min(image.shape[:2]) < 16:

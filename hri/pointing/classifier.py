@@ -39,7 +39,8 @@ class PointingResult:
     pointing: a hand points; hand: "left" | "right" (the person's); direction: "left" | "right"
     (toward the person's own left/right, judged against the shoulder line) or "straight";
     kind: "outward" (toward the pointing hand's side), "across" or "straight";
-    line: (elbow (2,), wrist - elbow (2,)) in pixels (Eq. 12) or None; hands: both assessments.
+    line: (elbow (2,), wrist - elbow (2,)) in pixels (Eq. 12; the index fingertip instead of the
+    wrist with line_end="index") or None; hands: both assessments.
     """
 
     pointing: bool
@@ -55,16 +56,21 @@ class PointingClassifier:
     min_visibility: keypoints below this visibility are treated as missing (0 = use every
     keypoint, as the paper did; MediaPipe's visibilities are unreliable on crossed arms);
     one_hand: the paper's assumption that one hand points at a time — when both forearms pass
-    theta_t only the larger theta_a counts."""
+    theta_t only the larger theta_a counts;
+    line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
+    fingertip when the keypoints have it (a longer baseline, steadier when the forearm is
+    foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist."""
 
     def __init__(self, theta_t_deg: float = 15.0, rho_t: float = 0.8, min_visibility: float = 0.0,
-                 one_hand: bool = True):
+                 one_hand: bool = True, line_end: str = "wrist"):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
             raise InputError(f"PointingClassifier: rho_t={rho_t} must be in (0, 1]")
         self.theta_t_deg, self.rho_t, self.min_visibility = theta_t_deg, rho_t, min_visibility
-        self.one_hand = one_hand
+        if line_end not in ("wrist", "index"):
+            raise InputError(f"PointingClassifier: line_end={line_end!r} must be 'wrist' or 'index'")
+        self.one_hand, self.line_end = one_hand, line_end
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -105,6 +111,9 @@ class PointingClassifier:
             return PointingResult(False, None, None, None, None, hands)
         best = max(cands, key=lambda h: h.theta_deg or 0.0)
         e, w = getattr(body, f"{best.hand}_elbow"), getattr(body, f"{best.hand}_wrist")
+        tip = getattr(body, f"{best.hand}_index")
+        if self.line_end == "index" and tip is not None and np.linalg.norm(tip.xy - e.xy) > 0:
+            w = tip
         line = pointing_line(e.xy, w.xy)
         return PointingResult(True, best.hand, best.direction, best.kind, line, hands)
 

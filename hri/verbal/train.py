@@ -34,7 +34,7 @@ class TrainConfig:
     max_len: int = 24
     seed: int = 0
     curve_samples: int = 4000  # per test split, for the per-epoch curves
-    threads: int = 2
+    threads: int = 1  # more threads stall badly when the cores are shared
 
 
 @dataclass

@@ -7,6 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from sim.errors import SceneError
 from sim.scene import PlanarObjectConfig
 
 FACE_GAP_M = 0.0005  # the plain box's front sits this far behind the textured quad (no z-fighting)
@@ -26,11 +27,24 @@ def face_corners(width_m: float, height_m: float) -> np.ndarray:
     return np.array([[-w, h, 0.0], [w, h, 0.0], [w, -h, 0.0], [-w, -h, 0.0]])
 
 
+def read_rgb(path: Path) -> np.ndarray:
+    """(H, W, 3) uint8 RGB of any image OpenCV reads (PNG, JPEG, ...); SceneError if unreadable."""
+    import cv2
+
+    image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    if image is None:
+        raise SceneError(f"texture: not a readable image: {path}")
+    return np.ascontiguousarray(image[..., ::-1])
+
+
 def add_textured_quad(spec: mujoco.MjSpec, body: mujoco.MjsBody, name: str, texture: Path,
                       width_m: float, height_m: float, pos=(0.0, 0.0, 0.0)) -> mujoco.MjsGeom:
     """Add a ``width_m`` x ``height_m`` quad in the body's xy-plane at ``pos``, facing +z, showing
     ``texture`` exactly once: image top edge at +y, image left edge at -x (upright, not mirrored)."""
-    spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, file=str(texture))
+    rgb = read_rgb(texture)
+    tex = spec.add_texture(name=name, type=mujoco.mjtTexture.mjTEXTURE_2D, width=rgb.shape[1], height=rgb.shape[0],
+                           nchannel=3)
+    tex.data = rgb.tobytes()  # rows top to bottom
     material = spec.add_material(name=name, specular=0.0, shininess=0.0, reflectance=0.0)
     material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = name
     corners = face_corners(width_m, height_m) + np.asarray(pos)

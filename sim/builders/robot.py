@@ -32,7 +32,8 @@ HEAD_PAN_RANGE = (-1.3963, 1.3963)
 # Link offsets along the arm (m) from joint i to joint i+1, and the capsule radius of link i.
 ARM_OFFSETS = ((0.069, 0, 0.27), (0.102, 0, 0), (0.26, 0, -0.069), (0.104, 0, 0), (0.27, 0, -0.01), (0.115, 0, 0), (0.12, 0, 0))
 ARM_RADII = (0.07, 0.06, 0.055, 0.055, 0.045, 0.045, 0.04)
-# A resting posture (arms lowered beside the torso, out of the head camera's view).
+# A resting posture, the same for both arms (only pitch joints bent, so no mirroring is needed):
+# arms lowered beside the torso, out of the head camera's view.
 REST_POSE = {"s0": 0.0, "s1": 1.0, "e0": 0.0, "e1": 1.9, "w0": 0.0, "w1": 0.6, "w2": 0.0}
 
 RED = [0.72, 0.08, 0.08, 1.0]

@@ -35,3 +35,16 @@ def test_fuse_bad_input_is_one_line_and_exit_2(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "evaluation.cli", "fuse", "--scenario", str(PAPER_SCENARIOS),
                            "--id", "nope", "--given-slots"], capture_output=True, text=True)
     assert proc.returncode == 2 and "--id nope" in proc.stderr
+
+
+def test_fuse_a_new_command_on_a_scenario_view():
+    # the view of Table 6 without its cues; the shipped parser reads the text
+    result = runner.invoke(app, ["fuse", "--scenario", str(PAPER_SCENARIOS), "--id", "table6.not_pointing.1",
+                                 "--command", "bring me the book on the left", "--json"])
+    assert result.exit_code == 0, result.output
+    record = json.loads(result.output)
+    assert record["parsed"]["object"] == "book" and record["parsed"]["position"] == "left"
+    assert record["result"]["object_id"] == "book-1" and record["result"]["decided_by"] == "speech"
+    pointed = runner.invoke(app, ["fuse", "--scenario", str(PAPER_SCENARIOS), "--id", "table6.not_pointing.1",
+                                  "--command", "bring me the book on the left", "--pointed", "cheez-it", "--json"])
+    assert json.loads(pointed.output)["result"]["object_id"] == "cheez-it"

@@ -36,3 +36,27 @@ def test_bad_scenario_file_names_the_problem(tmp_path):
         load_scenarios(bad)
     with pytest.raises(InputError, match="not found"):
         load_scenarios(tmp_path / "missing.toml")
+
+
+def test_paper_rows_from_text_through_the_shipped_parser():
+    from hri.verbal.parser import CommandParser
+
+    parser = CommandParser.load()
+    for scenario in SCENARIOS:
+        given, *from_text = run_scenario(scenario, parser=parser)
+        assert len(from_text) == len(scenario.commands)
+        for outcome in from_text:
+            assert outcome.passed, (scenario.id, outcome.text, outcome.mismatches)
+
+
+def test_a_parse_that_differs_from_the_given_slots_fails_the_row():
+    class Deaf:  # drops the colour word, as a transcription might
+        def parse(self, text):
+            from hri.verbal.command import ParsedCommand
+
+            return ParsedCommand(action="bring", object="book")
+
+    scenario = next(s for s in SCENARIOS if s.id == "table6.not_pointing.2")
+    given, from_text = run_scenario(scenario, parser=Deaf())
+    assert given.passed and not from_text.passed
+    assert any("parse color" in m for m in from_text.mismatches) and any("feedback" in m for m in from_text.mismatches)

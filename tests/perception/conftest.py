@@ -45,14 +45,14 @@ def mild_scene(astronaut, K, background):
 
 @pytest.fixture(scope="session")
 def six_templates(photos):
-    return [Template(name, img, 0.16) for name, img in photos.items()]
+    return [Template(name, img, 0.18) for name, img in photos.items()]
 
 
 @pytest.fixture(scope="session")
 def six_scene(six_templates, K, background):
-    positions = [(-0.2, -0.1), (0.0, -0.1), (0.2, -0.1), (-0.2, 0.08), (0.0, 0.08), (0.2, 0.08)]
+    positions = [(-0.21, -0.11), (0.0, -0.11), (0.21, -0.11), (-0.21, 0.1), (0.0, 0.1), (0.21, 0.1)]
     items = [
-        (t, facing_pose(x, y, 0.75, (10 * (i % 3) - 10, 15 - 10 * (i % 2), 5 * i)))
+        (t, facing_pose(x, y, 0.72, (10 * (i % 3) - 10, 15 - 10 * (i % 2), 5 * i)))
         for i, (t, (x, y)) in enumerate(zip(six_templates, positions))
     ]
     return render_planes(items, K, background=background, background_depth_m=1.2)

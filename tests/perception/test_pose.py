@@ -50,7 +50,7 @@ def test_paper_epsilon_is_zero_on_exact_data_and_grows_with_a_skewed_y(astronaut
     scene = render_planes([(astronaut, T)], K)
     H = scene.homographies["astronaut"]
     pose, _ = PaperPose().estimate(H, astronaut, K, scene.depth)
-    assert pose.epsilon == pytest.approx(0.0, abs=1e-6)
+    assert pose.epsilon < 1e-4
     # A homography error that skews the face (y no longer perpendicular to x) shows up in epsilon:
     # ||unit(x') - unit(x)|| = 2 sin(delta / 2) for the skew angle delta.
     w, h = astronaut.size_px

@@ -27,9 +27,10 @@ def plane_scene(profile: str) -> Scene:
 
 @pytest.fixture(scope="session")
 def single_world():
-    """The bundled one-object scene with the noise-free profile."""
+    """The bundled one-object scene with the noise-free profile and no table (nothing occludes)."""
     scene = load_scene(bundled_scene("single_object"))
-    world = World(dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, profile="ideal")))
+    world = World(dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, profile="ideal"),
+                                      table=TableConfig(enabled=False)))
     yield world
     world.close()
 

@@ -1,0 +1,95 @@
+"""Per-frame detection time for 1 and 6 objects, per matcher, at 640x480 (issue 3, item 7).
+
+Frames are synthetic composites of real photos from skimage.data: six textured faces 0.18 m wide
+at 0.72 m in front of a brick-wall photo, rendered with their exact depth
+(`hri.perception.synthetic`). Cases: ``1 in 1`` = one face in the frame, one template;
+``1 in 6`` = the six-face frame searched for one template; ``6 in 6`` = the six-face frame, six
+templates. ``6 in 6`` / ``1 in 6`` isolates the cost of more objects to look for (same frame);
+``6 in 6`` / ``1 in 1`` also includes the busier frame's extra keypoints. Each configuration runs
+``--repeats`` timed frames after a warm-up; the median of each stage is reported. Timings are
+wall-clock, inflated by whatever else the machine runs (the load average is printed).
+
+    python -m hri.perception.benchmark [--descriptors sift,orb] [--repeats 15] [--pose paper]
+        [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+
+import cv2
+import numpy as np
+from skimage import data
+
+from hri.perception.detector import ObjectDetector
+from hri.perception.synthetic import facing_pose, intrinsics, render_planes
+from hri.perception.template import Template
+
+PHOTOS = ("astronaut", "chelsea", "coffee", "camera", "immunohistochemistry", "coins")
+POSITIONS = [(-0.21, -0.11), (0.0, -0.11), (0.21, -0.11), (-0.21, 0.1), (0.0, 0.1), (0.21, 0.1)]
+
+
+def scenes():
+    """(templates, render) for 1 and for 6 objects, and K."""
+    templates = [Template(name, getattr(data, name)(), 0.18) for name in PHOTOS]
+    K = intrinsics(640, 480, 62.0)
+    wall = cv2.resize(cv2.GaussianBlur(data.brick(), (0, 0), 1.0), (640, 480))
+    background = np.dstack([wall] * 3)
+    items = [
+        (t, facing_pose(x, y, 0.72, (10 * (i % 3) - 10, 15 - 10 * (i % 2), 5 * i)))
+        for i, (t, (x, y)) in enumerate(zip(templates, POSITIONS))
+    ]
+    one = render_planes([(templates[0], facing_pose(0.0, 0.0, 0.72, (-10, 15, 0)))], K, background=background, background_depth_m=1.2)
+    six = render_planes(items, K, background=background, background_depth_m=1.2)
+    return {"1 in 1": (templates[:1], one), "1 in 6": (templates[:1], six), "6 in 6": (templates, six)}, K
+
+
+def measure(detector: ObjectDetector, render, K, repeats: int) -> dict:
+    """Median milliseconds per stage over ``repeats`` frames (after two warm-up frames)."""
+    for _ in range(2):
+        detector.run(render.rgb, render.depth, K)
+    runs = [detector.run(render.rgb, render.depth, K) for _ in range(repeats)]
+    stages = runs[0].timings_ms.keys()
+    out = {f"{s}_ms": float(np.median([r.timings_ms[s] for r in runs])) for s in stages}
+    out["detected"] = len(runs[-1].detections)
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--descriptors", default="sift", help="comma-separated descriptor names (default sift)")
+    parser.add_argument("--matchers", default="per_template,shared")
+    parser.add_argument("--pose", default="paper")
+    parser.add_argument("--repeats", type=int, default=15)
+    parser.add_argument("--feature-params", default="{}", help='JSON of descriptor parameters, e.g. \'{"nOctaveLayers": 2}\'')
+    parser.add_argument("--json", default=None, help="also write the results to this JSON file")
+    args = parser.parse_args(argv)
+    feature_params = json.loads(args.feature_params)
+    cases, K = scenes()
+    print(f"# 640x480, OpenCV {cv2.__version__}, {cv2.getNumThreads()} threads, {os.cpu_count()} cores, "
+          f"load average {os.getloadavg()[0]:.1f}, {platform.processor() or platform.machine()}")
+    print(f"{'descriptor':10} {'matcher':13} {'case':>7} {'found':>5} {'total ms':>9} {'features':>9} {'matching':>9} {'homog.':>7} {'pose':>6}")
+    results = []
+    for descriptor in args.descriptors.split(","):
+        for matcher in args.matchers.split(","):
+            row = {"descriptor": descriptor, "matcher": matcher}
+            for n, (templates, render) in cases.items():
+                detector = ObjectDetector(templates, descriptor, matcher, args.pose, feature_params=feature_params)
+                m = measure(detector, render, K, args.repeats)
+                row[n] = m
+                print(f"{descriptor:10} {matcher:13} {n:>7} {m['detected']:5d} {m['total_ms']:9.1f} {m['features_ms']:9.1f} "
+                      f"{m['matching_ms']:9.1f} {m['homography_ms']:7.1f} {m['pose_ms']:6.1f}")
+            row["ratio_same_frame"] = row["6 in 6"]["total_ms"] / row["1 in 6"]["total_ms"]
+            row["ratio_vs_single"] = row["6 in 6"]["total_ms"] / row["1 in 1"]["total_ms"]
+            print(f"{'':10} {matcher:13} 6 in 6 vs 1 in 6: {row['ratio_same_frame']:.2f}x, vs 1 in 1: {row['ratio_vs_single']:.2f}x")
+            results.append(row)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(results, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+"""`hri point`: the pointing gesture (and optionally the pointed object) in one image."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from hri.errors import InputError
+
+
+def parse_object_spec(spec: str) -> tuple[str, np.ndarray]:
+    """'NAME=x1,y1,x2,y2,x3,y3,x4,y4' (pixels, vertices in order around the object) -> (name, (4, 2))."""
+    name, sep, rest = spec.partition("=")
+    try:
+        values = [float(v) for v in rest.split(",")]
+    except ValueError:
+        values = []
+    if not sep or not name or len(values) != 8:
+        raise InputError(f"--object {spec!r}: expected NAME=x1,y1,x2,y2,x3,y3,x4,y4 (8 pixel numbers)")
+    return name, np.array(values).reshape(4, 2)
+
+
+def point_command(
+    rgb: Annotated[Path, typer.Option("--rgb", help="Colour image with one person.")],
+    obj: Annotated[list[str], typer.Option("--object", help="NAME=x1,y1,...,x4,y4: an object's quadrilateral in pixels (repeatable).")] = [],  # noqa: B006
+    theta_t: Annotated[float, typer.Option(help="Forearm angle threshold theta_t (degrees).")] = 15.0,
+    rho_t: Annotated[float, typer.Option(help="Forearm length ratio threshold rho_t.")] = 0.8,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
+) -> None:
+    """Pointing state, hand, direction and the object of interest (paper Section 3.5) via MediaPipe pose."""
+    from hri.landmarks.pose import PoseLandmarker
+    from hri.perception.template import read_rgb
+    from hri.pointing import PointingClassifier, object_distances, object_of_interest
+
+    quads = dict(parse_object_spec(s) for s in obj)
+    classifier = PointingClassifier(theta_t_deg=theta_t, rho_t=rho_t)
+    bodies = PoseLandmarker().detect(read_rgb(rgb, "--rgb"))
+    if not bodies:
+        result = {"person": False, "pointing": False}
+    else:
+        r = classifier.classify(bodies[0])
+        result = {
+            "person": True, "pointing": r.pointing, "hand": r.hand, "direction": r.direction, "kind": r.kind,
+            "line": None if r.line is None else {"point_px": r.line[0].tolist(), "direction_px": r.line[1].tolist()},
+            "hands": {h: {"pointing": s.pointing, "theta_deg": s.theta_deg, "rho": s.rho} for h, s in r.hands.items()},
+        }
+        if quads:
+            result["object"] = object_of_interest(r.line, quads)
+            result["delta_px"] = object_distances(r.line, quads) if r.line is not None else {}
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+    elif not result["person"]:
+        typer.echo("no person found")
+    elif not result["pointing"]:
+        typer.echo("not pointing")
+    else:
+        toward = "toward the camera" if result["kind"] == "straight" else f"toward the person's {result['direction']}"
+        line = f"pointing with the {result['hand']} hand, {result['kind']} ({toward})"
+        if quads:
+            line += f"; object of interest: {result['object'] or 'none (ambiguous)'}"
+        typer.echo(line)

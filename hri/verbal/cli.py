@@ -1,0 +1,102 @@
+"""`hri parse` and `hri verbal train|compare`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from hri.errors import InputError
+
+verbal_app = typer.Typer(no_args_is_help=True, add_completion=False,
+                         help="Verbal command parser: train it, compare architectures.")
+
+
+def parse_command(
+    text: str = typer.Argument(None, help="The command text."),
+    file: Path = typer.Option(None, "--file", help="A text file with one command per line."),
+    audio: Path = typer.Option(None, "--audio", help="A 16-bit PCM WAV file to transcribe (pocketsphinx) and parse."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object per command."),
+    checkpoint: Path = typer.Option(None, "--checkpoint", help="Parser checkpoint (.pt with its .json); default: shipped."),
+) -> None:
+    """Parse verbal commands into task parameters (action, object, color, size, position, destination)."""
+    if sum(x is not None for x in (text, file, audio)) != 1:
+        raise InputError("give exactly one of TEXT, --file FILE or --audio FILE.wav")
+    transcripts = None
+    if file is not None:
+        try:
+            texts = [line.strip() for line in file.read_text().splitlines() if line.strip()]
+        except (OSError, UnicodeDecodeError) as err:
+            raise InputError(f"--file {file}: cannot read: {err}") from None
+    elif audio is not None:
+        if not audio.is_file():
+            raise InputError(f"--audio {audio}: no such file")
+        from hri.verbal.speech import SpeechRecognizer
+
+        texts = transcripts = [SpeechRecognizer().transcribe(audio)]
+    else:
+        texts = [text]
+    from hri.verbal.parser import CommandParser
+    from hri.verbal.queue import CommandQueue
+
+    parsed = CommandParser.load(checkpoint).parse_many(texts)
+    if as_json:
+        for i, cmd in enumerate(parsed):
+            row = cmd.to_dict()
+            if transcripts is not None:
+                row["transcript"] = transcripts[i]
+            typer.echo(json.dumps(row))
+        return
+    queue = CommandQueue()
+    for t, cmd in zip(texts, parsed):
+        queue.push(cmd, t)
+    if transcripts is not None:
+        typer.echo(f"transcript: {transcripts[0]!r}")
+    typer.echo(queue.table())
+
+
+@verbal_app.command("train")
+def train_command(
+    out: Path = typer.Option(Path("hri/verbal/data/parser.pt"), help="Checkpoint to write (.pt + .json)."),
+    cell: str = typer.Option("lstm", help="rnn, gru or lstm."),
+    bidirectional: bool = typer.Option(True, "--bi/--uni"),
+    epochs: int = typer.Option(6, min=1),
+    samples: int = typer.Option(154_065, min=1000, help="Generated commands (train + both test splits)."),
+    hidden: int = typer.Option(96, min=4),
+    embed: int = typer.Option(64, min=4),
+    seed: int = typer.Option(0),
+) -> None:
+    """Train the command network on the generated dataset and save the checkpoint."""
+    from hri.verbal.train import TrainConfig, save_checkpoint, train
+
+    config = TrainConfig(cell=cell, bidirectional=bidirectional, epochs=epochs, n_samples=samples,
+                         hidden_dim=hidden, embed_dim=embed, seed=seed)
+    result = train(config, progress=lambda r: typer.echo(
+        f"epoch {r['epoch']}: loss {r['loss']:.4f}  exact match random {r['exact_match.random']:.4f}  "
+        f"held-out {r['exact_match.heldout_templates']:.4f}  ({r['seconds']:.0f} s)"))
+    pt, meta = save_checkpoint(result, out)
+    m = result.metrics
+    typer.echo(f"{result.n_params} parameters; exact match random {m['random']['exact_match']:.4f} "
+               f"held-out families {m['heldout_templates']['exact_match']:.4f}; wrote {pt} and {meta}")
+
+
+@verbal_app.command("compare")
+def compare_command(
+    out: Path = typer.Option(..., help="Directory for comparison.json, comparison.png, comparison.md."),
+    samples: int = typer.Option(60_000, min=1000, help="Generated commands for every model."),
+    epochs: int = typer.Option(4, min=1),
+    hidden: int = typer.Option(96, min=4),
+    seed: int = typer.Option(0),
+) -> None:
+    """Train RNN, GRU and LSTM (uni- and bidirectional) with the same budget and compare them."""
+    from hri.verbal.compare import compare_architectures, comparison_markdown, write_comparison
+    from hri.verbal.train import TrainConfig
+
+    result = compare_architectures(TrainConfig(n_samples=samples, epochs=epochs, hidden_dim=hidden, seed=seed),
+                                   progress=lambda name, r: typer.echo(
+                                       f"{name} epoch {r['epoch']}: loss {r['loss']:.4f} "
+                                       f"random {r['exact_match.random']:.4f} held-out {r['exact_match.heldout_templates']:.4f}"))
+    paths = write_comparison(result, out)
+    typer.echo(comparison_markdown(result))
+    typer.echo("wrote " + ", ".join(str(p) for p in paths.values()))

@@ -1,0 +1,76 @@
+"""Suite `fusion`: its cases, the paper rows through the suite, scoring, and one rendered scene."""
+
+import os
+
+import pytest
+
+from evaluation.suite import SuiteOptions
+from evaluation.suites import fusion
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+
+def test_cases_are_deterministic_and_quick_is_a_subset():
+    full, quick = fusion.SUITE.cases(SuiteOptions()), fusion.SUITE.cases(SuiteOptions(quick=True))
+    assert full == fusion.SUITE.cases(SuiteOptions())
+    ids = [c["case_id"] for c in full]
+    assert len(set(ids)) == len(ids) and sum(c["kind"] == "paper" for c in full) == 14
+    assert {c["case_id"] for c in quick} < set(ids)
+    e2e = [c for c in quick if c["kind"] == "e2e"]
+    assert {c["cue"] for c in e2e} == {"pointing", "gaze", "none"} and any(c["truth"] == "feedback" for c in e2e)
+
+
+def _e2e_row(cue, truth, got, got_text=None):
+    return {"kind": "e2e", "case_id": f"e2e/{cue}-{truth}-{got}", "cue": cue, "target": None, "command": "c",
+            "transcript": "c", "transcript_exact": True, "detected_all": True, "pointing_state": "-",
+            "pointed": None, "gaze_state": None, "gazed": None, "gazed_truth": None, "truth": truth, "ambiguous": truth == "feedback",
+            "got": got, "correct": got == truth, "got_from_text": got_text or got,
+            "correct_from_text": (got_text or got) == truth, "reason": None, "render_ms": 1.0, "detect_ms": 1.0,
+            "cues_ms": 1.0, "speech_ms": 1.0, "fuse_ms": 1.0}
+
+
+def test_summary_scores_objects_and_ambiguity_separately(tmp_path):
+    rows = [_e2e_row("pointing", "a", "a"), _e2e_row("none", "b", "feedback", "b"), _e2e_row("none", "a", "no action (a)"),
+            _e2e_row("none", "feedback", "feedback"), _e2e_row("none", "feedback", "a", "feedback")]
+    s = fusion.SUITE.summarize(rows, SuiteOptions())
+    assert s["e2e_accuracy"] == pytest.approx(1 / 3) and s["e2e_accuracy_from_text"] == pytest.approx(2 / 3)
+    assert s["ambiguity_detected_rate"] == 0.5 and s["ambiguity_detected_rate_from_text"] == 1.0
+    assert s["e2e_accuracy_by_cue"] == {"none": 0.0, "pointing": 1.0} and s["e2e_ambiguous_cases"] == 2
+    report = fusion.SUITE.report(rows, s, tmp_path)
+    assert report.count("| e2e/") == 5 and "WRONG" in report
+
+
+def test_outcome_of_a_missing_action():
+    from hri.fusion import NEED_ACTION, NEED_OBJECT, Feedback
+
+    assert fusion._outcome(Feedback(NEED_ACTION, "no action", ("a",))) == "no action (a)"
+    assert fusion._outcome(Feedback(NEED_ACTION, "no action", ("a", "b"))) == "feedback"
+    assert fusion._outcome(Feedback(NEED_OBJECT, "2 objects")) == "feedback"
+
+
+@pytest.fixture(scope="module")
+def vision():
+    from hri.landmarks.pose import PoseLandmarker
+    from hri.perception import ObjectDetector, Template
+    from hri.pointing import PointingClassifier
+
+    textures = fusion._textures()
+    templates = [Template.from_file(o.name, textures[o.name], o.width_m, o.height_m) for o in fusion.E2E_OBJECTS]
+    return {"detector": ObjectDetector(templates, pose="paper"), "pose": PoseLandmarker(),
+            "pointing": PointingClassifier(min_visibility=fusion.POINTING_MIN_VISIBILITY)}
+
+
+def test_rendered_pointing_scene_fuses_to_the_pointed_object(vision):
+    from hri.fusion import Fuser
+    from hri.verbal.command import ParsedCommand
+
+    case = {"cue": "pointing", "target": "tea_box", "seed": 3}
+    seen = fusion._observe(case, vision)
+    assert sorted(o.id for o in seen["objects"]) == sorted(o.name for o in fusion.E2E_OBJECTS)
+    assert seen["pointed"] == "tea_box", seen["pointing_state"]
+    # speech names the other box: pointing wins
+    task = Fuser().fuse(seen["objects"], ParsedCommand(action="give", object="box", color="orange"), seen["pointed"])
+    assert task.object_id == "tea_box" and task.conflicts
+    # without the gesture the same words pick the cracker box, in the image frame "left" too
+    alone = Fuser().fuse(seen["objects"], ParsedCommand(action="give", object="box", position="left"))
+    assert alone.object_id == "cracker_box"

@@ -1,0 +1,54 @@
+import cv2
+import numpy as np
+import pytest
+
+from hri.errors import InputError
+from hri.perception.features import DESCRIPTORS, AsiftFeatures, _affine_view, make_features
+
+
+def test_surf_explains_the_patent():
+    with pytest.raises(InputError, match="patented.*OpenCV's pip wheels"):
+        make_features("surf")
+
+
+@pytest.mark.parametrize("name", [d for d in DESCRIPTORS if d not in ("kaze", "asift")])
+def test_every_descriptor_describes_a_photo(name, astronaut):
+    ext = make_features(name)
+    f = ext.describe_template(astronaut.gray)
+    assert len(f) > 100 and f.descriptors.shape[0] == len(f)
+    assert f.binary == (name in ("akaze", "brisk", "orb")) and f.descriptors.dtype == (np.uint8 if f.binary else np.float32)
+    w, h = astronaut.size_px
+    assert f.xy.min() >= -1 and f.xy[:, 0].max() <= w and f.xy[:, 1].max() <= h  # full-size template pixels
+    empty = ext.describe(np.zeros((100, 100), np.uint8))
+    assert len(empty) == 0 and empty.descriptors.shape[1] == f.descriptors.shape[1]
+
+
+def test_parameters_reach_opencv_and_unknown_ones_are_rejected(astronaut):
+    few = make_features("orb", nfeatures=50).describe(astronaut.gray)
+    assert len(few) <= 50
+    with pytest.raises(InputError, match="unknown parameter"):
+        make_features("sift", threshold=3)
+
+
+def test_asift_view_keypoints_map_back_to_template_points(astronaut):
+    """A corner detected in a simulated view lands on the same template location."""
+    gray = cv2.resize(astronaut.gray, (256, 256), interpolation=cv2.INTER_AREA)
+    corners = cv2.goodFeaturesToTrack(gray, 200, 0.05, 8).reshape(-1, 2)
+    for tilt, phi in [(2.0, 36.0), (2 * 2**0.5, 127.3)]:
+        view, mask, A_inv = _affine_view(gray, tilt, phi)
+        # The view's own corners, mapped back, sit near template corners.
+        found = cv2.goodFeaturesToTrack(view, 100, 0.05, 8, mask=mask).reshape(-1, 2) @ A_inv[:, :2].T + A_inv[:, 2]
+        dist = np.linalg.norm(found[:, None] - corners[None], axis=2).min(axis=1)
+        assert np.median(dist) < 1.5 * tilt
+
+
+def test_asift_views_and_template_description(astronaut):
+    ext = AsiftFeatures(tilts=(1.0, 2.0), rotation_step_deg=72.0, template_max_side=192)
+    assert ext.views() == [(1.0, 0.0), (2.0, 0.0), (2.0, 36.0), (2.0, 72.0), (2.0, 108.0), (2.0, 144.0)]
+    f = ext.describe_template(astronaut.gray)
+    plain = make_features("sift", template_max_side=192).describe_template(astronaut.gray)
+    assert len(f) > 3 * len(plain)
+    w, h = astronaut.size_px
+    assert f.xy.min() > -5 and f.xy[:, 0].max() < w + 5 and f.xy[:, 1].max() < h + 5
+    with pytest.raises(InputError, match="tilts"):
+        AsiftFeatures(tilts=(0.5,))

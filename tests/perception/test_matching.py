@@ -1,0 +1,79 @@
+import numpy as np
+import pytest
+
+from hri.perception.features import Features
+from hri.perception.matching import FeatureMatcher
+from hri.errors import InputError
+
+
+def feats(xy, desc):
+    return Features(np.asarray(xy, float), np.asarray(desc, np.float32), binary=False)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(0)
+
+
+@pytest.mark.parametrize("strategy", ["per_template", "shared"])
+def test_ratio_test_skips_copies_of_the_same_template_point(strategy, rng):
+    """Two descriptors of one template point (asift views, SIFT orientations) do not veto each other."""
+    base = rng.normal(size=(40, 16)).astype(np.float32)
+    xy = rng.uniform(0, 300, size=(40, 2))
+    # Every point appears twice, the copy slightly perturbed and 0.5 px away (another simulated view).
+    template = feats(np.vstack([xy, xy + 0.5]), np.vstack([base, base + 0.01 * rng.normal(size=base.shape)]))
+    frame = feats(np.zeros((40, 2)), base + 0.02 * rng.normal(size=base.shape))
+    m = FeatureMatcher(strategy, knn=4).fit([template]).match(frame)[0]
+    assert len(m) == 40
+    # A plain Lowe ratio over the two nearest neighbours would reject every one of them.
+    m_plain = FeatureMatcher(strategy, knn=4, same_point_px=-1.0).fit([template]).match(frame)[0]
+    assert len(m_plain) <= 2
+
+
+def test_shared_index_ratio_is_within_each_template(rng):
+    """Two objects with the same texture: a shared index must not let them suppress each other."""
+    desc = rng.normal(size=(50, 32)).astype(np.float32)
+    xy = rng.uniform(0, 200, size=(50, 2))
+    a, b = feats(xy, desc), feats(xy, desc + 0.001)
+    frame = feats(np.zeros((50, 2)), desc + 0.01 * rng.normal(size=desc.shape))
+    shared = FeatureMatcher("shared").fit([a, b]).match(frame)
+    per = FeatureMatcher("per_template").fit([a, b]).match(frame)
+    assert [len(m) for m in shared] == [len(m) for m in per] == [50, 50]
+    for ms, mp in zip(shared, per):
+        np.testing.assert_array_equal(ms.template_idx, mp.template_idx)
+        np.testing.assert_array_equal(ms.frame_idx, mp.frame_idx)
+        np.testing.assert_array_equal(ms.template_idx, np.arange(50))  # indices local to each template
+
+
+def test_binary_hamming_bf_and_lsh(rng):
+    desc = rng.integers(0, 256, size=(300, 32), dtype=np.uint8)
+    template = Features(rng.uniform(0, 100, (300, 2)), desc, binary=True)
+    noisy = desc.copy()
+    noisy[:, 0] ^= 1  # one bit flipped: the true neighbour is 1 bit away, the next ~128
+    frame = Features(np.zeros((300, 2)), noisy, binary=True)
+    for index in ("bf", "lsh"):
+        m = FeatureMatcher("shared", binary_index=index).fit([template]).match(frame)[0]
+        assert len(m) >= (300 if index == "bf" else 250)
+        np.testing.assert_array_equal(m.template_idx, m.frame_idx)
+
+
+def test_empty_inputs_and_bad_parameters(rng):
+    template = feats(rng.uniform(0, 10, (5, 2)), rng.normal(size=(5, 8)))
+    empty = feats(np.zeros((0, 2)), np.zeros((0, 8)))
+    for strategy in ("shared", "per_template"):
+        assert len(FeatureMatcher(strategy).fit([template, empty]).match(empty)[0]) == 0
+        assert len(FeatureMatcher(strategy).fit([empty]).match(template)[0]) == 0
+    with pytest.raises(InputError):
+        FeatureMatcher(ratio=1.5)
+    with pytest.raises(InputError):
+        FeatureMatcher(binary_index="kd")
+
+
+def test_matching_is_deterministic(rng):
+    desc = rng.normal(size=(2000, 64)).astype(np.float32)
+    template = feats(rng.uniform(0, 500, (2000, 2)), desc)
+    frame = feats(np.zeros((500, 2)), desc[:500] + 0.3 * rng.normal(size=(500, 64)))
+    a = FeatureMatcher("shared", seed=3).fit([template]).match(frame)[0]
+    b = FeatureMatcher("shared", seed=3).fit([template]).match(frame)[0]
+    np.testing.assert_array_equal(a.template_idx, b.template_idx)
+    np.testing.assert_array_equal(a.frame_idx, b.frame_idx)
