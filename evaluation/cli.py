@@ -29,6 +29,9 @@ app.command("fuse")(fuse_command)
 from hri.perception.cli import detect_command  # noqa: E402
 
 app.command("detect")(detect_command)
+from evaluation.suites.uoi import uoi_data_command  # noqa: E402
+
+app.command("uoi-data")(uoi_data_command)
 from hri.pointing.cli import point_command  # noqa: E402
 
 app.command("point")(point_command)

@@ -27,14 +27,18 @@ class MetricChange:
     lower_is_better: bool
     pct: float | None
     regression: bool
+    in_a: bool = True
+    in_b: bool = True
 
     @property
     def status(self) -> str:
-        if self.a is None:
+        if not self.in_a:
             return "added"
-        if self.b is None:
+        if not self.in_b:
             return "removed"
-        return "REGRESSION" if self.regression else "ok"
+        if self.regression:
+            return "REGRESSION"
+        return "ok" if self.a is not None and self.b is not None else "no value"
 
 
 def load_summary(run: Path) -> dict:
@@ -99,7 +103,7 @@ def compare_summaries(a: dict, b: dict, tolerance_pct: float = 5.0, skip_timing:
                 regression = worse > tolerance_pct
             elif va is not None and vb is None:
                 regression = True
-        out.append(MetricChange(key, va if key in fa else None, vb if key in fb else None, low, pct, regression))
+        out.append(MetricChange(key, va, vb, low, pct, regression, key in fa, key in fb))
     return out
 
 

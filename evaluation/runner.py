@@ -176,7 +176,13 @@ def _execute(store: ResultStore, name: str, ref: str, todo: list[dict], options:
 
     if pool is None:
         for group in groups:
-            commit(_run_group(ref, group, options))
+            try:
+                results = _run_group(ref, group, options)
+            except InputError:
+                raise
+            except Exception as err:
+                raise RuntimeError(f"suite {name}: case {group[0]['case_id']} failed: {err}") from err
+            commit(results)
         return
     pending = {}
     it = iter(groups)
@@ -190,6 +196,8 @@ def _execute(store: ResultStore, name: str, ref: str, todo: list[dict], options:
             group = pending.pop(fut)
             try:
                 commit(fut.result())
+            except InputError:
+                raise
             except Exception as err:
                 raise RuntimeError(f"suite {name}: case {group[0]['case_id']} failed: {err}") from err
             nxt = next(it, None)

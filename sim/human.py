@@ -294,8 +294,14 @@ class Person:
         return self.world.data.site_xpos[self._id(mujoco.mjtObj.mjOBJ_SITE, part)].copy()
 
     def _set(self, joint: str, value_rad: float) -> None:
+        m = self.world.model
         j = self._id(mujoco.mjtObj.mjOBJ_JOINT, joint)
-        self.world.data.qpos[self.world.model.jnt_qposadr[j]] = value_rad
+        if m.jnt_limited[j]:
+            lo, hi = m.jnt_range[j]
+            if not lo - 1e-9 <= value_rad <= hi + 1e-9:
+                raise SceneError(f"Person[{self.name}]: joint {joint} = {np.degrees(value_rad):.1f} deg is outside "
+                                 f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}] deg")
+        self.world.data.qpos[m.jnt_qposadr[j]] = value_rad
 
     def _get(self, joint: str) -> float:
         j = self._id(mujoco.mjtObj.mjOBJ_JOINT, joint)

@@ -88,15 +88,24 @@ def incidence_angle(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     a = ((np.arange(1, w - 1, dtype=np.float32) - np.float32(K[0, 2])) / f)[None, :]
     b = ((np.arange(1, h - 1, dtype=np.float32) - np.float32(K[1, 2])) / np.float32(K[1, 1]))[:, None]
     z = depth.astype(np.float32, copy=False)
-    zc = z[1:-1, 1:-1]
-    zu = (z[1:-1, 2:] - z[1:-1, :-2]) * np.float32(0.5)
-    zv = (z[2:, 1:-1] - z[:-2, 1:-1]) * np.float32(0.5)
-    nz = a * zu + b * zv + zc / f
+    zc = z[1:-1, 1:-1] / f
+    zu = np.subtract(z[1:-1, 2:], z[1:-1, :-2])
+    zu *= np.float32(0.5)
+    zv = np.subtract(z[2:, 1:-1], z[:-2, 1:-1])
+    zv *= np.float32(0.5)
+    nz = a * zu
+    nz += b * zv
+    nz += zc
+    norm2 = np.square(zu, out=zu)
+    norm2 += np.square(zv, out=zv)
+    norm2 += np.square(nz, out=nz)
+    norm2 *= a * a + b * b + np.float32(1.0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        cos = (zc / f) / np.sqrt((zu * zu + zv * zv + nz * nz) * (a * a + b * b + np.float32(1.0)))
+        np.sqrt(norm2, out=norm2)
+        cos = np.divide(zc, norm2, out=zc)
+    np.clip(cos, 0.0, 1.0, out=cos)
     theta = np.full((h, w), np.pi / 2, np.float32)
-    inner = np.arccos(np.clip(cos, 0.0, 1.0))
-    theta[1:-1, 1:-1] = np.where(np.isfinite(inner), inner, np.float32(np.pi / 2))
+    theta[1:-1, 1:-1] = np.nan_to_num(np.arccos(cos, out=cos), nan=np.pi / 2)
     return theta
 
 

@@ -93,6 +93,8 @@ class World:
         except ValueError as err:
             where = scene.path or "scene"
             raise SceneError(f"{where}: MuJoCo cannot build the scene: {' '.join(str(err).split())}") from None
+        if self.model.ngeom >= 65535:
+            raise SceneError(f"{scene.path or 'scene'}: too many geoms ({self.model.ngeom}) for segmentation")
         self.data = mujoco.MjData(self.model)
         self.K = intrinsics(self.sensor.width_px, self.sensor.height_px, self.sensor.fovy_deg)
         self._cam_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, robot.CAMERA_NAME)
@@ -226,7 +228,7 @@ class World:
         mujoco.Renderer's depth mode and segmentation mode render the identical pass (segment and
         id-colour flags on) and read one buffer each; here the pass is rendered once through the
         same renderer's context and both buffers are read, with the renderer's own conversions:
-        reversed-Z depth to metres along the optical axis and the id colours to geom ids.
+        reversed-Z depth to metres along the optical axis (in float32, within 1e-6 relative of its float64) and the id colours to geom ids.
         """
         r = self._renderer
         h, w = r.height, r.width
@@ -243,14 +245,16 @@ class World:
         far, near = np.float32(self.model.vis.map.zfar * extent), np.float32(self.model.vis.map.znear * extent)
         c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
         d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
-        depth = (d / (buffer[::-1].astype(np.float64) + c)).astype(np.float32)  # EGL images are bottom-up
-        c3 = colours[::-1].astype(np.int32)
-        segid = c3[..., 0] + (c3[..., 1] << 8) + (c3[..., 2] << 16)  # 0 = background, else geom segid + 1
-        lut = np.zeros(r.scene.ngeom + 2, np.int32)
+        depth = buffer[::-1] + c  # EGL images are bottom-up
+        np.divide(d, depth, out=depth)
+        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0
+        segid = colours[::-1, :, 0].astype(np.uint16)
+        segid |= colours[::-1, :, 1].astype(np.uint16) << 8
+        lut = np.zeros(65536, np.int32)
         for g in r.scene.geoms[: r.scene.ngeom]:
             if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
                 lut[g.segid + 1] = g.objid + 1
-        return lut[np.minimum(segid, len(lut) - 1)], depth
+        return lut[segid], depth
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
         T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)

@@ -72,9 +72,9 @@ class MultiObjectSuite:
     def run_case(self, case: dict, options: SuiteOptions) -> dict:
         frame, names = _render(case)
         detector = _detector(case["scene"], case["descriptor"], case["matcher"], names)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = detector.run(frame.rgb, frame.depth, frame.K)
-        time_ms = (time.perf_counter() - t0) * 1000.0
+        time_ms, cpu_ms = (time.perf_counter() - t0) * 1000.0, (time.process_time() - c0) * 1000.0
         found = 0
         for name in names:
             dets = [d for d in result.detections if d.name == name]
@@ -83,7 +83,7 @@ class MultiObjectSuite:
         row = {k: case[k] for k in ("case_id", "count", "repeat", "matcher", "descriptor")}
         row.update({
             "recognised": found, "recall": found / len(names), "detections": len(result.detections),
-            "time_ms": time_ms,
+            "time_ms": time_ms, "cpu_ms": cpu_ms,
             **{f"{stage}_ms": v for stage, v in result.timings_ms.items() if stage != "total"},
         })
         return row
@@ -95,13 +95,16 @@ class MultiObjectSuite:
         for m in MATCHERS:
             mine = [r for r in rows if r["matcher"] == m]
             t = {str(k): scoring.median(r["time_ms"] for r in mine if r["count"] == k) for k in counts}
+            cpu = {str(k): scoring.median(r["cpu_ms"] for r in mine if r["count"] == k) for k in counts}
             rec = {str(k): float(np.mean([r["recall"] for r in mine if r["count"] == k])) for k in counts}
             first, last = str(counts[0]) if counts else None, str(counts[-1]) if counts else None
             out[m] = {
                 "time_ms": t,
+                "cpu_ms": cpu,
                 "recall": rec,
                 "recall_mean": float(np.mean([r["recall"] for r in mine])) if mine else math.nan,
                 "time_growth": t[last] / t[first] if counts and t[first] > 0 else math.nan,
+                "cpu_ms_growth": cpu[last] / cpu[first] if counts and cpu[first] > 0 else math.nan,
             }
         return out
 
@@ -115,17 +118,20 @@ class MultiObjectSuite:
             f"{summary['descriptor']}, median over {summary['repeats']} noise seeds per k. Time = `ObjectDetector.run` "
             "wall time (features, matching, homography, `paper` pose) in one worker process on a shared 2-core "
             "machine (noisy; inflated when other work runs). Recall = objects found with mean corner error <= 5 px.", "",
-            "| objects | ours per_template (s) | ours shared (s) | paper SIFT (s) | paper SURF (s) | recall per_template | recall shared |",
-            "| --- | --- | --- | --- | --- | --- | --- |",
+            "| objects | per_template wall (s) | per_template CPU (s) | shared wall (s) | shared CPU (s) "
+            "| paper SIFT (s) | paper SURF (s) | recall per_template | recall shared |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
         ]
-        for k in counts:
-            paper = PAPER_TABLE2.get(k, (math.nan, math.nan))
-            pt, sh = summary["per_template"], summary["shared"]
-            lines.append(f"| {k} | {pt['time_ms'][str(k)] / 1000:.3f} | {sh['time_ms'][str(k)] / 1000:.3f} | "
-                         f"{paper[0]:.2f} | {paper[1]:.2f} | {pt['recall'][str(k)]:.2f} | {sh['recall'][str(k)]:.2f} |")
-        lines += ["", f"Growth from {counts[0]} to {counts[-1]} objects: per_template "
-                  f"{summary['per_template']['time_growth']:.2f}x, shared {summary['shared']['time_growth']:.2f}x "
-                  f"(paper SIFT {PAPER_TABLE2[6][0] / PAPER_TABLE2[1][0]:.1f}x from 1 to 6).", ""]
+        pt, sh = summary["per_template"], summary["shared"]
+        for k in map(str, counts):
+            paper = PAPER_TABLE2.get(int(k), (math.nan, math.nan))
+            lines.append(f"| {k} | {pt['time_ms'][k] / 1000:.3f} | {pt['cpu_ms'][k] / 1000:.3f} | "
+                         f"{sh['time_ms'][k] / 1000:.3f} | {sh['cpu_ms'][k] / 1000:.3f} | {paper[0]:.2f} | {paper[1]:.2f} | "
+                         f"{pt['recall'][k]:.2f} | {sh['recall'][k]:.2f} |")
+        lines += ["", f"Growth from {counts[0]} to {counts[-1]} objects (CPU time): per_template "
+                  f"{pt['cpu_ms_growth']:.2f}x, shared {sh['cpu_ms_growth']:.2f}x "
+                  f"(paper SIFT {PAPER_TABLE2[6][0] / PAPER_TABLE2[1][0]:.1f}x from 1 to 6). CPU time is the worker's "
+                  "process time during the call, far less sensitive than wall time to other load on the machine.", ""]
         lines += [f"![multi_object_time.png]({_plot(summary, Path(out_dir))})", ""]
         return "\n".join(lines)
 
@@ -139,7 +145,8 @@ def _plot(summary: dict, out_dir: Path) -> str:
     counts = summary["counts"]
     fig, ax = plt.subplots(figsize=(6, 4))
     for m in MATCHERS:
-        ax.plot(counts, [summary[m]["time_ms"][str(k)] for k in counts], marker="o", label=f"ours, {m}")
+        ax.plot(counts, [summary[m]["time_ms"][str(k)] for k in counts], marker="o", label=f"ours, {m}, wall")
+        ax.plot(counts, [summary[m]["cpu_ms"][str(k)] for k in counts], marker="o", ls="-.", label=f"ours, {m}, CPU")
     ks = sorted(PAPER_TABLE2)
     ax.plot(ks, [PAPER_TABLE2[k][0] * 1000 for k in ks], "k--", marker="s", ms=4, label="paper SIFT")
     ax.plot(ks, [PAPER_TABLE2[k][1] * 1000 for k in ks], "k:", marker="^", ms=4, label="paper SURF")

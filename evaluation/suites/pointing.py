@@ -45,6 +45,8 @@ REPEATS = 8  # per (distance, pointing preset, hand); not-pointing frames: 2 * R
 QUICK_REPEATS = 1  # --quick: 5 pointing frames (one hand per preset) + 1 not pointing per distance
 OOI_REPEATS = 3  # per (object, hand, bent)
 QUICK_OOI_REPEATS = 1  # --quick: one arm shape per (object, hand)
+TIMING_FRAMES = 20
+QUICK_TIMING_FRAMES = 5
 KEYPOINT_NOISE_PX = 3.0
 JITTER_DEG = 12.0
 CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0)
@@ -162,9 +164,16 @@ class PointingSuite:
                         out.append(dict(case_id=cid, part="ooi", target=obj[0], hand=hand, bent=bent,
                                         bearing_deg=float(rng.uniform(-3, 3)), yaw_deg=float(rng.uniform(-10, 10)),
                                         seed=_seed(options.seed, cid, "s")))
+        for r in range(QUICK_TIMING_FRAMES if options.quick else TIMING_FRAMES):
+            cid = f"timing/{r}"
+            out.append(dict(case_id=cid, part="timing", distance_m=DISTANCES[r % len(DISTANCES)],
+                            preset=POINTING_PRESETS[r % len(POINTING_PRESETS)], hand=HANDS[r % 2],
+                            seed=_seed(options.seed, cid)))
         return out
 
     def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        if case["part"] == "timing":
+            return _timing_case(case)
         from hri.landmarks import BodyKeypoints, Keypoint
         from hri.pointing import PointingClassifier, object_of_interest
 
@@ -181,7 +190,8 @@ class PointingSuite:
         t0 = time.perf_counter()
         frame = world.render(seed=case["seed"], noise=True)
         t1 = time.perf_counter()
-        found = _landmarker().detect(frame.rgb)
+        body, found_by = _landmarker().search(frame.rgb)
+        found = [] if body is None else [body]
         t2 = time.perf_counter()
         truth = person.truth(frame)
         gt_body = BodyKeypoints.from_dict(truth.points_px)
@@ -195,7 +205,7 @@ class PointingSuite:
         t4 = time.perf_counter()
         index_lines = {"kp": clf_index.classify(noisy), "mp": clf_index.classify(found[0]) if found else None}
         row = dict(case_id=case["case_id"], part=case["part"], distance_m=distance, preset=truth.preset,
-                   hand=truth.pointing_hand, bent=truth.bent, detected=bool(found),
+                   hand=truth.pointing_hand, bent=truth.bent, detected=bool(found), found_by=found_by,
                    render_ms=(t1 - t0) * 1000, pose_ms=(t2 - t1) * 1000, classify_ms=(t4 - t3) * 1000)
         for src, res in results.items():
             for h in HANDS:
@@ -217,6 +227,8 @@ class PointingSuite:
     # ---- summary ------------------------------------------------------------------------------
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        timing_rows = [r for r in rows if r["part"] == "timing"]
+        rows = [r for r in rows if r["part"] != "timing"]
         t5 = [r for r in rows if r["part"] == "table5"]
         out: dict = {"mediapipe": {}, "keypoints": {}, "table5": {}}
         for d in DISTANCES:
@@ -247,6 +259,9 @@ class PointingSuite:
             "render_pose_ms_median": _pct(total, 50),
             "render_pose_ms_p95": _pct(total, 95),
             "classify_ms_median": _pct([r["classify_ms"] for r in rows], 50),
+            "rgb_render_ms_median": _pct([r["rgb_render_ms"] for r in timing_rows], 50),
+            "rgb_render_pose_ms_median": _pct([r["rgb_render_ms"] + r["pose_ms"] for r in timing_rows], 50),
+            "rgb_render_pose_ms_p95": _pct([r["rgb_render_ms"] + r["pose_ms"] for r in timing_rows], 95),
         }
         det = [r for r in t5 if r["detected"]]
         out["keypoint_error_px_median"] = {
@@ -280,6 +295,9 @@ class PointingSuite:
             lines.append(f"| {k} | {pa[0]:g} | {pa[1]:g} | {pa[2]:g} | {_f(m['accuracy'])} | {_f(m['precision'])} | "
                          f"{_f(m['recall'])} | {_f(m['detection_rate'])} | {_f(summary['keypoint_error_px_median'][k], 1)} | "
                          f"{_f(g['accuracy'])} | {_f(g['precision'])} | {_f(g['recall'])} |")
+        lines += ["", "Frames where MediaPipe needed the mirrored image or a zoomed window (`PoseLandmarker.search`): "
+                  + ", ".join(f"{dkey(d)} m {_f(summary['table5'][dkey(d)]['mediapipe']['retry_rate'])}" for d in DISTANCES)
+                  + "."]
         lines += ["", f"Frames: {summary['frames']} (x2 hand samples). Counts per distance (MediaPipe): " + "; ".join(
             f"{dkey(d)}: TP {summary['table5'][dkey(d)]['mediapipe']['tp']} FP {summary['table5'][dkey(d)]['mediapipe']['fp']} "
             f"TN {summary['table5'][dkey(d)]['mediapipe']['tn']} FN {summary['table5'][dkey(d)]['mediapipe']['fn']}"
@@ -298,11 +316,36 @@ class PointingSuite:
                       f"(keypoints {_f(summary['ooi_accuracy_index_keypoints'])}; middle object "
                       f"{_f(summary['ooi_by_object']['cheez-it']['mediapipe_index'])})."]
         t = summary["timing"]
-        lines += ["", f"Timing (shared 2-core machine, noisy): render {_f(t['render_ms_median'], 1)} ms, MediaPipe "
-                  f"{_f(t['pose_ms_median'], 1)} ms, render + pose median {_f(t['render_pose_ms_median'], 1)} ms "
-                  f"(p95 {_f(t['render_pose_ms_p95'], 1)} ms), classification {_f(t['classify_ms_median'], 3)} ms.",
+        lines += ["", f"Timing (shared 2-core machine, noisy), medians: an RGB-only {CAMERA['width_px']}x"
+                  f"{CAMERA['height_px']} render + MediaPipe search {_f(t['rgb_render_pose_ms_median'], 1)} ms (p95 "
+                  f"{_f(t['rgb_render_pose_ms_p95'], 1)} ms; render alone {_f(t['rgb_render_ms_median'], 1)} ms); "
+                  f"the suite's `World.render` (RGB + depth + segmentation + masks + noise) {_f(t['render_ms_median'], 1)} ms "
+                  f"+ MediaPipe {_f(t['pose_ms_median'], 1)} ms; classification {_f(t['classify_ms_median'], 3)} ms.",
                   "", f"![pointing accuracy by distance]({plot})", ""]
         return "\n".join(lines)
+
+
+def _timing_case(case: dict) -> dict:
+    """Render RGB only (its own renderer on the Table-5 world) and run MediaPipe: the per-frame
+    cost of the live pipeline, without the ground-truth passes `World.render` adds."""
+    import mujoco
+
+    world, person = _cached_world(False)
+    if "rgb_renderer" not in _CACHE:
+        _CACHE["rgb_renderer"] = mujoco.Renderer(world.model, CAMERA["height_px"], CAMERA["width_px"])
+    renderer = _CACHE["rgb_renderer"]
+    person.place(case["distance_m"])
+    person.set_arm_preset(case["preset"], case["hand"])
+    from sim.builders.robot import CAMERA_NAME
+
+    cam = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_CAMERA, CAMERA_NAME)
+    t0 = time.perf_counter()
+    renderer.update_scene(world.data, camera=cam)
+    rgb = renderer.render()
+    t1 = time.perf_counter()
+    _landmarker().search(rgb)
+    t2 = time.perf_counter()
+    return dict(case_id=case["case_id"], part="timing", rgb_render_ms=(t1 - t0) * 1000, pose_ms=(t2 - t1) * 1000)
 
 
 def _table5_stats(rows: list[dict], src: str) -> dict:
@@ -326,6 +369,7 @@ def _table5_stats(rows: list[dict], src: str) -> dict:
         "recall": tp / (tp + fn) if tp + fn else None,
         "tp": tp, "fp": fp, "tn": tn, "fn": fn,
         "detection_rate": _mean([r["detected"] for r in rows]),
+        "retry_rate": _mean([r["found_by"] not in ("full", "none") for r in rows]),
         "kind_accuracy": kind_ok / kind_n if kind_n else None,
     }
 
@@ -357,16 +401,17 @@ def _plot(summary: dict, out_dir: Path) -> str:
     keys = [dkey(d) for d in DISTANCES]
     x = np.arange(len(keys))
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 3.6))
-    for i, (label, vals) in enumerate((
+    series = (
         ("paper (AlphaPose)", [PAPER_TABLE5[k][0] for k in keys]),
         ("MediaPipe", [summary["table5"][k]["mediapipe"]["accuracy"] or 0 for k in keys]),
         ("GT keypoints + noise", [summary["table5"][k]["keypoints"]["accuracy"] or 0 for k in keys]),
-    )):
+    )
+    for i, (label, vals) in enumerate(series):
         ax.bar(x + (i - 1) * 0.27, vals, 0.27, label=label)
     ax.set_xticks(x, keys)
     ax.set_xlabel("distance (m)")
     ax.set_ylabel("accuracy")
-    ax.set_ylim(min(0.8, ax.get_ylim()[0]), 1.02)
+    ax.set_ylim(min(0.9, min(min(v) for _, v in series) - 0.02), 1.005)
     ax.legend(fontsize=8, loc="lower left")
     ax.set_title("Table 5 accuracy")
     ax2.plot(keys, [summary["keypoint_error_px_median"][k] or np.nan for k in keys], "o-")

@@ -102,9 +102,9 @@ class RotationSuite:
         frame = _render(case)
         detector, templates, thickness = _detector(case["scene"], case["descriptor"])
         truth = frame.objects[case["object"]]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = detector.run(frame.rgb, frame.depth, frame.K)
-        time_ms = (time.perf_counter() - t0) * 1000.0
+        time_ms, cpu_ms = (time.perf_counter() - t0) * 1000.0, (time.process_time() - c0) * 1000.0
         ours = [d for d in result.detections if d.name == case["object"]]
         det = max(ours, key=lambda d: d.inliers) if ours else None
         row = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
@@ -119,6 +119,7 @@ class RotationSuite:
             "false_detections": len(result.detections) - len(ours),
             "visible_fraction": float(truth.visible_fraction),
             "time_ms": time_ms,
+            "cpu_ms": cpu_ms,
             "epsilon": math.nan,
         })
         for method in POSE_METHODS:
@@ -159,6 +160,7 @@ class RotationSuite:
             s["epsilon_median"] = scoring.median(r["epsilon"] for r in rec)
             s["epsilon_eq18"] = metrics.epsilon_aggregate([r["epsilon"] for r in rec])
             s["time_ms_median"] = scoring.median(r["time_ms"] for r in mine)
+            s["cpu_ms_median"] = scoring.median(r["cpu_ms"] for r in mine)
             low = [r for r in rec if r["angle_deg"] <= POSE_MAX_ANGLE]
             for m in POSE_METHODS:
                 s[m] = {

@@ -119,11 +119,12 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         f"({len(summary['angles_deg'])} angles), {summary['seeds']} noise seed(s). Recognised = right object with mean "
         f"corner error <= {scoring.RECOGNISED_CORNER_PX:g} px. Max out-of-plane = largest angle with every tested angle "
         "from 0 up to it recognised, mean +- sd over objects x signs x seeds. Times are the detector's wall time per "
-        "frame (features, matching, homography, `paper` pose), in one worker process; the machine is shared, so "
-        "they are noisy and inflated.", "",
+        "frame (features, matching, homography, `paper` pose), in one worker process, as wall time (noisy and inflated "
+        "on a shared machine) and as the process's CPU time during the call (much less sensitive to other load).", "",
         "### Table 1: ours beside the paper's", "",
-        "| descriptor | max yaw (deg) | max pitch (deg) | paper max (deg) | time (s) | paper time (s) | recognised | false det. |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| descriptor | max yaw (deg) | max pitch (deg) | paper max (deg) | time wall (s) | time CPU (s) | paper time (s) "
+        "| recognised | false det. |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for d in descriptors + [d for d in PAPER_TABLE1 if d not in descriptors]:
         paper = PAPER_TABLE1.get(d)
@@ -131,13 +132,13 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         paper_t = f"{paper[2]:.2f}" if paper else "-"
         if d not in summary:
             why = "SURF is patented and in no OpenCV pip wheel: not run" if d == "surf" else "not run"
-            lines.append(f"| {d.upper()} | {why} | | {paper_max} | | {paper_t} | | |")
+            lines.append(f"| {d.upper()} | {why} | | {paper_max} | | | {paper_t} | | |")
             continue
         s = summary[d]
         mx, sd = s["max_out_of_plane_deg"], s["max_out_of_plane_sd_deg"]
         lines.append(
             f"| {d.upper()} | {_fmt(mx['yaw'])} +- {_fmt(sd['yaw'])} | {_fmt(mx['pitch'])} +- {_fmt(sd['pitch'])} | "
-            f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {paper_t} | {_fmt(100 * s['recognition_rate'], '.0f')}% "
+            f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {_fmt(s['cpu_ms_median'] / 1000, '.3f')} | {paper_t} | {_fmt(100 * s['recognition_rate'], '.0f')}% "
             f"| {s['false_detections']} |")
     lines += [
         "", f"### Pose accuracy (recognised frames up to {POSE_MAX_ANGLE} deg, medians)", "",

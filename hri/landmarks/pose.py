@@ -40,7 +40,7 @@ class PoseLandmarker:
     min_detection_confidence: MediaPipe's person-detection threshold in [0, 1].
     crop_margin: fraction of a box's size added on each side when `detect` is given boxes.
     mirror_retry: when MediaPipe finds nobody, try once more on the mirrored image.
-    zoom_retry: when the whole image gives nobody, search half-size windows (see `_search`).
+    zoom_retry: when the whole image gives nobody, search half-size windows (see `search`).
     """
 
     def __init__(self, min_detection_confidence: float = 0.5, crop_margin: float = 0.25,
@@ -68,7 +68,7 @@ class PoseLandmarker:
         """
         img = _check_rgb(rgb)
         if boxes is None:
-            found = self._search(img)
+            found, _ = self.search(img)
             return [] if found is None else [found]
         h, w = img.shape[:2]
         out = []
@@ -81,49 +81,57 @@ class PoseLandmarker:
             cx1, cy1 = min(w, int(np.ceil(x1 + mx))), min(h, int(np.ceil(y1 + my)))
             if cx1 - cx0 < 8 or cy1 - cy0 < 8:
                 continue
-            found = self._run(np.ascontiguousarray(img[cy0:cy1, cx0:cx1]))
+            found, _ = self._run(np.ascontiguousarray(img[cy0:cy1, cx0:cx1]))
             if found is not None:
                 out.append(_shifted(found, cx0, cy0))
         return out
 
-    def _search(self, img: np.ndarray) -> BodyKeypoints | None:
-        """The whole image first; when nobody is found and zoom_retry, the 3x3 grid of half-size
-        windows (50% overlap, nearest the centre first), each upsampled 2x by MediaPipe's input
-        scaling, until one finds a person. A stand-in for a person detector (top-down pose)."""
-        found = self._run(img)
-        if found is not None or not self.zoom_retry:
-            return found
+    def search(self, rgb: np.ndarray) -> tuple[BodyKeypoints | None, str]:
+        """One person in `rgb` and how they were found: "full" (the whole image), "mirror" (the
+        mirrored whole image), "zoom" / "zoom+mirror" (a window), or "none".
+
+        When the whole image gives nobody and zoom_retry, the 3x3 grid of half-size windows (50%
+        overlap, nearest the centre first) is tried, each upsampled 2x by MediaPipe's input
+        scaling, until one finds a person: a stand-in for a person detector (top-down pose).
+        """
+        img = _check_rgb(rgb)
+        found, mirrored = self._run(img)
+        if found is not None:
+            return found, "mirror" if mirrored else "full"
+        if not self.zoom_retry:
+            return None, "none"
         h, w = img.shape[:2]
         ww, wh = w // 2, h // 2
         windows = [(x0, y0) for y0 in (0, h // 4, h - wh) for x0 in (0, w // 4, w - ww)]
         windows.sort(key=lambda c: (c[0] + ww / 2 - w / 2) ** 2 + (c[1] + wh / 2 - h / 2) ** 2)
         for x0, y0 in windows:
-            found = self._run(np.ascontiguousarray(img[y0:y0 + wh, x0:x0 + ww]))
+            found, mirrored = self._run(np.ascontiguousarray(img[y0:y0 + wh, x0:x0 + ww]))
             if found is not None:
-                return _shifted(found, x0, y0)
-        return None
+                return _shifted(found, x0, y0), "zoom+mirror" if mirrored else "zoom"
+        return None, "none"
 
-    def _run(self, img: np.ndarray) -> BodyKeypoints | None:
+    def _run(self, img: np.ndarray) -> tuple[BodyKeypoints | None, bool]:
         """MediaPipe on `img`; when it finds nobody and `mirror_retry`, once more on the mirrored
-        image, mapped back (x -> w - x, and the mirrored person's left is the real person's right)."""
+        image, mapped back (x -> w - x, and the mirrored person's left is the real person's right).
+        Returns (body or None, whether the mirrored image gave it)."""
         h, w = img.shape[:2]
         res = self._pose.process(img)
         if res.pose_landmarks is not None:
             lm = res.pose_landmarks.landmark
             return BodyKeypoints(**{
                 name: Keypoint(lm[i].x * w, lm[i].y * h, float(lm[i].visibility)) for name, i in MEDIAPIPE_INDEX.items()
-            })
+            }), False
         if not self.mirror_retry:
-            return None
+            return None, False
         res = self._pose.process(np.ascontiguousarray(img[:, ::-1]))
         if res.pose_landmarks is None:
-            return None
+            return None, False
         lm = res.pose_landmarks.landmark
         swap = {"left": "right", "right": "left"}
         return BodyKeypoints(**{
             name: Keypoint(w - lm[i].x * w, lm[i].y * h, float(lm[i].visibility))
             for name, i in ((_swap_side(n, swap), j) for n, j in MEDIAPIPE_INDEX.items())
-        })
+        }), True
 
     def close(self) -> None:
         """Free MediaPipe's graph."""

@@ -6,8 +6,9 @@ at 0.72 m in front of a brick-wall photo, rendered with their exact depth
 ``1 in 6`` = the six-face frame searched for one template; ``6 in 6`` = the six-face frame, six
 templates. ``6 in 6`` / ``1 in 6`` isolates the cost of more objects to look for (same frame);
 ``6 in 6`` / ``1 in 1`` also includes the busier frame's extra keypoints. Each configuration runs
-``--repeats`` timed frames after a warm-up; the median of each stage is reported. Timings are
-wall-clock, inflated by whatever else the machine runs (the load average is printed).
+``--repeats`` timed frames after a warm-up; the median of each stage is reported, with the process CPU time of the
+whole call (all threads; less sensitive than wall-clock time to other jobs on a shared machine).
+Wall-clock timings are inflated by whatever else the machine runs (the load average is printed).
 
     python -m hri.perception.benchmark [--descriptors sift,orb] [--repeats 15] [--pose paper]
         [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
@@ -19,6 +20,7 @@ import argparse
 import json
 import os
 import platform
+import time
 
 import cv2
 import numpy as np
@@ -48,12 +50,18 @@ def scenes():
 
 
 def measure(detector: ObjectDetector, render, K, repeats: int) -> dict:
-    """Median milliseconds per stage over ``repeats`` frames (after two warm-up frames)."""
+    """Median wall-clock milliseconds per stage, and of the process CPU time (all threads), over
+    ``repeats`` frames after two warm-up frames."""
     for _ in range(2):
         detector.run(render.rgb, render.depth, K)
-    runs = [detector.run(render.rgb, render.depth, K) for _ in range(repeats)]
+    runs, cpu = [], []
+    for _ in range(repeats):
+        c0 = time.process_time()
+        runs.append(detector.run(render.rgb, render.depth, K))
+        cpu.append(1000 * (time.process_time() - c0))
     stages = runs[0].timings_ms.keys()
     out = {f"{s}_ms": float(np.median([r.timings_ms[s] for r in runs])) for s in stages}
+    out["cpu_ms"] = float(np.median(cpu))
     out["detected"] = len(runs[-1].detections)
     return out
 
@@ -64,14 +72,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--matchers", default="per_template,shared")
     parser.add_argument("--pose", default="paper")
     parser.add_argument("--repeats", type=int, default=15)
+    parser.add_argument("--threads", type=int, default=None, help="cv2.setNumThreads (default: OpenCV's choice)")
     parser.add_argument("--feature-params", default="{}", help='JSON of descriptor parameters, e.g. \'{"nOctaveLayers": 2}\'')
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     feature_params = json.loads(args.feature_params)
+    if args.threads is not None:
+        cv2.setNumThreads(args.threads)
     cases, K = scenes()
     print(f"# 640x480, OpenCV {cv2.__version__}, {cv2.getNumThreads()} threads, {os.cpu_count()} cores, "
           f"load average {os.getloadavg()[0]:.1f}, {platform.processor() or platform.machine()}")
-    print(f"{'descriptor':10} {'matcher':13} {'case':>7} {'found':>5} {'total ms':>9} {'features':>9} {'matching':>9} {'homog.':>7} {'pose':>6}")
+    print(f"{'descriptor':10} {'matcher':13} {'case':>7} {'found':>5} {'total ms':>9} {'cpu ms':>7} {'features':>9} {'matching':>9} {'homog.':>7} {'pose':>6}")
     results = []
     for descriptor in args.descriptors.split(","):
         for matcher in args.matchers.split(","):
@@ -80,11 +91,14 @@ def main(argv: list[str] | None = None) -> None:
                 detector = ObjectDetector(templates, descriptor, matcher, args.pose, feature_params=feature_params)
                 m = measure(detector, render, K, args.repeats)
                 row[n] = m
-                print(f"{descriptor:10} {matcher:13} {n:>7} {m['detected']:5d} {m['total_ms']:9.1f} {m['features_ms']:9.1f} "
+                print(f"{descriptor:10} {matcher:13} {n:>7} {m['detected']:5d} {m['total_ms']:9.1f} {m['cpu_ms']:7.1f} {m['features_ms']:9.1f} "
                       f"{m['matching_ms']:9.1f} {m['homography_ms']:7.1f} {m['pose_ms']:6.1f}")
-            row["ratio_same_frame"] = row["6 in 6"]["total_ms"] / row["1 in 6"]["total_ms"]
-            row["ratio_vs_single"] = row["6 in 6"]["total_ms"] / row["1 in 1"]["total_ms"]
-            print(f"{'':10} {matcher:13} 6 in 6 vs 1 in 6: {row['ratio_same_frame']:.2f}x, vs 1 in 1: {row['ratio_vs_single']:.2f}x")
+            for key in ("total_ms", "cpu_ms"):
+                row[f"ratio_same_frame_{key}"] = row["6 in 6"][key] / row["1 in 6"][key]
+                row[f"ratio_vs_single_{key}"] = row["6 in 6"][key] / row["1 in 1"][key]
+            print(f"{'':10} {matcher:13} 6 in 6 / 1 in 6: {row['ratio_same_frame_total_ms']:.2f}x wall, "
+                  f"{row['ratio_same_frame_cpu_ms']:.2f}x cpu; 6 in 6 / 1 in 1: {row['ratio_vs_single_total_ms']:.2f}x wall, "
+                  f"{row['ratio_vs_single_cpu_ms']:.2f}x cpu")
             results.append(row)
     if args.json:
         with open(args.json, "w") as fh:

@@ -14,6 +14,7 @@ exactly one of the two is None. Euler angles follow Eq. 8 (R = Rz Ry Rx, `hri.ge
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import cv2
 import numpy as np
@@ -36,6 +37,26 @@ class PlanarPose:
     euler_deg: np.ndarray
     epsilon: float | None
     method: str
+
+
+class PoseEstimator(Protocol):
+    """The interface of the three estimators."""
+
+    name: str
+    needs_depth: bool
+
+    def estimate(
+        self,
+        H: np.ndarray,
+        template: Template,
+        K: np.ndarray | None,
+        depth: np.ndarray | None = None,
+        corners_px: np.ndarray | None = None,
+    ) -> tuple[PlanarPose | None, str | None]:
+        """Pose of ``template`` seen through homography H (3, 3) (template px -> frame px) with
+        intrinsics K (3, 3), depth (H, W) float metres (NaN = none) and the detected corners
+        (4, 2) (default: H applied to the template's corners); (None, reason) when impossible."""
+        ...
 
 
 def _pose(R: np.ndarray, t: np.ndarray, method: str, epsilon: float | None = None) -> PlanarPose:
@@ -63,15 +84,15 @@ class PaperPose:
     p_c, p_x, p_y (Eq. 3) are mapped into the frame through H (Eq. 1-2) and lifted to 3D points
     c, X, Y from the depth in a (2 r + 1)^2 pixel window around each (r = ``window_px``),
     counting only valid readings inside the detected quadrilateral (p_x and p_y lie on the face's
-    edges, where half the window sees the background). ``lift="plane"`` (default): the depth at
-    the exact sub-pixel point from a least-squares fit z = a + b du + c dv over the window's
-    readings (pixel offsets du, dv from the point); ``lift="median"``: the window's median depth.
-    The point is back-projected with K at that depth. The median is biased at the edge points, where only the inner half of the
-    window counts (about 0.5 deg of rotation error at 30-40 deg of tilt on exact depth); the
-    plane fit is unbiased there (exact to second order on planar depth) and averages noise. Readings more than ``outlier_m`` from the window's median
-    depth are left out of the plane (background seen inside a slightly loose quadrilateral).
-    Then x = X - c, y = Y - c, z = x cross y, x' = y cross z,
-    Eq. 4 (j = y/|y|, k = z/|z|, i = x'/|x'|), Eq. 5 R = [i j k], translation c.
+    edges, where half the window sees the background) and within ``outlier_m`` of the window's
+    median depth. ``lift="plane"`` (default): the depth at the exact sub-pixel point from a
+    least-squares fit z = a + b du + c dv over those readings (du, dv pixel offsets from the
+    point); ``lift="median"``: their median depth. The point is back-projected with K at that
+    depth. The median is biased at the edge points, where only the inner half of the window
+    counts (about 0.5 deg of rotation error at 30-40 deg of tilt on exact depth); the plane fit
+    is unbiased there (exact to second order on planar depth) and averages noise over the window.
+    Then x = X - c, y = Y - c, z = x cross y, x' = y cross z, Eq. 4 (j = y/|y|, k = z/|z|,
+    i = x'/|x'|), Eq. 5 R = [i j k], translation c.
 
     epsilon (Eq. 18, per frame): ||x'/|x'| - x/|x||| between the UNIT vectors of the recomputed
     and the original x, dimensionless, = 2 sin(delta/2) for the angle delta between them (0 when
@@ -82,7 +103,7 @@ class PaperPose:
     name = "paper"
     needs_depth = True
 
-    def __init__(self, window_px: int = 2, lift: str = "plane", outlier_m: float = 0.03) -> None:
+    def __init__(self, window_px: int = 4, lift: str = "plane", outlier_m: float = 0.03) -> None:
         if window_px < 0:
             raise InputError(f"window_px must be >= 0, got {window_px}")
         if lift not in ("plane", "median"):
@@ -263,7 +284,7 @@ class DepthPlanePose:
         return _pose(R, c, self.name), None
 
 
-def make_pose_estimator(name: str, **params):
+def make_pose_estimator(name: str, **params) -> PoseEstimator:
     """The estimator registered under ``name`` (paper, ippe, depth_plane)."""
     classes = {"paper": PaperPose, "ippe": IppePose, "depth_plane": DepthPlanePose}
     if name not in classes:

@@ -56,6 +56,7 @@ PREFIXES = (
 SUFFIXES = (
     "please", "for me", "now", "thanks", "thank you", "right now", "quickly", "please robot",
     "if you can", "when you can", "okay", "for me please", "carefully", "as soon as possible",
+    "before you go", "so i can look at it", "when you come back", "if you can find it", "before we go",
 )
 DETERMINERS = ("the", "the", "the", "that", "this", "a", "my", "your", "the other")
 PRONOUNS = ("it", "that", "this", "this one", "that one", "that thing", "the thing", "it",
@@ -220,7 +221,7 @@ def _bring_to_me(d: _Draw):
 
 def _take(d: _Draw):
     """grab the large green box (on your right)."""
-    action = d.pick(("grab", "take", "pick", "fetch", "find", "push", "move", "pick"))
+    action = d.pick(("grab", "take", "pick", "fetch", "find", "push", "move", "pick", "follow"))
     verb = "pick up" if action == "pick" else action
     np_, lab = d.noun_phrase()
     return _polite(d, _join(verb, np_, _maybe_location(d, lab, 0.45))), {"action": action, **lab}
@@ -251,7 +252,8 @@ def _pick_up_particle(d: _Draw):
     action = d.pick(("pick", "pick", "hand", "bring"))
     particle = {"pick": "up", "hand": "over", "bring": "over"}[action]
     np_, lab = d.noun_phrase(pronoun=0.35)
-    return _polite(d, _join(action, np_, particle, _maybe_location(d, lab, 0.3))), {"action": action, **lab}
+    loc = _maybe_location(d, lab, 0.3) if action == "pick" else ""
+    return _polite(d, _join(action, np_, particle, loc)), {"action": action, **lab}
 
 
 def _take_from(d: _Draw):
@@ -411,7 +413,7 @@ def _short(d: _Draw):
         ("stop", "stop"), ("stop", "stop now"), ("stop", "stop moving"), ("stop", "stop right there"),
         ("stop", "stop that"), ("come", "come here"), ("come", "come to me"), ("come", "come with me"),
         ("come", "come over here"), ("follow", "follow me"), ("follow", "follow me please"),
-        ("follow", "keep following me"), ("stop", "please stop"), ("come", "come closer"),
+        ("follow", "follow me closely"), ("stop", "please stop"), ("come", "come closer"),
         ("look", "look here"), ("look", "look at me"), ("follow", "follow"), ("stop", "stop it"),
     ))
     return _polite(d, text, p_prefix=0.5, p_suffix=0.3), {"action": action}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 from torch import nn
-from torch.nn.utils.rnn import pack_padded_sequence
+from torch.nn.utils.rnn import pack_padded_sequence, pad_packed_sequence
 
 from hri.errors import InputError
 from hri.verbal.dataset import tokenize
@@ -47,8 +47,9 @@ class TokenEncoder:
 class CommandNet(nn.Module):
     """Embedding -> one recurrent layer (rnn | gru | lstm, uni- or bidirectional) -> one linear head per slot.
 
-    The last hidden state of each direction (forward after the last word, backward after the
-    first) is concatenated and fed to every head; softmax is applied by the loss / at decoding.
+    The outputs of the forward and backward directions are concatenated per word and max-pooled
+    over the words (padding excluded); the pooled vector feeds every head. Softmax is applied by
+    the loss / at decoding.
     """
 
     def __init__(self, vocab_size: int, slot_classes: dict[str, int], cell: str = "lstm",
@@ -65,10 +66,10 @@ class CommandNet(nn.Module):
     def forward(self, tokens: torch.Tensor, lengths: torch.Tensor) -> dict[str, torch.Tensor]:
         """tokens (B, T) int64, lengths (B,) -> {slot: logits (B, n_classes)}."""
         packed = pack_padded_sequence(self.embedding(tokens), lengths.cpu(), batch_first=True, enforce_sorted=False)
-        _, h = self.rnn(packed)
-        if self.cell == "lstm":
-            h = h[0]
-        feat = torch.cat(list(h), dim=-1)  # (B, directions * hidden)
+        out, _ = self.rnn(packed)
+        out, _ = pad_packed_sequence(out, batch_first=True)  # (B, T, directions * hidden)
+        mask = torch.arange(out.shape[1])[None, :] < lengths[:, None]
+        feat = out.masked_fill(~mask[..., None], float("-inf")).amax(dim=1)
         return {slot: head(feat) for slot, head in self.heads.items()}
 
 

@@ -21,6 +21,8 @@ from hri.errors import InputError
 from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
 
 MODEL_RATE = 16000
+# Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
+EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
 
 def arpa_trigram(sentences: Iterable[list[str]], discount: float = 0.5) -> str:
@@ -104,12 +106,13 @@ class SpeechRecognizer:
     """pocketsphinx recogniser constrained to robot commands.
 
     sentences: token lists the language model is estimated from (default: `command_sentences()`).
-    pad_s: silence added before and after the audio (seconds); dither: std of the added noise
-    (full scale 1.0) so digital silence does not upset the feature normalisation.
+    pad_s: silence added before and after the audio (seconds); dither: std of the added white
+    noise (full scale 1.0) so digital silence does not upset the feature normalisation (on
+    espeak-ng audio 3e-3 and 0.2 s gave the lowest word error rate of the values tried).
     """
 
-    def __init__(self, sentences: Iterable[list[str]] | None = None, pad_s: float = 0.5,
-                 dither: float = 1e-4, seed: int = 0):
+    def __init__(self, sentences: Iterable[list[str]] | None = None, pad_s: float = 0.2,
+                 dither: float = 3e-3, seed: int = 0):
         from pocketsphinx import Decoder, get_model_path
 
         self.pad_s, self.dither, self.seed = pad_s, dither, seed
@@ -119,6 +122,8 @@ class SpeechRecognizer:
         for line in full_dict.read_text(errors="replace").splitlines():
             head, _, phones = line.partition(" ")
             pron.setdefault(head.split("(")[0], []).append(phones.strip())
+        for word, phones in EXTRA_PRONUNCIATIONS.items():
+            pron.setdefault(word, [phones])
         words = {w for s in sentences for w in s}
         self.words = frozenset(w for w in words if w in pron)
         sentences = [s for s in sentences if all(w in self.words for w in s)]

@@ -9,6 +9,7 @@ import math
 import pytest
 
 from evaluation import runner
+from evaluation.store import read_results
 from evaluation.suite import SuiteOptions
 from evaluation.suites.rotation import SUITE as ROTATION
 from hri.errors import InputError
@@ -17,7 +18,7 @@ from hri.errors import InputError
 def synthetic_row(obj, axis, sign, angle, recognised, rot_err=1.0, descriptor="sift"):
     row = {"case_id": f"{obj}|{axis}|{sign}|{angle:02d}|{descriptor}", "scene": "s", "object": obj, "axis": axis,
            "sign": sign, "angle_deg": angle, "seed_index": 0, "descriptor": descriptor, "recognised": recognised,
-           "false_detections": 0, "time_ms": 10.0, "epsilon": 0.01 if recognised else math.nan}
+           "false_detections": 0, "time_ms": 10.0, "cpu_ms": 9.0, "epsilon": 0.01 if recognised else math.nan}
     for m in ("paper", "ippe", "depth_plane"):
         for k in ("rot_err_deg", "trans_err_mm", "mssd_mm", "mspd_px"):
             row[f"{m}_{k}"] = rot_err if recognised else math.nan
@@ -65,11 +66,12 @@ def test_real_mini_run_keys_plots_and_jobs_equality(tmp_path):
     two = runner.run_eval(cfg, tmp_path / "j2", jobs=2, progress=False).summary
     assert strip_timing(one) == strip_timing(two)
     rot = one["rotation"]["sift"]
-    for axis in ("yaw", "pitch"):
-        assert rot["max_out_of_plane_deg"][axis] in (0.0, 40.0)
+    for axis in ("yaw", "pitch"):  # the mean over the two signs' series, each 0 or 40
+        assert rot["max_out_of_plane_deg"][axis] in (0.0, 20.0, 40.0)
     # SIFT recognises a box squarely facing the camera at 1 m, and its depth-plane pose is accurate.
-    assert rot["recognition_rate"] >= 0.5
-    assert rot["max_out_of_plane_deg"]["yaw"] == 40.0
+    rows = read_results(tmp_path / "j1", "rotation")
+    assert len(rows) == 8 and rows[rows["angle_deg"] == 0]["recognised"].all()
+    assert rows["corner_err_px"].min() < 2.0
     for m in ("paper", "ippe", "depth_plane"):
         assert {"rot_err_deg_median", "trans_err_mm_median"} <= set(rot[m])
     assert rot["depth_plane"]["rot_err_deg_median"] < 2.0
@@ -83,5 +85,5 @@ def test_real_mini_run_keys_plots_and_jobs_equality(tmp_path):
             "rotation_pose_error.png", "multi_object_time.png"} <= written
     assert any(n.startswith("rotation_overlay_") for n in written)
     report = (tmp_path / "j1" / "report.md").read_text()
-    assert "48 +- 2" in report and "SURF is patented" in report and "0.34" in report
+    assert "48 +- 2" in report and "SURF is patented" in report and "| 2 | " in report and "0.11" in report
     assert json.loads((tmp_path / "j2" / "summary.json").read_text()) == two

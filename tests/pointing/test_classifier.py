@@ -99,3 +99,19 @@ def test_body_keypoints_round_trip():
     assert b2 == b
     assert b.left_wrist == Keypoint(200.0, 300.0, 1.0)
     assert b.bbox() == (100.0, 50.0, 200.0, 350.0)
+
+
+def test_index_line_end_uses_the_fingertip_when_present():
+    pts = {n: getattr(body(right_wrist=(0, 210)), n).xy for n in BodyKeypoints.names()}
+    pts["right_index_tip"] = np.array([-50.0, 230.0])
+    b = BodyKeypoints.from_dict(pts)
+    assert b.right_index == Keypoint(-50.0, 230.0, 1.0) and b.left_index is None
+    paper = CLF.classify(b)
+    index = PointingClassifier(line_end="index").classify(b)
+    np.testing.assert_allclose(paper.line[1], [-100, 10])
+    np.testing.assert_allclose(index.line[1], [-150, 30])
+    assert (index.hand, index.kind) == (paper.hand, paper.kind)
+    # without a fingertip the index option falls back to the wrist
+    np.testing.assert_allclose(PointingClassifier(line_end="index").classify(body(right_wrist=(0, 210))).line[1], [-100, 10])
+    with pytest.raises(InputError, match="line_end"):
+        PointingClassifier(line_end="thumb")

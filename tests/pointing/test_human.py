@@ -139,3 +139,9 @@ def test_two_people_have_their_own_prefixed_elements():
             Person(world, "cat")
     finally:
         world.close()
+
+
+def test_head_angles_outside_the_joint_range_raise(scene):
+    world, person, frame = scene
+    with pytest.raises(SceneError, match="head_pitch"):
+        person.set_head(0.0, 80.0)

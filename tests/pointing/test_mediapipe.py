@@ -95,3 +95,9 @@ def test_two_people_one_crop_each(landmarker):
         assert hands == ["right", None]
     finally:
         world.close()
+
+
+def test_search_reports_how_and_finds_nobody_in_an_empty_image(landmarker):
+    blank = np.full((240, 320, 3), 128, np.uint8)
+    assert landmarker.search(blank) == (None, "none")
+    assert landmarker.detect(blank) == []

@@ -4,9 +4,14 @@ from __future__ import annotations
 
 import json
 
+import subprocess
+import sys
+
 import cv2
 import numpy as np
+import pytest
 
+from scenes import bundled_scene
 from sim.bop import DEPTH_SCALE, write_bop
 
 
@@ -39,3 +44,16 @@ def test_bop_layout_and_values(single_world, tmp_path):
     assert info["px_count_visib"] == visib.sum() and info["visib_fract"] > 0.99
     models = json.loads((tmp_path / "models" / "models_info.json").read_text())
     assert models["1"]["size_x"] == 190.0 and (tmp_path / "models" / "obj_000001.ply").is_file()
+
+
+def test_hri_render_writes_a_bop_scene(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "evaluation.cli", "render", str(bundled_scene("single_object")),
+                             "--out", str(tmp_path), "--seed", "5", "--frames", "2"],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    scene_dir = tmp_path / "test" / "000000"
+    gt = json.loads((scene_dir / "scene_gt.json").read_text())
+    assert set(gt) == {"0", "1"} and gt["0"][0]["cam_t_m2c"][2] == pytest.approx(1000.0)
+    d0, d1 = (cv2.imread(str(scene_dir / "depth" / f"00000{i}.png"), cv2.IMREAD_UNCHANGED) for i in (0, 1))
+    assert not np.array_equal(d0, d1)  # seeds 5 and 6: different noise
+    assert (scene_dir / "mask_visib" / "000001_000000.png").is_file()

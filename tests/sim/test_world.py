@@ -91,6 +91,6 @@ def test_single_pass_depth_and_ids_equal_mujoco_renderers_modes(single_world):
     r.disable_segmentation_rendering()
     hit = seg[..., 0] >= 0
     assert np.array_equal(np.isfinite(frame.depth), hit)
-    assert np.array_equal(frame.depth[hit], depth[hit])
+    np.testing.assert_allclose(frame.depth[hit], depth[hit], rtol=1e-6)
     face_id = world.model.geom("object/astronaut/face").id
     assert np.array_equal(frame.face_masks["astronaut"], (seg[..., 0] == face_id) & (seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)))

@@ -1,0 +1,182 @@
+"""Suite `gaze`: gaze direction and the gazed object (Section 4.5, Algorithm 4, Eqs. 14-17).
+
+A rendered mannequin 0.65-1.0 m from the robot looks at one of four objects standing in a row in
+front of and below its face (the head turning part of the way, the eyes finishing), or at the
+robot's camera (no object). MediaPipe face mesh reads every frame; the gaze is voted over
+n = 5 frames (Eq. 17) and scored against the mannequin's true eye rays. Variants: Algorithm 4 with
+the generic face model ("paper"), and with a face model calibrated on one frame in which the
+person looks at the camera ("paper_calibrated", "sphere_calibrated").
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from evaluation.suite import SuiteOptions
+from evaluation.suites.uoi import FACE_OFFSET_M, landmarker, match_face
+
+TEXTURES = Path(__file__).resolve().parents[2] / "scenes" / "textures"
+OBJECTS = ("coffee", "chelsea", "coins", "rocket")  # left to right as the robot sees them
+LATERAL_M = (-0.3, -0.1, 0.1, 0.3)  # object centres beside the face, + = image right
+AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot) and below the eyes
+N_FRAMES = 5
+THETA_D_PX = 45.0  # 2D: object centre within this many pixels of the image gaze line
+THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
+VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated")
+TARGETS = (*OBJECTS, "camera")
+
+_CACHE: dict = {}
+
+
+def _world():
+    if "world" not in _CACHE:
+        os.environ.setdefault("MUJOCO_GL", "egl")
+        from sim.face_motion import FaceMotion, mouth_builder
+        from sim.human import Person, PersonConfig, person_builder
+        from sim.scene import BackdropConfig, CameraConfig, PlanarObjectConfig, Scene, TableConfig, WorldPose
+        from sim.world import World
+
+        objects = [PlanarObjectConfig(n, 0.14, 0.10, 0.02, TEXTURES / f"{n}.png", {}, WorldPose((3.0, 2.0 * i, 0.5)))
+                   for i, n in enumerate(OBJECTS)]
+        scene = Scene(objects=objects, camera=CameraConfig(tilt_deg=15.0), table=TableConfig(enabled=False),
+                      backdrop=BackdropConfig(enabled=True, distance_m=2.6, bottom_m=0.0, height_m=2.6))
+        cfg = PersonConfig("user", distance_m=1.0, height_m=1.85)
+        world = World(scene, extra_builders=[person_builder(cfg), mouth_builder("user")])
+        person = Person(world, "user")
+        _CACHE["world"] = (world, person, FaceMotion(world, {"user": person}))
+    return _CACHE["world"]
+
+
+def _place(case: dict):
+    """Put the person and the four objects; returns world, person, motion, object centres (world)."""
+    world, person, motion = _world()
+    person.place(case["distance_m"] + FACE_OFFSET_M, case["bearing_deg"], 0.0)
+    person.set_head(0.0, 0.0)
+    eyes = 0.5 * (person.points_world()["left_eye"] + person.points_world()["right_eye"])
+    cam = world.T_world_cam()[:3, 3]
+    toward = cam - eyes
+    toward[2] = 0.0
+    toward /= np.linalg.norm(toward)
+    image_right = np.cross([0.0, 0.0, 1.0], toward)  # horizontal, to the right as the robot sees it
+    R = np.column_stack([image_right, [0.0, 0.0, 1.0], toward])  # object x right, y up, z to the robot
+    centres = {}
+    for name, lateral in zip(OBJECTS, LATERAL_M):
+        c = eyes + AHEAD_M * toward + lateral * image_right - np.array([0.0, 0.0, BELOW_M])
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R, c
+        world.set_object_pose(name, T)
+        centres[name] = c
+    return world, person, motion, centres
+
+
+def _run(case: dict) -> dict:
+    from sim.face_motion import FaceScript
+
+    from hri.gaze import GazeEstimator, calibrate_face_model, gaze_object
+
+    world, person, motion, centres = _place(case)
+    cam = world.T_world_cam()[:3, 3]
+    target = cam if case["target"] == "camera" else centres[case["target"]]
+    row = {"case_id": case["case_id"], "target": case["target"], "distance_m": case["distance_m"],
+           "head_fraction": case["head_fraction"]}
+    mesh = landmarker()
+    frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
+    calib = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
+    head_point = cam + case["head_fraction"] * (target - cam)
+    faces, truths = [], []
+    for frame, truth in motion.play({"user": FaceScript(look="point", point=head_point, gaze=target,
+                                                         gaze_target=case["target"])}, N_FRAMES, case["seed"] + 1):
+        face = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
+        if face is not None:
+            faces.append(face)
+        truths.append(truth["user"])
+    t = truths[-1]
+    T_cam_world = np.linalg.inv(frame.T_world_cam)
+    centres_cam = {n: T_cam_world[:3, :3] @ c + T_cam_world[:3, 3] for n, c in centres.items()}
+    centres_px = {n: frame.K @ c for n, c in centres_cam.items()}
+    centres_px = {n: c[:2] / c[2] for n, c in centres_px.items()}
+    eye_in_head = np.degrees(np.arccos(np.clip(t.gaze_dir_cam @ person.truth(frame).T_cam_head[:3, 0], -1, 1)))
+    row.update(detected_frames=len(faces), calibrated=calib is not None, eye_in_head_deg=float(eye_in_head))
+    expected = None if case["target"] == "camera" else case["target"]
+    for variant in VARIANTS:
+        row.update({f"{variant}_error_deg": None, f"{variant}_ooi_2d": None, f"{variant}_ooi_3d": None})
+        if not faces or (variant.endswith("calibrated") and calib is None):
+            continue
+        model = {} if variant == "paper" else {"face_model": calibrate_face_model(calib, frame.K)}
+        g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(faces)
+        err = np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0)))
+        row[f"{variant}_error_deg"] = float(err)
+        row[f"{variant}_ooi_2d"] = gaze_object(g.origin_px, g.direction_px, centres_px, THETA_D_PX) or "none"
+        row[f"{variant}_ooi_3d"] = gaze_object(g.origin_cam, g.direction_cam, centres_cam, THETA_D_M) or "none"
+    row["expected"] = expected or "none"
+    return row
+
+
+class GazeSuite:
+    name = "gaze"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        rng = np.random.default_rng(4000 + options.seed)
+        per_target = 1 if options.quick else 8
+        cases = []
+        for target in TARGETS:
+            for k in range(per_target):
+                cases.append({"case_id": f"{target}:{k:02d}", "target": target, "seed": int(rng.integers(2**31)),
+                              "distance_m": float(rng.uniform(0.65, 1.0)), "bearing_deg": float(rng.uniform(-6, 6)),
+                              "head_fraction": float(rng.uniform(0.5, 0.9))})
+        return cases
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        return _run(case)
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        out = {}
+        for v in VARIANTS:
+            errs = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None]
+            scored = [r for r in rows if r[f"{v}_ooi_3d"] is not None]
+            out[v] = {
+                "angular_error_deg_median": float(np.median(errs)) if errs else None,
+                "angular_error_deg_mean": float(np.mean(errs)) if errs else None,
+                "ooi_accuracy_2d": float(np.mean([r[f"{v}_ooi_2d"] == r["expected"] for r in scored])) if scored else None,
+                "ooi_accuracy_3d": float(np.mean([r[f"{v}_ooi_3d"] == r["expected"] for r in scored])) if scored else None,
+                "cases": len(scored),
+            }
+        ranked = [v for v in VARIANTS if out[v]["angular_error_deg_median"] is not None]
+        if ranked:
+            best = min(ranked, key=lambda v: out[v]["angular_error_deg_median"])
+            out.update(method=best, angular_error_deg_median=out[best]["angular_error_deg_median"],
+                       ooi_accuracy=max(out[best]["ooi_accuracy_2d"], out[best]["ooi_accuracy_3d"]))
+        out["cases"] = len(rows)
+        out["median_eye_in_head_deg"] = float(np.median([r["eye_in_head_deg"] for r in rows])) if rows else None
+        return out
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        lines = ["## Gaze (`gaze`)", "",
+                 f"A mannequin 0.65-1.0 m away looks at one of {len(OBJECTS)} objects in a row in front of and below its "
+                 "face, or at the camera; its head turns 50-90 % of the way, its eyes finish (median eye-in-head angle "
+                 f"{summary.get('median_eye_in_head_deg', float('nan')):.1f} deg). Gaze voted over {N_FRAMES} frames (Eq. 17). "
+                 f"OOI: nearest object centre within {THETA_D_PX:.0f} px of the image gaze line (2D, the paper's) or within "
+                 f"{THETA_D_M} m of the 3D gaze ray; 'none' expected when looking at the camera.", "",
+                 "| variant | median angular error (deg) | mean (deg) | OOI accuracy 2D | OOI accuracy 3D | cases |",
+                 "|---|---|---|---|---|---|"]
+        for v in VARIANTS:
+            s = summary.get(v, {})
+            if s.get("angular_error_deg_median") is None:
+                continue
+            lines.append(f"| {v} | {s['angular_error_deg_median']:.1f} | {s['angular_error_deg_mean']:.1f} | "
+                         f"{100 * s['ooi_accuracy_2d']:.0f} % | {100 * s['ooi_accuracy_3d']:.0f} % | {s['cases']} |")
+        lines += ["", "| case | expected | " + " | ".join(f"{v} err / 2D / 3D" for v in VARIANTS) + " |",
+                  "|---|---|" + "---|" * len(VARIANTS)]
+        for r in rows:
+            cells = []
+            for v in VARIANTS:
+                e = r[f"{v}_error_deg"]
+                cells.append("-" if e is None else f"{e:.0f} / {r[f'{v}_ooi_2d']} / {r[f'{v}_ooi_3d']}")
+            lines.append(f"| {r['case_id']} | {r['expected']} | " + " | ".join(cells) + " |")
+        return "\n".join(lines) + "\n"
+
+
+SUITE = GazeSuite()

@@ -1,0 +1,243 @@
+"""Suite `verbal`: the shipped command parser on the generated test sets, the rule baseline, parse
+time, and speech (espeak-ng -> pocketsphinx -> parser) over voices, speeds and noise levels.
+
+The test sets are regenerated deterministically (the generator seed of the shipped checkpoint's
+training config), so the numbers are for commands the checkpoint never trained on: a random split
+of the trained template families and every command of the held-out families. Nothing is trained
+here; the architecture comparison (Table 3 / Figure 20) is read from the committed output of
+`hri verbal compare` in hri/verbal/data/comparison/.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from evaluation.suite import SuiteOptions
+from hri.verbal.vocabulary import DATA_DIR, NONE, SLOTS
+
+COMPARISON_DIR = DATA_DIR / "comparison"
+SPLITS = ("random", "heldout_templates")
+CHUNK = 4000
+VOICES, SPEEDS, NOISES = ("en-us", "en", "en-us+f3"), (140, 180), (None, 20, 10)
+QUICK_CONDITIONS = (("en-us", 160, None), ("en-us", 160, 20))
+
+_cache: dict = {}
+
+
+def _parser():
+    if "parser" not in _cache:
+        from hri.verbal.parser import CommandParser
+
+        _cache["parser"] = CommandParser.load()
+    return _cache["parser"]
+
+
+def _splits():
+    """The shipped checkpoint's test sets, regenerated from its training config."""
+    if "splits" not in _cache:
+        from hri.verbal.parser import DEFAULT_CHECKPOINT
+        from hri.verbal.train import TrainConfig, make_splits
+
+        cfg = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())["train_config"]
+        sp = make_splits(TrainConfig(n_samples=cfg["n_samples"], test_fraction=cfg["test_fraction"], seed=cfg["seed"]))
+        _cache["splits"] = {"random": sp.test_random, "heldout_templates": sp.test_heldout}
+    return _cache["splits"]
+
+
+def _recognizer():
+    if "asr" not in _cache:
+        from hri.verbal.speech import SpeechRecognizer
+
+        _cache["asr"] = SpeechRecognizer()
+    return _cache["asr"]
+
+
+def _subsample(samples: list, n: int, seed: int) -> list:
+    idx = np.sort(np.random.default_rng(seed).permutation(len(samples))[:n])
+    return [samples[i] for i in idx]
+
+
+def _utterances(seed: int, n: int) -> list:
+    """``n`` test commands for speech, alternating random-split and held-out-family commands."""
+    sp = _splits()
+    a, b = _subsample(sp["random"], n, seed + 11), _subsample(sp["heldout_templates"], n, seed + 12)
+    rng = np.random.default_rng(seed + 13)
+    picks = [x for pair in zip(a, b) for x in pair]
+    return [picks[i] for i in np.sort(rng.permutation(len(picks))[:n])]
+
+
+def _matches(cmd, sample) -> dict[str, bool]:
+    return {s: (getattr(cmd, s) or NONE) == sample.labels[s] for s in SLOTS}
+
+
+class VerbalSuite:
+    name = "verbal"
+
+    def cases(self, options: SuiteOptions) -> list[dict]:
+        seed = options.seed
+        cases = []
+        for split_name in SPLITS:
+            if options.quick:
+                cases.append({"case_id": f"text/{split_name}/quick", "kind": "text", "split": split_name,
+                              "subsample": 500, "chunk": 0, "seed": seed})
+            else:
+                n = len(_splits()[split_name])
+                for c in range((n + CHUNK - 1) // CHUNK):
+                    cases.append({"case_id": f"text/{split_name}/{c:03d}", "kind": "text", "split": split_name,
+                                  "subsample": None, "chunk": c, "seed": seed})
+        cases.append({"case_id": "timing", "kind": "timing", "n": 100 if options.quick else 500, "seed": seed})
+        conditions = QUICK_CONDITIONS if options.quick else [(v, s, n) for v in VOICES for s in SPEEDS for n in NOISES]
+        for voice, speed, noise in conditions:
+            cases.append({"case_id": f"speech/{voice}/{speed}/{'clean' if noise is None else f'{noise}db'}",
+                          "kind": "speech", "voice": voice, "speed": speed, "noise_db": noise,
+                          "n": 3 if options.quick else 10, "seed": seed})
+        return cases
+
+    def run_case(self, case: dict, options: SuiteOptions) -> dict:
+        return {"text": self._text, "timing": self._timing, "speech": self._speech}[case["kind"]](case)
+
+    def _text(self, case: dict) -> dict:
+        from hri.verbal.rules import RuleParser
+
+        data = _splits()[case["split"]]
+        if case["subsample"]:
+            data = _subsample(data, case["subsample"], case["seed"])
+        else:
+            data = data[case["chunk"] * CHUNK:(case["chunk"] + 1) * CHUNK]
+        parsed = _parser().parse_many([s.text for s in data])
+        base = RuleParser().parse_many([s.text for s in data])
+        row = {"kind": "text", "split": case["split"], "n": len(data)}
+        ok = [_matches(p, s) for p, s in zip(parsed, data)]
+        bok = [_matches(p, s) for p, s in zip(base, data)]
+        row["exact"] = sum(all(m.values()) for m in ok)
+        row["baseline_exact"] = sum(all(m.values()) for m in bok)
+        for s in SLOTS:
+            row[f"ok_{s}"] = sum(m[s] for m in ok)
+            row[f"baseline_ok_{s}"] = sum(m[s] for m in bok)
+        fails = [(x.text, x.family, {k: getattr(p, k) for k in SLOTS if not m[k]}) for x, p, m in zip(data, parsed, ok)
+                 if not all(m.values())]
+        row["failures"] = json.dumps(fails[:5])
+        return row
+
+    def _timing(self, case: dict) -> dict:
+        parser = _parser()
+        texts = [s.text for s in _subsample(_splits()["random"], case["n"], case["seed"] + 7)]
+        parser.parse(texts[0])  # warm-up
+        times = []
+        for t in texts:
+            t0 = time.perf_counter()
+            parser.parse(t)
+            times.append((time.perf_counter() - t0) * 1000.0)
+        return {"kind": "timing", "n": len(texts), "parse_ms": statistics.median(times),
+                "parse_p90_ms": float(np.percentile(times, 90))}
+
+    def _speech(self, case: dict) -> dict:
+        import jiwer
+
+        from evaluation.speech_synth import synthesize
+        from hri.verbal.dataset import tokenize
+
+        asr, parser = _recognizer(), _parser()
+        samples = _utterances(case["seed"], case["n"])
+        refs, hyps = [], []
+        for i, s in enumerate(samples):
+            audio = synthesize(s.text, case["voice"], case["speed"], case["noise_db"], seed=case["seed"] + i)
+            refs.append(" ".join(tokenize(s.text)))
+            hyps.append(asr.transcribe(audio))
+        out = jiwer.process_words(refs, [h if h else "<empty>" for h in hyps])
+        parsed = parser.parse_many(hyps)
+        from_text = parser.parse_many(refs)
+        return {"kind": "speech", "voice": case["voice"], "speed": case["speed"],
+                "noise": "clean" if case["noise_db"] is None else f"{case['noise_db']}db",
+                "n": len(samples), "ref_words": sum(len(r.split()) for r in refs),
+                "substitutions": out.substitutions, "deletions": out.deletions, "insertions": out.insertions,
+                "exact": sum(all(_matches(p, s).values()) for p, s in zip(parsed, samples)),
+                "exact_from_text": sum(all(_matches(p, s).values()) for p, s in zip(from_text, samples)),
+                "sentence_exact": sum(r == h for r, h in zip(refs, hyps)),
+                "examples": json.dumps([[r, h] for r, h in zip(refs, hyps)][:3])}
+
+    def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        text = [r for r in rows if r["kind"] == "text"]
+        summary: dict = {"exact_match": {}, "per_slot": {}, "per_slot_by_split": {},
+                         "baseline": {"exact_match": {}, "per_slot": {}}, "n": {}}
+        for sp in SPLITS:
+            rs = [r for r in text if r["split"] == sp]
+            n = sum(r["n"] for r in rs)
+            summary["n"][sp] = n
+            summary["exact_match"][sp] = sum(r["exact"] for r in rs) / n
+            summary["baseline"]["exact_match"][sp] = sum(r["baseline_exact"] for r in rs) / n
+            summary["per_slot_by_split"][sp] = {s: sum(r[f"ok_{s}"] for r in rs) / n for s in SLOTS}
+        n_all = sum(r["n"] for r in text)
+        for s in SLOTS:
+            summary["per_slot"][s] = sum(r[f"ok_{s}"] for r in text) / n_all
+            summary["baseline"]["per_slot"][s] = sum(r[f"baseline_ok_{s}"] for r in text) / n_all
+        timing = [r for r in rows if r["kind"] == "timing"]
+        summary["parse_ms"] = timing[0]["parse_ms"] if timing else None
+        speech = [r for r in rows if r["kind"] == "speech"]
+        if speech:
+            def agg(rs):
+                errors = sum(r["substitutions"] + r["deletions"] + r["insertions"] for r in rs)
+                n = sum(r["n"] for r in rs)
+                return {"wer": errors / sum(r["ref_words"] for r in rs), "exact_match": sum(r["exact"] for r in rs) / n,
+                        "exact_match_from_text": sum(r["exact_from_text"] for r in rs) / n,
+                        "sentence_exact": sum(r["sentence_exact"] for r in rs) / n, "n_utterances": n}
+            summary["speech"] = agg(speech)
+            for key in ("noise", "voice", "speed"):
+                values = sorted({r[key] for r in speech}, key=str)
+                summary["speech"][f"by_{key}"] = {str(v): agg([r for r in speech if r[key] == v]) for v in values}
+        return summary
+
+    def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        pct = lambda v: "n/a" if v is None else f"{100 * v:.2f}%"  # noqa: E731
+        lines = ["## Verbal commands (paper Section 4.2, Figures 18-20, Table 3)", "",
+                 "Shipped Bi-LSTM checkpoint on regenerated test sets it never trained on "
+                 f"({summary['n']['random']} random-split commands of the trained template families, "
+                 f"{summary['n']['heldout_templates']} commands of held-out families), against the keyword/rule baseline.", "",
+                 "| parser | exact match random | exact match held-out families |", "|---|---|---|",
+                 f"| Bi-LSTM | {pct(summary['exact_match']['random'])} | {pct(summary['exact_match']['heldout_templates'])} |",
+                 f"| rule baseline | {pct(summary['baseline']['exact_match']['random'])} | "
+                 f"{pct(summary['baseline']['exact_match']['heldout_templates'])} |", "",
+                 "| slot | Bi-LSTM random | Bi-LSTM held-out | baseline (both) |", "|---|---|---|---|"]
+        for s in SLOTS:
+            lines.append(f"| {s} | {pct(summary['per_slot_by_split']['random'][s])} | "
+                         f"{pct(summary['per_slot_by_split']['heldout_templates'][s])} | {pct(summary['baseline']['per_slot'][s])} |")
+        if summary.get("parse_ms") is not None:
+            lines += ["", f"Parse time: median **{summary['parse_ms']:.2f} ms** per command (one at a time, CPU)."]
+        fails = [f for r in rows if r["kind"] == "text" for f in json.loads(r["failures"])][:6]
+        if fails:
+            lines += ["", "Some failures (text, family, wrong slots as predicted):", ""]
+            lines += [f"- `{t}` ({fam}): {wrong}" for t, fam, wrong in fails]
+        sp = summary.get("speech")
+        if sp:
+            lines += ["", "### Speech (espeak-ng -> pocketsphinx with the command trigram model -> parser)", "",
+                      f"Overall over {sp['n_utterances']} utterances: WER **{pct(sp['wer'])}**, end-to-end all-slot exact "
+                      f"match **{pct(sp['exact_match'])}** (parsing the true text of the same commands: "
+                      f"{pct(sp['exact_match_from_text'])}; transcript identical to the text: {pct(sp['sentence_exact'])}).", "",
+                      "| condition | utterances | WER | end-to-end exact match |", "|---|---|---|---|"]
+            for key in ("noise", "voice", "speed"):
+                for v, m in sp[f"by_{key}"].items():
+                    lines.append(f"| {key} {v} | {m['n_utterances']} | {pct(m['wer'])} | {pct(m['exact_match'])} |")
+            ex = [e for r in rows if r["kind"] == "speech" for e in json.loads(r["examples"])][:6]
+            lines += ["", "Examples (reference -> transcript):", ""] + [f"- `{a}` -> `{b}`" for a, b in ex]
+        md = COMPARISON_DIR / "comparison.md"
+        if md.exists():
+            from hri.verbal.compare import comparison_markdown
+
+            comparison = json.loads((COMPARISON_DIR / "comparison.json").read_text())
+            lines += ["", "### Architecture comparison (Table 3, Figure 20; committed output of `hri verbal compare`)", "",
+                      comparison_markdown(comparison)]
+            png = COMPARISON_DIR / "comparison.png"
+            if png.exists():
+                out_dir.mkdir(parents=True, exist_ok=True)
+                shutil.copy(png, out_dir / "verbal_comparison.png")
+                lines += ["![Figure 20 style curves](verbal_comparison.png)"]
+        return "\n".join(lines) + "\n"
+
+
+SUITE = VerbalSuite()

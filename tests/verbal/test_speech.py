@@ -1,0 +1,72 @@
+"""Speech: espeak-ng -> pocketsphinx -> parser round trip."""
+
+import os
+import wave
+
+import numpy as np
+import pytest
+
+from evaluation.speech_synth import espeak_available, synthesize
+from hri.errors import InputError
+from hri.verbal.speech import arpa_trigram, load_audio
+
+
+@pytest.fixture(scope="module")
+def espeak():
+    if not espeak_available():
+        if os.environ.get("CI"):
+            pytest.fail("espeak-ng is required in CI (apt-get install espeak-ng)")
+        pytest.skip("espeak-ng is not installed (apt-get install espeak-ng)")
+
+
+@pytest.fixture(scope="module")
+def recognizer():
+    from hri.verbal.speech import SpeechRecognizer
+
+    return SpeechRecognizer()
+
+
+def test_synthesize_is_deterministic_and_noise_follows_snr(espeak):
+    clean, rate = synthesize("bring me the red cup", voice="en-us", speed=160)
+    again, _ = synthesize("bring me the red cup", voice="en-us", speed=160)
+    noisy, _ = synthesize("bring me the red cup", voice="en-us", speed=160, noise_db=10, seed=1)
+    assert rate == 22050 and clean.dtype == np.float32 and clean.ndim == 1 and len(clean) > rate // 2
+    np.testing.assert_array_equal(clean, again)
+    voiced = np.abs(clean) > 1e-3
+    snr = 10 * np.log10(np.mean(clean[voiced] ** 2) / np.mean((noisy - clean)[voiced] ** 2))
+    assert 9.0 < snr < 11.0
+
+
+def test_audio_round_trip_through_espeak_and_pocketsphinx(espeak, recognizer, tmp_path):
+    from hri.verbal.parser import CommandParser
+
+    samples, rate = synthesize("grab the large green box on your right", voice="en-us", speed=160)
+    path = tmp_path / "cmd.wav"
+    with wave.open(str(path), "wb") as w:
+        w.setnchannels(1), w.setsampwidth(2), w.setframerate(rate)
+        w.writeframes((samples * 32767).astype(np.int16).tobytes())
+    text = recognizer.transcribe(path)
+    assert text == recognizer.transcribe((samples, rate))
+    cmd = CommandParser.load().parse(text)
+    assert (cmd.action, cmd.object, cmd.color, cmd.size, cmd.position) == ("grab", "box", "green", "large", "right"), text
+
+
+def test_load_audio_rejects_bad_input(tmp_path):
+    bad = tmp_path / "bad.wav"
+    bad.write_bytes(b"not a wav")
+    with pytest.raises(InputError, match="bad.wav"):
+        load_audio(bad)
+    with pytest.raises(InputError):
+        load_audio(np.zeros(10))
+    x, r = load_audio((np.zeros((100, 2), np.int16), 8000))
+    assert x.shape == (100,) and r == 8000
+
+
+def test_arpa_model_counts_and_probabilities():
+    arpa = arpa_trigram([["go", "left"], ["go", "right"], ["go", "left"]])
+    lines = arpa.splitlines()
+    assert "ngram 1=5" in lines  # <s> go left right </s>
+    uni = {ln.split()[1]: float(ln.split()[0]) for ln in lines[lines.index("\\1-grams:") + 1: lines.index("\\2-grams:") - 1]}
+    assert uni["go"] == pytest.approx(np.log10(3 / 9), abs=1e-3)
+    big = {" ".join(ln.split()[1:3]): float(ln.split()[0]) for ln in lines[lines.index("\\2-grams:") + 1: lines.index("\\3-grams:") - 1]}
+    assert big["go left"] == pytest.approx(np.log10((2 - 0.5) / 3), abs=1e-3)
