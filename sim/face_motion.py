@@ -7,7 +7,8 @@ jaw frame by frame from a `FaceScript`, renders, and yields the frame with per-p
 `mouth_builder(name)` (an `extra_builders` entry, after the person's own builder) reshapes the
 mannequin's mouth so a face-landmark model can read it: thinner lips that meet when the jaw is
 closed, and a dark mouth cavity with upper teeth behind them that only shows as the jaw opens.
-Speech-like jaw tracks stay within 0-0.45 of the jaw's range, where the opening reads as a mouth.
+MediaPipe reads this mouth as open from about 0.35 of the jaw's range; speech-like jaw tracks
+peak at 0.45-0.8, so the rising and falling edges of each syllable read as closed, like real lips.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ def mouth_builder(name: str) -> Callable[[mujoco.MjSpec], None]:
     return build
 
 
-def speech_jaw(n_frames: int, seed: int, fps: float = 30.0, amplitude: tuple[float, float] = (0.2, 0.45),
+def speech_jaw(n_frames: int, seed: int, fps: float = 30.0, amplitude: tuple[float, float] = (0.45, 0.8),
                bilabial_rate: float = 0.3) -> np.ndarray:
     """(n_frames,) jaw opening in [0, 1] for speech: syllables of 130-270 ms (about 4-7 per
     second) rising and falling with random peaks; a fraction `bilabial_rate` of syllables start

@@ -56,7 +56,10 @@ def _paper_case(case: dict) -> dict:
 
 # ---- end to end on rendered scenes ------------------------------------------------------------
 
-THETA_D_M = 0.12  # gaze: objects whose centre is within this distance (m) of the 3D gaze ray
+# Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
+# image and the objects' centres; objects within THETA_D_PX (about half the spacing of adjacent
+# objects in the gaze layout's image) are gazed at, nearest first.
+THETA_D_PX = 50.0
 # Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
 # guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
@@ -276,9 +279,16 @@ def _pose_person(person, world, frame0, case: dict) -> None:
     person.point_at(T[:3, 3], hand="right" if centre_x < frame0.rgb.shape[1] / 2 else "left", target=case["target"])
 
 
+def _within(dist: dict[str, float]) -> list[str]:
+    """Names within THETA_D_PX of the gaze line, nearest first."""
+    return sorted((n for n in dist if dist[n] <= THETA_D_PX), key=dist.get)
+
+
 def _observe(case: dict, models: dict) -> dict:
     """Render the case's scene and run the visual cues: detected objects, pointed and gazed ids."""
     import time
+
+    import numpy as np
 
     from hri.fusion import objects_from_detections
     from hri.gaze import GazeEstimator, gaze_distances
@@ -306,18 +316,20 @@ def _observe(case: dict, models: dict) -> dict:
             quads = {o.id: o.corners_px for o in out["objects"]}
             out["pointed"] = object_of_interest(gesture.line, quads, forward_only=True)
     if case["cue"] == "gaze":
-        truth = person.truth(frame)  # the rendered gaze ray: what a perfect gaze estimate would find
-        true_dist = gaze_distances(truth.gaze_origin_cam, truth.gaze_dir_cam,
-                                   {n: o.T_cam_obj[:3, 3] for n, o in frame.objects.items()})
-        out["gazed_truth"] = ",".join(sorted((n for n in true_dist if true_dist[n] <= THETA_D_M), key=true_dist.get)) or None
+        # the rendered gaze ray projected into the image: what a perfect gaze estimate would find
+        truth = person.truth(frame)
+        ends = np.array([truth.gaze_origin_cam, truth.gaze_origin_cam + 0.5 * truth.gaze_dir_cam]) @ frame.K.T
+        ends = ends[:, :2] / ends[:, 2:]
+        if np.linalg.norm(ends[1] - ends[0]) > 1.0:  # (a look into the camera projects to a point)
+            centres = {n: o.corners_px.mean(axis=0) for n, o in frame.objects.items()}
+            out["gazed_truth"] = ",".join(_within(gaze_distances(ends[0], ends[1] - ends[0], centres))) or None
         faces = models["face"].detect(frame.rgb)
         out["gaze_state"] = "no face found"
         if faces:
             gaze = GazeEstimator(frame.K).estimate(faces[0])
-            centres = {d.name: d.pose.T_cam_obj[:3, 3] for d in detections if d.pose is not None}
-            dist = gaze_distances(gaze.origin_cam, gaze.direction_cam, centres) if centres else {}
-            out["gazed"] = sorted((n for n in dist if dist[n] <= THETA_D_M), key=dist.get) or None
-            out["gaze_state"] = " ".join(f"{n}:{dist[n]:.2f}" for n in sorted(dist, key=dist.get))
+            dist = gaze_distances(gaze.origin_px, gaze.direction_px, {o.id: o.center_px for o in out["objects"]})
+            out["gazed"] = _within(dist) or None
+            out["gaze_state"] = " ".join(f"{n}:{dist[n]:.0f}" for n in sorted(dist, key=dist.get))
     out["cues_ms"] = 1000 * (time.perf_counter() - t)
     return out
 
@@ -450,7 +462,7 @@ class FusionSuite:
                 "person close to the camera looking at one object. Each command is synthesised with espeak-ng, "
                 "transcribed by pocketsphinx, parsed by the shipped parser; objects come from SIFT detection, the "
                 "pointed object from MediaPipe pose + Algorithm 3, the gazed objects from MediaPipe face mesh + "
-                f"Algorithm 4 (every object within {THETA_D_M} m of the 3D gaze ray, nearest first).", "",
+                f"Algorithm 4 (every object within {THETA_D_PX:.0f} px of the gaze line projected onto the image, nearest first).", "",
                 f"- accuracy on unambiguous scenes: **{pct(summary['e2e_accuracy'])}** of {summary['e2e_cases']} "
                 f"(with the command text instead of the transcript: {pct(summary['e2e_accuracy_from_text'])}); "
                 f"by cue: {', '.join(f'{k} {pct(v)}' for k, v in summary['e2e_accuracy_by_cue'].items())}",
@@ -461,7 +473,7 @@ class FusionSuite:
                 f"gazed object right: {pct(summary['gaze_object_accuracy'])} (from the rendered true gaze ray: "
                 f"{pct(summary['gaze_object_accuracy_true_ray'])})",
                 f"- median ms per stage: {', '.join(f'{k[:-3]} {v:.0f}' for k, v in summary['time_ms_median'].items())}",
-                "", "| case | cue | command | transcript | pointing state; gaze distances (m) | pointed / gazed | truth | got | got from text | reason / conflicts |",
+                "", "| case | cue | command | transcript | pointing state; gaze distances (px) | pointed / gazed | truth | got | got from text | reason / conflicts |",
                 "|---|---|---|---|---|---|---|---|---|---|",
             ]
             for r in e2e:

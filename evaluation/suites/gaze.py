@@ -93,6 +93,7 @@ def _run(case: dict) -> dict:
         if face is not None:
             faces.append(face)
         truths.append(truth["user"])
+    mesh.close()
     t = truths[-1]
     T_cam_world = np.linalg.inv(frame.T_world_cam)
     centres_cam = {n: T_cam_world[:3, :3] @ c + T_cam_world[:3, 3] for n, c in centres.items()}

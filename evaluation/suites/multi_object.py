@@ -90,8 +90,8 @@ class MultiObjectSuite:
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
         counts = sorted({r["count"] for r in rows})
-        out: dict = {"descriptor": rows[0]["descriptor"] if rows else _descriptor(options), "counts": counts,
-                     "repeats": len({r["repeat"] for r in rows})}
+        out: dict = {"grid": {"descriptor": rows[0]["descriptor"] if rows else _descriptor(options), "counts": counts,
+                              "repeats": len({r["repeat"] for r in rows})}}
         for m in MATCHERS:
             mine = [r for r in rows if r["matcher"] == m]
             t = {str(k): scoring.median(r["time_ms"] for r in mine if r["count"] == k) for k in counts}
@@ -111,11 +111,12 @@ class MultiObjectSuite:
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
         if not rows:
             return "## Multiple objects\n\nNo cases ran.\n"
-        counts = summary["counts"]
+        grid = summary["grid"]
+        counts = grid["counts"]
         lines = [
             "## Multiple objects: detection time vs object count (paper Table 2)", "",
             f"The first k objects of the scene in view, k templates in the detector, descriptor "
-            f"{summary['descriptor']}, median over {summary['repeats']} noise seeds per k. Time = `ObjectDetector.run` "
+            f"{grid['descriptor']}, median over {grid['repeats']} noise seeds per k. Time = `ObjectDetector.run` "
             "wall time (features, matching, homography, `paper` pose) in one worker process on a shared 2-core "
             "machine (noisy; inflated when other work runs). Recall = objects found with mean corner error <= 5 px.", "",
             "| objects | per_template wall (s) | per_template CPU (s) | shared wall (s) | shared CPU (s) "
@@ -142,7 +143,7 @@ def _plot(summary: dict, out_dir: Path) -> str:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    counts = summary["counts"]
+    counts = summary["grid"]["counts"]
     fig, ax = plt.subplots(figsize=(6, 4))
     for m in MATCHERS:
         ax.plot(counts, [summary[m]["time_ms"][str(k)] for k in counts], marker="o", label=f"ours, {m}, wall")

@@ -141,12 +141,12 @@ class RotationSuite:
         return row
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
-        out: dict = {
+        out: dict = {"grid": {
             "angles_deg": sorted({r["angle_deg"] for r in rows}),
             "objects": sorted({r["object"] for r in rows}),
             "seeds": len({r["seed_index"] for r in rows}),
             "distance_m": DISTANCE_M,
-        }
+        }}
         for d in sorted({r["descriptor"] for r in rows}, key=_order):
             mine = [r for r in rows if r["descriptor"] == d]
             s: dict = {"max_out_of_plane_deg": {}, "max_out_of_plane_sd_deg": {}}

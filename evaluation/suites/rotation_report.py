@@ -112,11 +112,12 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     if not rows:
         return "## Rotation\n\nNo cases ran.\n"
     descriptors = [d for d in summary if isinstance(summary[d], dict) and "max_out_of_plane_deg" in summary[d]]
+    grid = summary["grid"]
     lines = [
         "## Rotation: out-of-plane limit, pose accuracy (paper Table 1, Fig. 14)", "",
-        f"Objects {', '.join(summary['objects'])} alone at {summary['distance_m']:g} m on the head camera's axis, "
-        f"turned about yaw and pitch, both signs, angles {summary['angles_deg'][0]}-{summary['angles_deg'][-1]} deg "
-        f"({len(summary['angles_deg'])} angles), {summary['seeds']} noise seed(s). Recognised = right object with mean "
+        f"Objects {', '.join(grid['objects'])} alone at {grid['distance_m']:g} m on the head camera's axis, "
+        f"turned about yaw and pitch, both signs, angles {', '.join(map(str, grid['angles_deg']))} deg, "
+        f"{grid['seeds']} noise seed(s) per pose (every frame has its own seed). Recognised = right object with mean "
         f"corner error <= {scoring.RECOGNISED_CORNER_PX:g} px. Max out-of-plane = largest angle with every tested angle "
         "from 0 up to it recognised, mean +- sd over objects x signs x seeds. Times are the detector's wall time per "
         "frame (features, matching, homography, `paper` pose), in one worker process, as wall time (noisy and inflated "

@@ -80,11 +80,10 @@ def stage(height_m: float) -> Stage:
 
 
 def landmarker():
-    if "mesh" not in _CACHE:
-        from hri.landmarks.face import FaceMeshLandmarker
+    """A fresh MediaPipe face mesh in video mode (it tracks faces from frame to frame): one per sequence."""
+    from hri.landmarks.face import FaceMeshLandmarker
 
-        _CACHE["mesh"] = FaceMeshLandmarker(max_faces=2)
-    return _CACHE["mesh"]
+    return FaceMeshLandmarker(max_faces=2, static_image_mode=False)
 
 
 def match_face(faces, head_px: np.ndarray):
@@ -135,11 +134,11 @@ def render_face_sequence(spec: dict, n_frames: int, seed: int) -> tuple[list, li
     st.people["right"].place(3.0, 180.0, 0.0)
     script = FaceScript(look="camera", yaw_deg=spec["yaw_deg"], pitch_deg=spec["pitch_deg"], speaking=spec["speaking"])
     faces, truths = [], []
-    mesh = landmarker()
-    for frame, truth in st.motion.play({"left": script}, n_frames, seed):
-        t = truth["left"]
-        faces.append(match_face(mesh.detect(frame.rgb), t.head_center_px))
-        truths.append(t)
+    with landmarker() as mesh:
+        for frame, truth in st.motion.play({"left": script}, n_frames, seed):
+            t = truth["left"]
+            faces.append(match_face(mesh.detect(frame.rgb), t.head_center_px))
+            truths.append(t)
     return faces, truths
 
 
@@ -383,6 +382,7 @@ def _scenario_case(case: dict) -> dict:
             face = match_face(faces, t.head_center_px)
             states[name] = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
         truths = truth
+    mesh.close()
     got = sorted(n for n, s in states.items() if s is not None and s.is_user_of_interest)
     row = {"case_id": case["case_id"], "kind": "scenario", "scenario": case["scenario"], "expected": ",".join(expected),
            "got": ",".join(got), "passed": got == sorted(expected)}
@@ -434,6 +434,7 @@ class UoiSuite:
                                                       "accuracy_facing", "accuracy_not_facing", "frame_accuracy")}
         out["scenarios_passed"] = int(sum(r["passed"] for r in scen))
         out["scenarios_total"] = len(scen)
+        out["scenarios_failed"] = len(scen) - out["scenarios_passed"]
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:

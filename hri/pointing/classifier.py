@@ -1,10 +1,12 @@
 """Pointing state, hand, direction and line from body keypoints (Section 3.5, Eq. 10 and 12).
 
-Rules per hand (the paper's): theta_a (Eq. 10, forearm vs the image's down direction) above
-theta_t means pointing; otherwise, a forearm much shorter in the image than the other one
-(rho_a = |forearm| / |other forearm| < rho_t) means pointing straight toward the camera.
-The reference length for rho_a is the OTHER forearm, as in the paper: it assumes one hand
-points at a time, so the other arm is not foreshortened (both arms toward the camera are missed).
+Rules (the paper's): a forearm whose theta_a (Eq. 10, elbow->wrist against the image's down
+direction) exceeds theta_t points, outward or across (left/right of the body from the wrist's
+side of the elbow, measured along the shoulder line). When neither forearm does, a forearm much
+shorter in the image than the other (rho_a = |forearm| / |other forearm| < rho_t) points
+straight toward the camera. The reference length for rho_a is the OTHER forearm, as in the paper:
+one hand points at a time, so the other arm hangs unforeshortened (both arms toward the camera
+are missed). A gesture pointing straight DOWN looks like a hanging arm and is not detected.
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ verbal_app = typer.Typer(no_args_is_help=True, add_completion=False,
 def parse_command(
     text: str = typer.Argument(None, help="The command text."),
     file: Path = typer.Option(None, "--file", help="A text file with one command per line."),
-    audio: Path = typer.Option(None, "--audio", help="A 16-bit PCM WAV file to transcribe (pocketsphinx) and parse."),
+    audio: Path = typer.Option(None, "--audio", help="A 16-bit PCM WAV file to transcribe (pocketsphinx) and parse; --json adds its 'transcript'."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object per command."),
     checkpoint: Path = typer.Option(None, "--checkpoint", help="Parser checkpoint (.pt with its .json); default: shipped."),
 ) -> None:

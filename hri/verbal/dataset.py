@@ -308,17 +308,18 @@ def _there_is(d: _Draw):
     intro = d.pick(("there is", "there's", "i see", "you can see", "there is", "look, there is"))
     np_, lab = d.noun_phrase(pronoun=0.0, one=0.0, position_adjective=0.0, article=d.pick(("a", "a", "the", "one")))
     loc = _maybe_location(d, lab, 0.8)
-    action = d.pick(("bring", "give", "grab", "take", "put", "fetch", "hand", "pick"))
+    action = d.pick(("bring", "give", "grab", "take", "put", "fetch", "hand", "pick", "place", "move", "push"))
     labels = {"action": action, **lab}
-    if action == "put" or (action == "take" and d.chance(0.4)):
+    pron = d.pick(("it", "it", "that", "that one", "this one"))
+    if action in ("put", "place") or (action in ("take", "move", "push") and d.chance(0.4)):
         phrase, labels["destination"] = d.destination()
-        rest = _join(action, "it", phrase)
+        rest = _join(action, pron, phrase)
     elif action in ("bring", "give", "hand", "fetch"):
-        rest = _join(action, d.pick(("it to me", "me that", "it over", "it here", "me it")))
+        rest = _join(action, d.pick((f"{pron} to me", f"me {pron}", f"{pron} over", f"{pron} here")))
     elif action == "pick":
-        rest = "pick it up"
+        rest = f"pick {pron} up"
     else:
-        rest = _join(action, d.pick(("it", "that")))
+        rest = _join(action, pron)
     return _join(intro, np_, loc) + d.pick((", ", " ", " so ", ", please ")) + rest, labels
 
 
@@ -374,10 +375,16 @@ def _appositive(d: _Draw):
 
 
 def _want(d: _Draw):
-    """i need the blue cup (no action word: action none)."""
+    """i need the blue cup / i want the cup moved to the sink (no action word: action none)."""
     intro = d.pick(("i need", "i want", "i would like", "can i have", "i'd like", "may i have", "i need", "let me have"))
     np_, lab = d.noun_phrase(pronoun=0.1)
-    return _polite(d, _join(intro, np_, _maybe_location(d, lab, 0.3)), p_prefix=0.2), lab
+    if intro in ("i need", "i want", "i would like", "i'd like") and d.chance(0.35):
+        # "i want the cup moved to the sink": where it should end up
+        lab["destination"] = d.label("destination")
+        phrase = f"{d.pick(('moved to', 'put into', 'moved onto', 'put onto', 'over on', 'taken to'))} the {lab['destination']}"
+    else:
+        phrase = _maybe_location(d, lab, 0.3)
+    return _polite(d, _join(intro, np_, phrase), p_prefix=0.2), lab
 
 
 def _bare(d: _Draw):

@@ -7,7 +7,7 @@ from sim.face_motion import FaceScript, facing_angle_deg, speech_jaw, still_jaw
 
 def test_speech_jaw_moves_within_range_and_has_bilabial_closures():
     jaw = speech_jaw(300, seed=0)
-    assert jaw.shape == (300,) and jaw.min() >= 0.0 and jaw.max() <= 0.45
+    assert jaw.shape == (300,) and jaw.min() >= 0.0 and jaw.max() <= 0.8
     closed = jaw == 0.0
     assert 5 < closed.sum() < 150  # lips shut now and then, mostly open
     runs = np.diff(np.flatnonzero(np.diff(np.r_[0, closed.astype(int), 0])))[::2]
