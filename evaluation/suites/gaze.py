@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from evaluation.suite import SuiteOptions
-from evaluation.suites.uoi import FACE_OFFSET_M, landmarker, match_face
+from evaluation.suites.uoi import FACE_OFFSET_M, match_face
 
 TEXTURES = Path(__file__).resolve().parents[2] / "scenes" / "textures"
 OBJECTS = ("coffee", "chelsea", "coins", "rocket")  # left to right as the robot sees them
@@ -29,6 +29,15 @@ VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated")
 TARGETS = (*OBJECTS, "camera")
 
 _CACHE: dict = {}
+
+
+def _landmarker():
+    """Face mesh in image mode: it places the iris better on the turned eyes than video mode here."""
+    if "mesh" not in _CACHE:
+        from hri.landmarks.face import FaceMeshLandmarker
+
+        _CACHE["mesh"] = FaceMeshLandmarker(max_faces=2, static_image_mode=True)
+    return _CACHE["mesh"]
 
 
 def _world():
@@ -82,7 +91,7 @@ def _run(case: dict) -> dict:
     target = cam if case["target"] == "camera" else centres[case["target"]]
     row = {"case_id": case["case_id"], "target": case["target"], "distance_m": case["distance_m"],
            "head_fraction": case["head_fraction"]}
-    mesh = landmarker()
+    mesh = _landmarker()
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
     calib = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
     head_point = cam + case["head_fraction"] * (target - cam)
@@ -93,7 +102,6 @@ def _run(case: dict) -> dict:
         if face is not None:
             faces.append(face)
         truths.append(truth["user"])
-    mesh.close()
     t = truths[-1]
     T_cam_world = np.linalg.inv(frame.T_world_cam)
     centres_cam = {n: T_cam_world[:3, :3] @ c + T_cam_world[:3, 3] for n, c in centres.items()}

@@ -225,8 +225,7 @@ class VerbalSuite:
                     lines.append(f"| {key} {v} | {m['n_utterances']} | {pct(m['wer'])} | {pct(m['exact_match'])} |")
             ex = [e for r in rows if r["kind"] == "speech" for e in json.loads(r["examples"])][:6]
             lines += ["", "Examples (reference -> transcript):", ""] + [f"- `{a}` -> `{b}`" for a, b in ex]
-        md = COMPARISON_DIR / "comparison.md"
-        if md.exists():
+        if (COMPARISON_DIR / "comparison.json").exists():
             from hri.verbal.compare import comparison_markdown
 
             comparison = json.loads((COMPARISON_DIR / "comparison.json").read_text())

@@ -13,13 +13,15 @@ class SpeakingDetector:
 
     theta_s: per-frame threshold on `lip_distance` (mouth opening in units of the face's extent);
         a frame votes 1 (speaking) when its distance is >= theta_s. The paper used ~0.009 on its
-        own scaling; the default here is calibrated on rendered mannequin faces (see the `uoi` suite).
-    n_frames: length n of the decision vector. alpha, base: Eq. 9. threshold: 0.5 in the paper.
+        own scaling; the default 0.09 is the best value on the calibration half of the rendered
+        speaking dataset (`hri uoi-data`, the `uoi` suite) for n = 15.
+    n_frames: length n of the decision vector (15 frames = 0.5 s at 30 fps).
+    alpha, base: Eq. 9. threshold: 0.5 in the paper.
     A lip closure (b, p, m) in a few frames lowers the vote only by those frames' weights, so it does
     not flip a speaking decision.
     """
 
-    def __init__(self, theta_s: float = 0.03, n_frames: int = 10, alpha: float = 0.1, base: float = 2.0, threshold: float = 0.5):
+    def __init__(self, theta_s: float = 0.09, n_frames: int = 15, alpha: float = 0.1, base: float = 2.0, threshold: float = 0.5):
         if theta_s <= 0:
             raise InputError(f"theta_s must be > 0, got {theta_s}")
         if n_frames < 1:

@@ -48,12 +48,12 @@ class CommandNet(nn.Module):
     """Embedding -> one recurrent layer (rnn | gru | lstm, uni- or bidirectional) -> one linear head per slot.
 
     The outputs of the forward and backward directions are concatenated per word and max-pooled
-    over the words (padding excluded); the pooled vector feeds every head. Softmax is applied by
+    over the words (padding excluded); the pooled vector (with dropout while training) feeds every head. Softmax is applied by
     the loss / at decoding.
     """
 
     def __init__(self, vocab_size: int, slot_classes: dict[str, int], cell: str = "lstm",
-                 bidirectional: bool = True, embed_dim: int = 64, hidden_dim: int = 96):
+                 bidirectional: bool = True, embed_dim: int = 64, hidden_dim: int = 96, dropout: float = 0.0):
         super().__init__()
         if cell not in CELLS:
             raise InputError(f"cell must be one of {sorted(CELLS)}, got {cell!r}")
@@ -61,6 +61,7 @@ class CommandNet(nn.Module):
         self.embedding = nn.Embedding(vocab_size, embed_dim, padding_idx=0)
         self.rnn = CELLS[cell](embed_dim, hidden_dim, batch_first=True, bidirectional=bidirectional)
         feat = hidden_dim * (2 if bidirectional else 1)
+        self.dropout = nn.Dropout(dropout)  # on the pooled features, training only
         self.heads = nn.ModuleDict({slot: nn.Linear(feat, n) for slot, n in slot_classes.items()})
 
     def forward(self, tokens: torch.Tensor, lengths: torch.Tensor) -> dict[str, torch.Tensor]:
@@ -70,6 +71,7 @@ class CommandNet(nn.Module):
         out, _ = pad_packed_sequence(out, batch_first=True)  # (B, T, directions * hidden)
         mask = torch.arange(out.shape[1])[None, :] < lengths[:, None]
         feat = out.masked_fill(~mask[..., None], float("-inf")).amax(dim=1)
+        feat = self.dropout(feat)
         return {slot: head(feat) for slot, head in self.heads.items()}
 
 

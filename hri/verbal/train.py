@@ -29,6 +29,7 @@ class TrainConfig:
     batch_size: int = 256
     lr: float = 3e-3
     word_dropout: float = 0.1  # probability of replacing a training token by <unk>
+    dropout: float = 0.0  # on the pooled features
     n_samples: int = PAPER_DATASET_SIZE
     test_fraction: float = 0.1
     max_len: int = 24
@@ -81,7 +82,7 @@ def train(config: TrainConfig = TrainConfig(), splits: Splits | None = None, voc
     train_tokens = [tokenize(x.text) for x in splits.train]
     encoder = TokenEncoder.fit(train_tokens, config.max_len)
     model = CommandNet(len(encoder.tokens), {s: len(c) for s, c in classes.items()}, config.cell,
-                       config.bidirectional, config.embed_dim, config.hidden_dim)
+                       config.bidirectional, config.embed_dim, config.hidden_dim, config.dropout)
     tokens, lengths = encoder.encode(train_tokens)
     targets = _targets(splits.train, classes)
     rng = np.random.default_rng(config.seed)
@@ -137,7 +138,8 @@ def save_checkpoint(result: TrainResult, path: str | Path) -> tuple[Path, Path]:
         "max_len": result.encoder.max_len,
         "classes": {s: list(c) for s, c in result.classes.items()},
         "model": {"cell": result.config.cell, "bidirectional": result.config.bidirectional,
-                  "embed_dim": result.config.embed_dim, "hidden_dim": result.config.hidden_dim},
+                  "embed_dim": result.config.embed_dim, "hidden_dim": result.config.hidden_dim,
+                  "dropout": result.config.dropout},
         "train_config": asdict(result.config),
         "n_params": result.n_params,
         "train_seconds": round(result.train_seconds, 1),

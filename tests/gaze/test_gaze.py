@@ -62,3 +62,19 @@ def test_gaze_estimator_rejects_bad_arguments():
         GazeEstimator(K, method="neural")
     with pytest.raises(InputError, match="at least one frame"):
         GazeEstimator(K).estimate_sequence([])
+
+
+def test_calibrated_model_reads_its_own_frame_as_looking_at_the_camera_and_follows_the_eyes():
+    from hri.gaze import calibrate_face_model
+
+    T0 = head_pose(0, distance_m=0.7)
+    eye_to_cam = -(T0[:3, :3] @ face_model_points()[[473, 468]].mean(axis=0) + T0[:3, 3])
+    calib = landmarks(T0, face_model_points())
+    model = calibrate_face_model(calib, K)
+    est = GazeEstimator(K, method="sphere", face_model=model)
+    assert _angle_deg(est.estimate(calib).direction_cam, eye_to_cam) < 0.5
+    # later: head turned 20 deg, eyes another 15 deg the same way
+    T = head_pose(20, distance_m=0.7)
+    res = est.estimate(landmarks(T, face_model_points(eye_yaw_deg=-15)))
+    truth = T[:3, :3] @ gaze_direction_model(-15, 0)
+    assert _angle_deg(res.direction_cam, truth) < 4.0
