@@ -23,6 +23,7 @@ run: $(VENV)/.installed
 
 test: $(VENV)/.installed
 	$(VENV)/bin/pytest -q
+	rm -rf runs/ci
 	$(VENV)/bin/hri eval --quick --gates gates.toml --out runs/ci
 
 clean:

@@ -90,13 +90,27 @@ def load_gates(path: Path) -> list[Gate]:
 
 
 def lookup(summary: dict, dotted: str):
-    """summary["a"]["b"]["c"] for "a.b.c"; returns the module's _MISSING sentinel when absent."""
-    node = summary
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
+    """summary["a"]["b"]["c"] for "a.b.c"; returns the module's _MISSING sentinel when absent.
+
+    A summary key may itself contain dots (e.g. the distance "1.22" in
+    "pointing.mediapipe.1.22.accuracy"): at each level the longest matching key wins.
+    """
+    parts = dotted.split(".")
+
+    def descend(node, i: int):
+        if i == len(parts):
+            return node
+        if not isinstance(node, dict):
             return _MISSING
-        node = node[part]
-    return node
+        for j in range(len(parts), i, -1):
+            key = ".".join(parts[i:j])
+            if key in node:
+                found = descend(node[key], j)
+                if found is not _MISSING:
+                    return found
+        return _MISSING
+
+    return descend(summary, 0)
 
 
 def check_gates(gates: list[Gate], summary: dict, quick: bool) -> list[GateOutcome]:

@@ -23,8 +23,9 @@ or a line that meets no object counts as wrong). Also scored with the line drawn
 through the index fingertip (`PointingClassifier(line_end="index")`, not the paper's).
 
 Summary keys: `mediapipe.<d>.accuracy|precision|recall` and `keypoints.<d>...` with the distance
-split at its dot (gate key "pointing.mediapipe.1.22.accuracy" = summary["mediapipe"]["1"]["22"]),
-the same numbers under `table5["1.22"]`, `ooi_accuracy` (MediaPipe, paper line), timings.
+as one key (summary["mediapipe"]["1.22"]; the gate key "pointing.mediapipe.1.22.accuracy" finds it),
+the same numbers grouped per distance under `table5["1.22"]` for the report, `ooi_accuracy`
+(MediaPipe, paper line), timings.
 """
 
 from __future__ import annotations
@@ -236,9 +237,7 @@ class PointingSuite:
             for src, name in (("mp", "mediapipe"), ("kp", "keypoints")):
                 stats = _table5_stats(sel, src)
                 out["table5"].setdefault(dkey(d), {})[name] = stats
-                # dotted gate keys split on ".": "pointing.mediapipe.1.22.accuracy" -> ["1"]["22"]
-                whole, frac = dkey(d).split(".")
-                out[name].setdefault(whole, {})[frac] = stats
+                out[name][dkey(d)] = stats
         ooi = [r for r in rows if r["part"] == "ooi"]
         if ooi:
             out["ooi_accuracy"] = _mean([r["mp_ooi"] == r["target"] for r in ooi])
