@@ -64,6 +64,7 @@ THETA_D_PX = 50.0
 # guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
 POINTING_MIN_VISIBILITY = 0.65
+E2E_VOICES = ("en-us", "en", "en-us+f3")  # espeak-ng voices of the spoken commands (--quick: the first)
 PERSON = "user"
 E2E_PERSON_M = {"pointing": 2.3, "gaze": 1.25}  # the mannequin stands behind the table, this far from the camera
 
@@ -248,12 +249,14 @@ def _e2e_cases(options: SuiteOptions) -> list[dict]:
         ("gaze", "camera", "give me that", "feedback"),
     ]
     cases = []
-    for i, (cue, target, text, truth) in enumerate(specs):
-        if options.quick and i not in (0, 2, 6, 7, 12, 13, 17, 21):
-            continue
-        slug = text.replace(" ", "_")
-        cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}", "kind": "e2e", "cue": cue,
-                      "target": target, "command": text, "truth": truth, "seed": options.seed * 1000 + i, "group": "e2e"})
+    for v, voice in enumerate(E2E_VOICES[:1] if options.quick else E2E_VOICES):
+        for i, (cue, target, text, truth) in enumerate(specs):
+            if options.quick and i not in (0, 2, 6, 7, 12, 13, 17, 21):
+                continue
+            slug = text.replace(" ", "_")
+            cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}/{voice}", "kind": "e2e", "cue": cue,
+                          "target": target, "command": text, "truth": truth, "voice": voice,
+                          "seed": options.seed * 1000 + 100 * v + i, "group": "e2e"})
     return cases
 
 
@@ -347,6 +350,11 @@ def _outcome(result) -> str:
     return "feedback"
 
 
+def _guessed_wrong(got: str, truth: str) -> bool:
+    """A task for an object other than the true one (feedback is never a guess)."""
+    return got != truth and got != "feedback" and not got.startswith("no action")
+
+
 def _e2e_case(case: dict, options: SuiteOptions) -> dict:
     import time
 
@@ -357,7 +365,7 @@ def _e2e_case(case: dict, options: SuiteOptions) -> dict:
     seen = _observe(case, models)
     objects, pointed, gazed = seen["objects"], seen["pointed"], seen["gazed"]
     t = time.perf_counter()
-    samples, rate = synthesize(case["command"], seed=case["seed"])
+    samples, rate = synthesize(case["command"], voice=case["voice"], seed=case["seed"])
     transcript = models["speech"].transcribe((samples, rate))
     speech_ms = 1000 * (time.perf_counter() - t)
     t = time.perf_counter()
@@ -366,16 +374,20 @@ def _e2e_case(case: dict, options: SuiteOptions) -> dict:
     fuse_ms = 1000 * (time.perf_counter() - t)
     # the same scene with the command's text instead of the transcript: what speech recognition costs
     from_text = Fuser().fuse(objects, models["parser"].parse(case["command"]), pointed, gazed)
+    # the alternative policy: a gaze that contradicts speech asks instead of winning
+    asking = Fuser(gaze_conflict="ask").fuse(objects, parsed, pointed, gazed)
 
-    got, got_text = _outcome(result), _outcome(from_text)
+    got, got_text, got_ask = _outcome(result), _outcome(from_text), _outcome(asking)
     return {
         "case_id": case["case_id"], "kind": "e2e", "cue": case["cue"], "target": case["target"], "command": case["command"],
+        "voice": case["voice"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
         "detected_all": len(objects) == len(E2E_OBJECTS), "pointing_state": seen["pointing_state"], "pointed": pointed,
         "gaze_state": seen["gaze_state"], "gazed": ",".join(gazed) if gazed else None, "gazed_truth": seen["gazed_truth"],
         "truth": case["truth"], "ambiguous": case["truth"] == "feedback", "got": got,
         "correct": got == case["truth"], "got_from_text": got_text, "correct_from_text": got_text == case["truth"],
+        "got_gaze_ask": got_ask, "correct_gaze_ask": got_ask == case["truth"],
         "decided_by": None if isinstance(result, Feedback) else result.decided_by,
         "reason": result.reason if isinstance(result, Feedback) else "; ".join(result.conflicts) or None,
         **{k: round(seen[k], 1) for k in ("render_ms", "detect_ms", "cues_ms")},
@@ -418,6 +430,10 @@ class FusionSuite:
                 "ambiguity_detected_rate": rate(r["got"] == "feedback" for r in ambiguous),
                 "e2e_accuracy_from_text": rate(r["correct_from_text"] for r in clear),
                 "ambiguity_detected_rate_from_text": rate(r["got_from_text"] == "feedback" for r in ambiguous),
+                "wrong_guess_rate": rate(_guessed_wrong(r["got"], r["truth"]) for r in e2e),
+                "e2e_accuracy_gaze_ask": rate(r["correct_gaze_ask"] for r in clear),
+                "ambiguity_detected_rate_gaze_ask": rate(r["got_gaze_ask"] == "feedback" for r in ambiguous),
+                "wrong_guess_rate_gaze_ask": rate(_guessed_wrong(r["got_gaze_ask"], r["truth"]) for r in e2e),
                 "e2e_cases": len(clear),
                 "e2e_ambiguous_cases": len(ambiguous),
                 "e2e_accuracy_by_cue": {cue: rate(r["correct"] for r in clear if r["cue"] == cue)
@@ -459,7 +475,8 @@ class FusionSuite:
                 "", "### End to end on rendered scenes", "",
                 "A table with two books (red, blue), an orange cracker box and a small green tea box; a mannequin "
                 "behind it pointing at one object (or at nothing, or not pointing); for gaze a second layout with the "
-                "person close to the camera looking at one object. Each command is synthesised with espeak-ng, "
+                "person close to the camera looking at one object. Each command is synthesised with espeak-ng "
+                f"(voices {', '.join(sorted({r['voice'] for r in e2e}))}), "
                 "transcribed by pocketsphinx, parsed by the shipped parser; objects come from SIFT detection, the "
                 "pointed object from MediaPipe pose + Algorithm 3, the gazed objects from MediaPipe face mesh + "
                 f"Algorithm 4 (every object within {THETA_D_PX:.0f} px of the gaze line projected onto the image, nearest first).", "",
@@ -468,12 +485,16 @@ class FusionSuite:
                 f"by cue: {', '.join(f'{k} {pct(v)}' for k, v in summary['e2e_accuracy_by_cue'].items())}",
                 f"- truly ambiguous scenes answered with the feedback: **{pct(summary['ambiguity_detected_rate'])}** "
                 f"of {summary['e2e_ambiguous_cases']} (from text: {pct(summary['ambiguity_detected_rate_from_text'])})",
+                f"- tasks for a wrong object (guesses) among all scenes: {pct(summary['wrong_guess_rate'])}",
+                f"- with `Fuser(gaze_conflict=\"ask\")` (a gaze that contradicts speech asks instead of winning): "
+                f"accuracy {pct(summary['e2e_accuracy_gaze_ask'])}, ambiguity answered "
+                f"{pct(summary['ambiguity_detected_rate_gaze_ask'])}, guesses {pct(summary['wrong_guess_rate_gaze_ask'])}",
                 f"- transcripts exactly right: {pct(summary['transcript_exact_rate'])}; all four objects detected: "
                 f"{pct(summary['detection_all_found_rate'])}; pointed object right: {pct(summary['pointing_object_accuracy'])}; "
                 f"gazed object right: {pct(summary['gaze_object_accuracy'])} (from the rendered true gaze ray: "
                 f"{pct(summary['gaze_object_accuracy_true_ray'])})",
                 f"- median ms per stage: {', '.join(f'{k[:-3]} {v:.0f}' for k, v in summary['time_ms_median'].items())}",
-                "", "| case | cue | command | transcript | pointing state; gaze distances (px) | pointed / gazed | truth | got | got from text | reason / conflicts |",
+                "", "| case / voice | cue | command | transcript | pointing state; gaze distances (px) | pointed / gazed | truth | got | got from text | reason / conflicts |",
                 "|---|---|---|---|---|---|---|---|---|---|",
             ]
             for r in e2e:

@@ -205,25 +205,23 @@ def split_70_30(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return idx[:cut], idx[cut:]
 
 
-def calibrate_theta_s(lips: np.ndarray, speaking: np.ndarray, n_frames: int, thetas: np.ndarray) -> tuple[float, np.ndarray]:
-    """theta_s with the best windowed speaking accuracy on (sequences, frames) lip distances."""
-    accs = np.array([speaking_accuracy(lips, speaking, n_frames, t) for t in thetas])
+def calibrate(lips: np.ndarray, speaking: np.ndarray, make, thetas: np.ndarray) -> tuple[float, np.ndarray]:
+    """The threshold among `thetas` whose detector `make(theta)` is most accurate on these sequences."""
+    accs = np.array([speaking_accuracy(lips, speaking, make(float(t))) for t in thetas])
     return float(thetas[int(np.argmax(accs))]), accs
 
 
-def speaking_accuracy(lips: np.ndarray, speaking: np.ndarray, n_frames: int, theta_s: float) -> float:
-    """Fraction of decisions right: at every frame from SPEAKING_WARMUP on, vote over the last
-    `n_frames` frames with a face (frames without a face are skipped, as a tracker would)."""
-    from hri.uoi import SpeakingDetector
-
-    det = SpeakingDetector(theta_s=theta_s, n_frames=n_frames)
+def speaking_accuracy(lips: np.ndarray, speaking: np.ndarray, detector) -> float:
+    """Fraction of decisions right over (sequences, frames) lip distances: at every frame from
+    SPEAKING_WARMUP on, `detector` decides from the frames so far that had a face (frames without
+    one are skipped, as a tracker would)."""
     right, total = 0, 0
     for seq, label in zip(lips, speaking):
         for t in range(SPEAKING_WARMUP, seq.shape[0] + 1):
             seen = seq[:t][~np.isnan(seq[:t])]
             if len(seen) == 0:
                 continue
-            right += int(bool(det.predict(seen)) == bool(label))
+            right += int(bool(detector.predict(seen)) == bool(label))
             total += 1
     return right / total if total else float("nan")
 
@@ -234,7 +232,8 @@ def speaking_split(d: dict) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(0, n, 2), np.arange(1, n, 2)
 
 
-THETAS = np.round(np.linspace(0.01, 0.4, 40), 3)
+THETAS = np.round(np.linspace(0.01, 0.4, 40), 3)  # theta_s sweep (Figure 21b)
+THETAS_M = np.round(np.linspace(0.05, 0.8, 31), 3)  # lip-motion range thresholds
 
 
 def build(facing_sequences: int, speaking_sequences: int, speaking_frames: int, seed: int) -> dict:
@@ -265,7 +264,7 @@ def build(facing_sequences: int, speaking_sequences: int, speaking_frames: int, 
 
 
 def uoi_data_command(
-    facing_sequences: int = 320, speaking_sequences: int = 70, speaking_frames: int = 30, seed: int = 7
+    facing_sequences: int = 320, speaking_sequences: int = 140, speaking_frames: int = 30, seed: int = 7
 ) -> None:
     """Render the facing and speaking landmark datasets through MediaPipe and retrain the shipped facing model.
 
@@ -290,17 +289,18 @@ SCENARIO_PLACES = {"left": (0.75, -14.0), "right": (1.05, 12.0)}  # face distanc
 
 
 def _facing_case(case: dict) -> dict:
-    from hri.uoi import FacingClassifier
+    from hri.uoi import FacingClassifier, sequence_features
 
-    X, y, _ = _CACHE.setdefault("facing_data", load_facing_dataset())
+    if "facing_data" not in _CACHE:
+        _CACHE["facing_data"] = load_facing_dataset()
+    X, y, _ = _CACHE["facing_data"]
     train, test = split_70_30(len(y), case["seed"])
     t0 = time.perf_counter()
     clf = FacingClassifier(n_frames=N_FACING_FRAMES, classifier=case["classifier"]).fit(X[train], y[train])
     fit_ms = (time.perf_counter() - t0) * 1e3
-    feats = clf._check(X[test])
-    pipe = clf.pipeline_
+    feats = sequence_features(X[test])
     t0 = time.perf_counter()
-    pred = pipe.predict(feats).astype(bool)
+    pred = clf.pipeline_.predict(feats).astype(bool)
     per_sample_ms = (time.perf_counter() - t0) * 1e3 / len(test)
     return {"case_id": case["case_id"], "kind": "facing", "classifier": case["classifier"],
             "accuracy": float((pred == y[test]).mean()), "n_train": int(len(train)), "n_test": int(len(test)),
@@ -315,23 +315,30 @@ def _speaking_data() -> dict:
 
 
 def _speaking_case(case: dict) -> dict:
-    from hri.uoi import SpeakingDetector
+    from hri.uoi import LipMotionDetector, SpeakingDetector
 
     d = _speaking_data()
     calib, test = speaking_split(d)
+    lips, spk, facing = d["lips"][test], d["speaking"][test], d["facing"][test]
     default = SpeakingDetector()
     n = case.get("n_frames", default.n_frames)
     theta = case.get("theta_s", default.theta_s)
+    det = SpeakingDetector(theta_s=theta, n_frames=n)
     row = {"case_id": case["case_id"], "kind": "speaking", "sweep": case["sweep"], "n_frames": n, "theta_s": theta,
-           "accuracy": speaking_accuracy(d["lips"][test], d["speaking"][test], n, theta)}
+           "accuracy": speaking_accuracy(lips, spk, det)}
     if case["sweep"] == "main":
-        best, _ = calibrate_theta_s(d["lips"][calib], d["speaking"][calib], n, THETAS)
-        facing = d["facing"][test]
+        best, _ = calibrate(d["lips"][calib], d["speaking"][calib], lambda t: SpeakingDetector(t, n), THETAS)
+        motion = LipMotionDetector()
+        best_m, _ = calibrate(d["lips"][calib], d["speaking"][calib], lambda t: LipMotionDetector(t, motion.n_frames), THETAS_M)
         row.update(
             calibrated_theta_s=best, n_test_sequences=int(len(test)),
-            accuracy_facing=speaking_accuracy(d["lips"][test][facing], d["speaking"][test][facing], n, theta),
-            accuracy_not_facing=speaking_accuracy(d["lips"][test][~facing], d["speaking"][test][~facing], n, theta),
-            frame_accuracy=speaking_accuracy(d["lips"][test], d["speaking"][test], 1, theta),
+            accuracy_facing=speaking_accuracy(lips[facing], spk[facing], det),
+            accuracy_not_facing=speaking_accuracy(lips[~facing], spk[~facing], det),
+            frame_accuracy=speaking_accuracy(lips, spk, SpeakingDetector(theta, 1)),
+            motion_theta_m=motion.theta_m, motion_calibrated_theta_m=best_m, motion_n_frames=motion.n_frames,
+            motion_accuracy=speaking_accuracy(lips, spk, motion),
+            motion_accuracy_facing=speaking_accuracy(lips[facing], spk[facing], motion),
+            motion_accuracy_not_facing=speaking_accuracy(lips[~facing], spk[~facing], motion),
         )
     return row
 
@@ -407,7 +414,7 @@ class UoiSuite:
                   for n in SPEAKING_LENGTHS]
         cases += [{"case_id": f"speaking:theta:{t:.3f}", "kind": "speaking", "sweep": "theta", "theta_s": float(t)}
                   for t in THETAS[:: 4 if options.quick else 1]]
-        n_rerender = 6 if options.quick else 40
+        n_rerender = 4 if options.quick else 40
         cases += [{"case_id": f"rerender:{i:03d}", "kind": "rerender", "seed": 10_000 + 97 * options.seed + i}
                   for i in range(n_rerender)]
         seeds = 1 if options.quick else 3
@@ -432,6 +439,8 @@ class UoiSuite:
         if main:
             out["speaking"] = {k: main[k] for k in ("accuracy", "theta_s", "n_frames", "calibrated_theta_s",
                                                       "accuracy_facing", "accuracy_not_facing", "frame_accuracy")}
+            out["speaking_motion"] = {k: main[f"motion_{k}"] for k in ("accuracy", "accuracy_facing", "accuracy_not_facing",
+                                                                       "theta_m", "calibrated_theta_m", "n_frames")}
         out["scenarios_passed"] = int(sum(r["passed"] for r in scen))
         out["scenarios_total"] = len(scen)
         out["scenarios_failed"] = len(scen) - out["scenarios_passed"]
@@ -453,6 +462,9 @@ class UoiSuite:
             r = summary.get("facing", {}).get(name)
             if r:
                 lines.append(f"| {name} | {pa:.2f} | {100 * r['accuracy']:.2f} | {pt:.6f} | {r['ms_per_sample']:.6f} | {r['n_components']} |")
+        lines += ["", "ms/sample (ours): one batched predict (normalise, PCA, classifier) of the test set divided by its size, "
+                  "on whatever machine ran the suite; the paper's timing method is not stated. The labels have a margin: "
+                  "facing = within 6 deg of the camera, not facing = 20 deg or more away."]
         f = summary.get("facing", {})
         if "rerender_accuracy" in f:
             lines += ["", f"Shipped facing model on freshly rendered sequences: {100 * f['rerender_accuracy']:.1f} % "
@@ -464,6 +476,11 @@ class UoiSuite:
                       f"(calibration half picks {sp['calibrated_theta_s']}; the paper used ~0.009 on its own scaling); "
                       f"facing {100 * sp['accuracy_facing']:.1f} %, not facing {100 * sp['accuracy_not_facing']:.1f} %, "
                       f"single frame {100 * sp['frame_accuracy']:.1f} %."]
+            sm = summary["speaking_motion"]
+            lines += ["", f"Ours beside it, lip motion (`LipMotionDetector`: speaking when the lip distance varies by >= "
+                      f"theta_m = {sm['theta_m']} over the last {sm['n_frames']} frames; calibration half picks "
+                      f"{sm['calibrated_theta_m']}): {100 * sm['accuracy']:.1f} %; facing {100 * sm['accuracy_facing']:.1f} %, "
+                      f"not facing {100 * sm['accuracy_not_facing']:.1f} %."]
         length = sorted((r for r in rows if r.get("sweep") == "length"), key=lambda r: r["n_frames"])
         theta = sorted((r for r in rows if r.get("sweep") == "theta"), key=lambda r: r["theta_s"])
         if length and theta:

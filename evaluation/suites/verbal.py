@@ -32,8 +32,11 @@ _cache: dict = {}
 
 def _parser():
     if "parser" not in _cache:
+        import torch
+
         from hri.verbal.parser import CommandParser
 
+        torch.set_num_threads(1)  # one small sequence at a time: more threads only add stalls on shared cores
         _cache["parser"] = CommandParser.load()
     return _cache["parser"]
 
@@ -96,7 +99,7 @@ class VerbalSuite:
         for voice, speed, noise in conditions:
             cases.append({"case_id": f"speech/{voice}/{speed}/{'clean' if noise is None else f'{noise}db'}",
                           "kind": "speech", "voice": voice, "speed": speed, "noise_db": noise,
-                          "n": 3 if options.quick else 10, "seed": seed})
+                          "n": 3 if options.quick else 20, "seed": seed})
         return cases
 
     def run_case(self, case: dict, options: SuiteOptions) -> dict:

@@ -6,13 +6,13 @@ pointed-at and gazed-at objects and the :class:`SceneObject` s in view into a
 object") when no unique object is identified.
 """
 
-from hri.fusion.fuser import NAVIGATION_ACTIONS, Fuser
+from hri.fusion.fuser import GAZE_CONFLICT, NAVIGATION_ACTIONS, Fuser
 from hri.fusion.objects import SceneObject, objects_from_detections
 from hri.fusion.position import POSITION_WORDS, resolve_position
 from hri.fusion.queue import TaskQueue
 from hri.fusion.task import NEED_ACTION, NEED_OBJECT, Feedback, TaskConfiguration
 
 __all__ = [
-    "NAVIGATION_ACTIONS", "NEED_ACTION", "NEED_OBJECT", "POSITION_WORDS", "Feedback", "Fuser",
+    "GAZE_CONFLICT", "NAVIGATION_ACTIONS", "NEED_ACTION", "NEED_OBJECT", "POSITION_WORDS", "Feedback", "Fuser",
     "SceneObject", "TaskConfiguration", "TaskQueue", "objects_from_detections", "resolve_position",
 ]

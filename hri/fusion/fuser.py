@@ -12,6 +12,7 @@ from hri.fusion.position import resolve_position
 from hri.fusion.task import NEED_ACTION, NEED_OBJECT, Feedback, TaskConfiguration
 
 NAVIGATION_ACTIONS = ("go", "turn", "stop", "come", "follow")
+GAZE_CONFLICT = ("gaze", "ask")
 
 
 class CommandSlots(Protocol):
@@ -30,8 +31,8 @@ class Fuser:
 
     Priority, as in the paper: the pointed-at object wins over speech when they disagree (speech
     to text can miss words); gaze supplements the same way when nobody points: among the gazed
-    objects (nearest first) the first one speech allows is taken, else the nearest gazed object
-    wins over speech. Without pointing or gaze, speech must single out one object (noun, colour,
+    objects (nearest first) the first one speech allows is taken, else (``gaze_conflict="gaze"``)
+    the nearest gazed object wins over speech. Without pointing or gaze, speech must single out one object (noun, colour,
     size, then the position word resolved in the image frame among those), otherwise the result is
     :class:`Feedback`. Commands whose action is in ``navigation_actions`` and that name no object
     ("go left") need none. A command without an action gets Feedback "Need additional information
@@ -42,11 +43,17 @@ class Fuser:
     position_margin_px : a position word picks one object only if it leads the runner-up by more
         than this many pixels (see :func:`resolve_position`).
     navigation_actions : actions that need no object when the command names none.
+    gaze_conflict : when no gazed object fits the spoken description: "gaze" (the nearest gazed
+        object wins, as pointing does) or "ask" (Feedback: gaze is coarser than pointing).
     """
 
-    def __init__(self, position_margin_px: float = 20.0, navigation_actions: Sequence[str] = NAVIGATION_ACTIONS):
+    def __init__(self, position_margin_px: float = 20.0, navigation_actions: Sequence[str] = NAVIGATION_ACTIONS,
+                 gaze_conflict: str = "gaze"):
+        if gaze_conflict not in GAZE_CONFLICT:
+            raise InputError(f"Fuser: gaze_conflict={gaze_conflict!r}; choose one of {', '.join(GAZE_CONFLICT)}")
         self.position_margin_px = position_margin_px
         self.navigation_actions = tuple(navigation_actions)
+        self.gaze_conflict = gaze_conflict
 
     def fuse(
         self,
@@ -120,6 +127,9 @@ class Fuser:
             agreeing = [g for g in gaze_ids if by_id[g] in spoken]
             if agreeing:
                 return by_id[agreeing[0]], "gaze", ["gaze", "speech"], []
+            if self.gaze_conflict == "ask":
+                return Feedback(NEED_OBJECT, f"{spoken_text()}; gaze at {gaze_ids[0]} disagrees",
+                                tuple(dict.fromkeys([*gaze_ids, *(o.id for o in spoken)])))
             return by_id[gaze_ids[0]], "gaze", ["gaze"], [f"{spoken_text()}; gaze at {gaze_ids[0]} wins"]
 
         if len(spoken) == 1:

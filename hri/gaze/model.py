@@ -15,12 +15,10 @@ import numpy as np
 from hri.errors import InputError
 from hri.landmarks.face import (
     CHIN,
-    LEFT_EYE_INNER,
     LEFT_EYE_OUTER,
     LEFT_IRIS_CENTER,
     LEFT_MOUTH_CORNER,
     NOSE_TIP,
-    RIGHT_EYE_INNER,
     RIGHT_EYE_OUTER,
     RIGHT_IRIS_CENTER,
     RIGHT_MOUTH_CORNER,
@@ -29,7 +27,7 @@ from hri.landmarks.face import (
 
 @dataclass(frozen=True)
 class FaceModel:
-    """points: (6, 3) model points in metres for `landmarks` (MediaPipe indices).
+    """points: (N, 3) model points in metres (N >= 4) for `landmarks` (MediaPipe indices).
     eye_centers: (2, 3) eyeball centres, rows (person's left, person's right).
     iris: MediaPipe indices of the (left, right) iris centres. eye_radius: metres, centre to pupil.
     """

@@ -14,7 +14,7 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
-from hri.perception.features import AsiftFeatures, make_features
+from hri.perception.features import make_features
 from hri.perception.homography import HomographyEstimator
 from hri.perception.matching import FeatureMatcher
 from hri.perception.pose import PlanarPose, make_pose_estimator
@@ -103,7 +103,8 @@ class ObjectDetector:
     ``descriptor``: sift, akaze, brisk, orb, kaze, asift (`hri.perception.features`);
     ``matcher``: shared or per_template (`hri.perception.matching`); ``pose``: paper, ippe,
     depth_plane (`hri.perception.pose`) or None for detection only.
-    ``feature_params``: OpenCV parameters of the descriptor (plus ``template_max_side``; asift:
+    ``feature_params``: OpenCV parameters of the descriptor (plus ``template_max_side`` and
+    ``template_scales``, the template pyramid; asift:
     ``base``, ``tilts``, ``rotation_step_deg``); ``pose_params``: the estimator's parameters.
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
     binary_index, seed) and homography (homography_method, reproj_threshold_px, min_matches,
@@ -139,8 +140,7 @@ class ObjectDetector:
         self.homography = HomographyEstimator(**{_HOMOGRAPHY_PARAMS[k]: v for k, v in params.items() if k in _HOMOGRAPHY_PARAMS})
         self.pose_estimator = None if pose is None else make_pose_estimator(pose, **(pose_params or {}))
         self.template_features = [self.features.describe_template(t.gray) for t in templates]
-        views = len(self.features.views()) if isinstance(self.features, AsiftFeatures) else 1
-        self.matcher.fit(self.template_features, views_per_point=views)
+        self.matcher.fit(self.template_features, views_per_point=self.features.views_per_point())
 
     def run(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> DetectionResult:
         """Detections in one frame: RGB uint8 (H, W, 3), depth float32 (H, W) metres (NaN = none),

@@ -8,6 +8,21 @@ SURF is patented and absent from OpenCV's pip wheels.
 Every extractor has OpenCV-named parameters with defaults (`DEFAULT_PARAMS`); unknown names raise
 InputError. Templates larger than ``template_max_side`` pixels are described on a downscaled copy
 and their keypoints mapped back to full-resolution template pixels.
+
+Template scale pyramid (``template_scales``): the (size-limited) template is described at each
+relative scale, e.g. (1, 0.7, 0.5, 0.35, 0.25), and all levels' features are pooled, positions in
+full-resolution template pixels. A face much smaller in the frame than the template (a 512 px
+texture seen 110 px wide) then meets a template level described at about its own size: AKAZE's
+and KAZE's nonlinear scale spaces and ORB's and BRISK's pyramids do not bridge a 3-4x gap from
+one level (measured on MuJoCo renders of the bundled scenes). Defaults per descriptor are in
+`DEFAULT_TEMPLATE_SCALES`; the matcher treats a point seen at several levels as one point
+(`Features.level`, `hri.perception.matching`).
+
+Template border (``template_pad_px``, default 32): each level is described inside a border of its
+mean grey. Detectors drop keypoints whose descriptor support leaves the image (ORB's
+edgeThreshold, AKAZE's and BRISK's pattern radius), which on a 100-150 px level loses most of the
+template, while in a frame the same face lies inside background and keeps them; only keypoints
+on the template itself are kept.
 """
 
 from __future__ import annotations
@@ -42,6 +57,15 @@ _FACTORIES = {
     "kaze": cv2.KAZE_create,
 }
 _BINARY = {"akaze", "brisk", "orb"}
+# Relative template scales described by default, chosen on the rotation suite (MuJoCo, faces
+# ~100-130 px wide at 1 m, templates limited to 384 px).
+DEFAULT_TEMPLATE_SCALES: dict[str, tuple[float, ...]] = {
+    "sift": (1.0,),
+    "akaze": (1.0, 0.5, 0.25),
+    "brisk": (1.0, 0.7, 0.5, 0.35, 0.25),
+    "orb": (1.0, 0.5),
+    "kaze": (1.0, 0.5, 0.25),
+}
 
 
 @dataclass
@@ -50,12 +74,20 @@ class Features:
 
     ``xy``: (N, 2) float64 keypoint positions in that image's pixels (template pixels for a
     template, even for asift views). ``descriptors``: (N, D) float32, or uint8 bytes for binary
-    descriptors (``binary`` True, compared with the Hamming distance).
+    descriptors (``binary`` True, compared with the Hamming distance). ``level``: (N,) relative
+    scale of the template pyramid level each keypoint was detected at (1 = the size-limited
+    template, 0.5 = half its size; all 1 for frames); a keypoint's position is known to about
+    1 / level template-limited pixels.
     """
 
     xy: np.ndarray
     descriptors: np.ndarray
     binary: bool
+    level: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.level is None:
+            self.level = np.ones(len(self.xy))
 
     def __len__(self) -> int:
         return len(self.xy)
@@ -72,10 +104,19 @@ class FeatureExtractor:
     """One OpenCV detector/descriptor pair with its parameters.
 
     ``describe(gray)`` -> Features of a frame (uint8 (H, W)); ``describe_template(gray)`` -> Features
-    of a template in full-resolution template pixels.
+    of a template in full-resolution template pixels, pooled over the ``template_scales``
+    pyramid (relative scales in (0, 1]; None = `DEFAULT_TEMPLATE_SCALES`; levels whose longer
+    side would be below 32 px are skipped), each level padded by ``template_pad_px`` pixels.
     """
 
-    def __init__(self, name: str, template_max_side: int = 384, **params) -> None:
+    def __init__(
+        self,
+        name: str,
+        template_max_side: int = 384,
+        template_scales: tuple[float, ...] | None = None,
+        template_pad_px: int = 32,
+        **params,
+    ) -> None:
         unknown = set(params) - set(DEFAULT_PARAMS[name])
         if unknown:
             raise InputError(
@@ -83,8 +124,19 @@ class FeatureExtractor:
             )
         if template_max_side < 32:
             raise InputError(f"template_max_side must be >= 32 pixels, got {template_max_side}")
+        scales = DEFAULT_TEMPLATE_SCALES[name] if template_scales is None else template_scales
+        try:
+            scales = tuple(sorted({float(x) for x in scales}, reverse=True))
+        except (TypeError, ValueError):
+            raise InputError(f"template_scales must be a list of numbers in (0, 1], got {template_scales!r}") from None
+        if not scales or not all(0 < x <= 1 for x in scales):
+            raise InputError(f"template_scales must be a non-empty list of numbers in (0, 1], got {template_scales!r}")
+        if isinstance(template_pad_px, bool) or not isinstance(template_pad_px, int) or template_pad_px < 0:
+            raise InputError(f"template_pad_px must be an integer >= 0, got {template_pad_px!r}")
         self.name = name
         self.template_max_side = int(template_max_side)
+        self.template_scales = scales
+        self.template_pad_px = template_pad_px
         self.params = {**DEFAULT_PARAMS[name], **params}
         try:
             self._cv = _FACTORIES[name](**self.params)
@@ -100,11 +152,34 @@ class FeatureExtractor:
         return _to_features(keypoints, descriptors, self._dim, self._dtype, self.binary)
 
     def describe_template(self, gray: np.ndarray) -> Features:
-        """Features of a template; large templates are described downscaled, positions in full-size pixels."""
+        """Features of a template over the scale pyramid, positions in full-size template pixels."""
         small, scale = _limit_size(gray, self.template_max_side)
-        feats = self.describe(small)
-        feats.xy = (feats.xy + 0.5) / scale - 0.5
-        return feats
+        return _pool([self._describe_level(img, s * scale, s) for img, s in _pyramid(small, self.template_scales)],
+                     self._dim, self._dtype, self.binary)
+
+    def _describe_level(self, img: np.ndarray, scale: float, level: float) -> Features:
+        """Features of one pyramid level ``img``, which is the template shrunk by ``scale``: described
+        inside a ``template_pad_px`` border of its mean grey (so that keypoints near the template's edge
+        survive the detectors' border margins), keypoints off the template dropped."""
+        pad = self.template_pad_px
+        feats = self.describe(cv2.copyMakeBorder(img, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=float(img.mean())))
+        xy = feats.xy - pad
+        h, w = img.shape[:2]
+        keep = (xy[:, 0] >= -0.5) & (xy[:, 1] >= -0.5) & (xy[:, 0] <= w - 0.5) & (xy[:, 1] <= h - 0.5)
+        return Features((xy[keep] + 0.5) / scale - 0.5, feats.descriptors[keep], self.binary,
+                        np.full(int(keep.sum()), level))
+
+    def views_per_point(self) -> int:
+        """How many descriptors one template point may have (pyramid levels x simulated views)."""
+        return len(self.template_scales)
+
+
+def _pool(parts: list[Features], dim: int, dtype, binary: bool) -> Features:
+    parts = [p for p in parts if len(p)]
+    if not parts:
+        return Features(np.zeros((0, 2)), np.zeros((0, dim), dtype), binary)
+    return Features(np.vstack([p.xy for p in parts]), np.vstack([p.descriptors for p in parts]), binary,
+                    np.concatenate([p.level for p in parts]))
 
 
 def _limit_size(gray: np.ndarray, max_side: int) -> tuple[np.ndarray, float]:
@@ -114,6 +189,17 @@ def _limit_size(gray: np.ndarray, max_side: int) -> tuple[np.ndarray, float]:
     size = (max(1, round(gray.shape[1] * scale)), max(1, round(gray.shape[0] * scale)))
     # The scale actually applied along x (rounding); y differs by < 1 px over the image.
     return cv2.resize(gray, size, interpolation=cv2.INTER_AREA), size[0] / gray.shape[1]
+
+
+def _pyramid(gray: np.ndarray, scales: tuple[float, ...], min_side: int = 32) -> list[tuple[np.ndarray, float]]:
+    """(level image, actual scale along x) per relative scale; levels below ``min_side`` px are skipped."""
+    out = []
+    for s in scales:
+        if s == 1.0:
+            out.append((gray, 1.0))
+        elif max(gray.shape[:2]) * s >= min_side:
+            out.append(_limit_size(gray, max(1, round(max(gray.shape[:2]) * s))))
+    return out
 
 
 class AsiftFeatures(FeatureExtractor):
@@ -126,7 +212,8 @@ class AsiftFeatures(FeatureExtractor):
     with the base extractor. Several views can yield the same template point: the matcher's ratio
     test therefore looks for its second neighbour at a different template location
     (`hri.perception.matching`). Default tilts (1, sqrt 2, 2, 2 sqrt 2) reach about 69 deg.
-    Other parameters go to the base extractor.
+    ``template_scales`` (default (1,)) repeats the views at each pyramid level; views are masked,
+    not padded (no ``template_pad_px``). Other parameters go to the base extractor.
     """
 
     def __init__(
@@ -135,6 +222,7 @@ class AsiftFeatures(FeatureExtractor):
         tilts: tuple[float, ...] = (1.0, 2**0.5, 2.0, 2 * 2**0.5),
         rotation_step_deg: float = 72.0,
         template_max_side: int = 384,
+        template_scales: tuple[float, ...] = (1.0,),
         **base_params,
     ) -> None:
         if base not in _FACTORIES:
@@ -143,7 +231,10 @@ class AsiftFeatures(FeatureExtractor):
             raise InputError(f"asift: tilts must be numbers >= 1, got {tilts}")
         if not 0 < rotation_step_deg <= 180:
             raise InputError(f"asift: rotation_step_deg must be in (0, 180], got {rotation_step_deg}")
-        super().__init__(base, template_max_side=template_max_side, **base_params)
+        if "template_pad_px" in base_params:
+            raise InputError("asift: template_pad_px does not apply (the simulated views are masked, not padded)")
+        super().__init__(base, template_max_side=template_max_side, template_scales=template_scales,
+                         template_pad_px=0, **base_params)
         self.name = "asift"
         self.base = base
         self.tilts = tuple(float(t) for t in tilts)
@@ -157,19 +248,18 @@ class AsiftFeatures(FeatureExtractor):
             out += [(t, float(phi)) for phi in phis]
         return out
 
-    def describe_template(self, gray: np.ndarray) -> Features:
-        small, scale = _limit_size(gray, self.template_max_side)
-        xys, descs = [], []
+    def views_per_point(self) -> int:
+        return len(self.template_scales) * len(self.views())
+
+    def _describe_level(self, img: np.ndarray, scale: float, level: float) -> Features:
+        parts = []
         for tilt, phi in self.views():
-            view, mask, A_inv = _affine_view(small, tilt, phi)
+            view, mask, A_inv = _affine_view(img, tilt, phi)
             feats = self.describe(view, mask)
-            if len(feats):
-                xys.append(feats.xy @ A_inv[:, :2].T + A_inv[:, 2])
-                descs.append(feats.descriptors)
-        if not xys:
-            return Features(np.zeros((0, 2)), np.zeros((0, self._dim), self._dtype), self.binary)
-        xy = (np.vstack(xys) + 0.5) / scale - 0.5
-        return Features(xy, np.vstack(descs), self.binary)
+            feats.xy = (feats.xy @ A_inv[:, :2].T + A_inv[:, 2] + 0.5) / scale - 0.5
+            feats.level = np.full(len(feats), level)
+            parts.append(feats)
+        return _pool(parts, self._dim, self._dtype, self.binary)
 
 
 def _affine_view(gray: np.ndarray, tilt: float, phi_deg: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -18,8 +18,10 @@ distance to its nearest neighbour in that template and d2 the distance to the ne
 template keeps a shared index from letting one object's features veto another's (a plain ratio
 over the two nearest neighbours of a shared index would compare across objects, and two similar
 templates would suppress each other); the location condition stops two descriptors of the same
-template point (SIFT's extra orientations, asift's simulated views) from failing the test against
-each other. When the k returned neighbours hold no valid second neighbour, d2 is bounded below
+template point (SIFT's extra orientations, asift's simulated views, template pyramid levels) from
+failing the test against each other. For keypoints from a template pyramid level the distance is
+``same_point_px / level`` (the coarser of the two levels), since a point found on a level shrunk
+by ``level`` is localised to about 1 / level template pixels. When the k returned neighbours hold no valid second neighbour, d2 is bounded below
 by the k-th distance and that bound is used, which can only reject, never admit, a match.
 A frame descriptor may match several templates.
 """
@@ -93,7 +95,7 @@ class _KnnIndex:
         return idx, dist
 
 
-def _ratio_select(idx, dist, labels, xy, label, ratio, same_point_px) -> Matches:
+def _ratio_select(idx, dist, labels, xy, level, label, ratio, same_point_px) -> Matches:
     """The ratio test of the module docstring for one template ``label`` over kNN results."""
     valid = idx >= 0
     if len(labels) == 0 or not valid.any():
@@ -108,7 +110,8 @@ def _ratio_select(idx, dist, labels, xy, label, ratio, same_point_px) -> Matches
     r = np.arange(len(rows))
     d1 = dist_r[r, first]
     p1 = xy[safe[r, first]]
-    far = np.linalg.norm(xy[safe] - p1[:, None, :], axis=2) > same_point_px
+    radius = same_point_px / np.minimum(level[safe], level[safe[r, first]][:, None])
+    far = np.linalg.norm(xy[safe] - p1[:, None, :], axis=2) > radius
     later = np.arange(idx.shape[1])[None, :] > first[:, None]
     second_mask = mask & far & later
     has2 = second_mask.any(axis=1)
@@ -126,8 +129,9 @@ class FeatureMatcher:
     """Matches a frame's features against templates' features (see the module docstring).
 
     ``ratio``: Lowe's ratio. ``knn``: neighbours per query (default 3 per template for plain
-    descriptors, 8 for asift, shared: + 1 per further template). ``same_point_px``: template
-    pixels within which two neighbours count as the same point. ``flann_trees``/``flann_checks``:
+    descriptors, 8 for asift or a template pyramid, shared: + 1 per further template).
+    ``same_point_px``: template pixels within which two neighbours count as the same point
+    (divided by the pyramid level, see the module docstring). ``flann_trees``/``flann_checks``:
     kd-tree / LSH search effort. ``seed`` makes the randomised trees reproducible.
     """
 
@@ -160,7 +164,7 @@ class FeatureMatcher:
         self.seed = int(seed)
 
     def fit(self, templates: list[Features], views_per_point: int = 1) -> "FeatureMatcher":
-        """Builds the index(es) once. ``views_per_point`` > 1 (asift) raises the default k."""
+        """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
         per_k = self.knn or (8 if views_per_point > 1 else 3)
@@ -169,12 +173,14 @@ class FeatureMatcher:
             self.indexes_ = [self._index(t.descriptors) for t in templates]
             self.labels_ = [np.zeros(len(t), np.int64) for t in templates]
             self.xy_ = [t.xy for t in templates]
+            self.level_ = [t.level for t in templates]
         else:
             self.offsets_ = np.cumsum([0] + [len(t) for t in templates])
             desc = np.vstack([t.descriptors for t in templates]) if templates else np.zeros((0, 1))
             self.indexes_ = [self._index(np.ascontiguousarray(desc))]
             self.labels_ = [np.repeat(np.arange(len(templates)), [len(t) for t in templates])]
             self.xy_ = [np.vstack([t.xy for t in templates]) if templates else np.zeros((0, 2))]
+            self.level_ = [np.concatenate([t.level for t in templates]) if templates else np.ones(0)]
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
@@ -186,13 +192,14 @@ class FeatureMatcher:
             raise ValueError("frame and template descriptors differ in kind (binary vs float)")
         out = []
         if self.strategy == "per_template":
-            for index, labels, xy in zip(self.indexes_, self.labels_, self.xy_):
+            for index, labels, xy, level in zip(self.indexes_, self.labels_, self.xy_, self.level_):
                 idx, dist = index.query(frame.descriptors, self.k_)
-                out.append(_ratio_select(idx, dist, labels, xy, 0, self.ratio, self.same_point_px))
+                out.append(_ratio_select(idx, dist, labels, xy, level, 0, self.ratio, self.same_point_px))
             return out
         idx, dist = self.indexes_[0].query(frame.descriptors, self.k_)
         for t in range(self.n_templates_):
-            m = _ratio_select(idx, dist, self.labels_[0], self.xy_[0], t, self.ratio, self.same_point_px)
+            m = _ratio_select(idx, dist, self.labels_[0], self.xy_[0], self.level_[0], t, self.ratio,
+                              self.same_point_px)
             m.template_idx = m.template_idx - self.offsets_[t]
             out.append(m)
         return out

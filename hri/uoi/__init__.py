@@ -2,11 +2,11 @@
 
 from hri.uoi.facing import CLASSIFIERS, FacingClassifier, make_classifier, sequence_features
 from hri.uoi.features import lip_distance, normalize_landmarks
-from hri.uoi.speaking import SpeakingDetector
+from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
 from hri.uoi.users import UserOfInterest, UserState
 from hri.uoi.weights import recency_weights
 
 __all__ = [
-    "CLASSIFIERS", "FacingClassifier", "SpeakingDetector", "UserOfInterest", "UserState",
+    "CLASSIFIERS", "FacingClassifier", "LipMotionDetector", "SpeakingDetector", "UserOfInterest", "UserState",
     "lip_distance", "make_classifier", "normalize_landmarks", "recency_weights", "sequence_features",
 ]

@@ -48,3 +48,34 @@ class SpeakingDetector:
     def predict(self, lip_distances: np.ndarray) -> np.ndarray:
         """Speaking (True) or not for (m,) or (N, m) lip distances, oldest to newest."""
         return self.score(lip_distances) >= self.threshold
+
+
+class LipMotionDetector:
+    """Speaking when the lips MOVE: the range (max - min) of `lip_distance` over the last n frames.
+
+    Not the paper's rule: an alternative beside it that ignores a constant bias in the mouth
+    opening (a face-landmark model that reads a turned, silent mouth as slightly open) and still
+    bridges lip closures. theta_m: range threshold (faces' extent units); the default 0.35 is the
+    best value on the calibration half of the rendered speaking dataset for n = 15.
+    Same interface as `SpeakingDetector`.
+    """
+
+    def __init__(self, theta_m: float = 0.35, n_frames: int = 15):
+        if theta_m <= 0:
+            raise InputError(f"theta_m must be > 0, got {theta_m}")
+        if n_frames < 2:
+            raise InputError(f"n_frames must be >= 2 to see motion, got {n_frames}")
+        self.theta_m = theta_m
+        self.n_frames = n_frames
+        self.threshold = theta_m
+
+    def score(self, lip_distances: np.ndarray) -> np.ndarray:
+        """Range of the last n lip distances, (m,) or (N, m) oldest to newest -> () or (N,)."""
+        d = np.asarray(lip_distances, dtype=np.float64)
+        if d.ndim not in (1, 2) or d.shape[-1] == 0:
+            raise InputError(f"lip distances must have shape (m,) or (N, m) with m >= 1, got {d.shape}")
+        d = d[..., -self.n_frames :]
+        return d.max(axis=-1) - d.min(axis=-1)
+
+    def predict(self, lip_distances: np.ndarray) -> np.ndarray:
+        return self.score(lip_distances) >= self.threshold

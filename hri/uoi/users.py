@@ -10,7 +10,7 @@ import numpy as np
 from hri.landmarks.face import FaceLandmarks
 from hri.uoi.facing import FacingClassifier
 from hri.uoi.features import lip_distance
-from hri.uoi.speaking import SpeakingDetector
+from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
 
 
 @dataclass
@@ -18,7 +18,7 @@ class UserState:
     """One tracked face after the latest frame.
 
     track_id: stable id while the face stays in view. facing: None until n_frames frames are seen.
-    speaking_score: the Eq. 9 weighted vote in [0, 1]. center_px: face centre in the latest frame.
+    speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
     """
 
     track_id: int
@@ -46,12 +46,13 @@ class _Track:
 class UserOfInterest:
     """Streams frames of face landmarks and reports each face's facing, speaking and UOI state.
 
-    facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `SpeakingDetector`.
+    facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `SpeakingDetector`
+    (the paper's vote, default) or a `LipMotionDetector`.
     max_jump: a face matches the previous frame's track whose centre is nearest, if within this
     fraction of the face's width; max_missed: frames a track survives without a face.
     """
 
-    def __init__(self, facing: FacingClassifier | None = None, speaking: SpeakingDetector | None = None,
+    def __init__(self, facing: FacingClassifier | None = None, speaking: SpeakingDetector | LipMotionDetector | None = None,
                  max_jump: float = 1.0, max_missed: int = 5):
         self.facing = facing if facing is not None else FacingClassifier.load()
         self.speaking = speaking if speaking is not None else SpeakingDetector()

@@ -37,8 +37,12 @@ def parse_command(
         texts = transcripts = [SpeechRecognizer().transcribe(audio)]
     else:
         texts = [text]
+    import torch
+
     from hri.verbal.parser import CommandParser
     from hri.verbal.queue import CommandQueue
+
+    torch.set_num_threads(1)  # a tiny network: extra threads only add stalls
 
     parsed = CommandParser.load(checkpoint).parse_many(texts)
     if as_json:
@@ -61,17 +65,19 @@ def train_command(
     out: Path = typer.Option(Path("hri/verbal/data/parser.pt"), help="Checkpoint to write (.pt + .json)."),
     cell: str = typer.Option("lstm", help="rnn, gru or lstm."),
     bidirectional: bool = typer.Option(True, "--bi/--uni"),
-    epochs: int = typer.Option(6, min=1),
+    epochs: int = typer.Option(3, min=1),
     samples: int = typer.Option(154_065, min=1000, help="Generated commands (train + both test splits)."),
     hidden: int = typer.Option(96, min=4),
     embed: int = typer.Option(64, min=4),
+    word_dropout: float = typer.Option(0.25, min=0.0, max=0.9, help="Probability of replacing a training word by <unk>."),
+    dropout: float = typer.Option(0.0, min=0.0, max=0.9, help="Dropout on the pooled features."),
     seed: int = typer.Option(0),
 ) -> None:
     """Train the command network on the generated dataset and save the checkpoint."""
     from hri.verbal.train import TrainConfig, save_checkpoint, train
 
     config = TrainConfig(cell=cell, bidirectional=bidirectional, epochs=epochs, n_samples=samples,
-                         hidden_dim=hidden, embed_dim=embed, seed=seed)
+                         hidden_dim=hidden, embed_dim=embed, word_dropout=word_dropout, dropout=dropout, seed=seed)
     result = train(config, progress=lambda r: typer.echo(
         f"epoch {r['epoch']}: loss {r['loss']:.4f}  exact match random {r['exact_match.random']:.4f}  "
         f"held-out {r['exact_match.heldout_templates']:.4f}  ({r['seconds']:.0f} s)"))

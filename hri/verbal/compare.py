@@ -73,6 +73,7 @@ def plot_comparison(result: dict, path: str | Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
     for name, m in result["models"].items():
@@ -87,6 +88,7 @@ def plot_comparison(result: dict, path: str | Path) -> Path:
                                 "(c) object accuracy (solid random, dashed held-out)")):
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("epoch")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.tight_layout()

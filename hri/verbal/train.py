@@ -25,10 +25,10 @@ class TrainConfig:
     bidirectional: bool = True
     embed_dim: int = 64
     hidden_dim: int = 96
-    epochs: int = 6
+    epochs: int = 3
     batch_size: int = 256
     lr: float = 3e-3
-    word_dropout: float = 0.1  # probability of replacing a training token by <unk>
+    word_dropout: float = 0.25  # probability of replacing a training token by <unk>
     dropout: float = 0.0  # on the pooled features
     n_samples: int = PAPER_DATASET_SIZE
     test_fraction: float = 0.1

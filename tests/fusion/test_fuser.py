@@ -45,6 +45,16 @@ def test_pointing_wins_over_gaze_and_gaze_wins_over_speech(table):
     assert (gaze.object_id, gaze.decided_by) == ("cheez-it", "gaze") and "book-1" in gaze.conflicts[0]
 
 
+def test_gaze_conflict_can_ask_instead(table):
+    asking = Fuser(gaze_conflict="ask")
+    result = asking.fuse(table, cmd(action="give", object="book", color="green"), gazed="cheez-it")
+    assert isinstance(result, Feedback) and result.message == NEED_OBJECT and result.candidates == ("cheez-it", "book-1")
+    assert asking.fuse(table, cmd(action="give", color="red"), gazed=["book-1", "book-2"]).object_id == "book-2"
+    assert asking.fuse(table, cmd(action="give"), gazed="book-1").object_id == "book-1"
+    with pytest.raises(InputError, match="gaze_conflict"):
+        Fuser(gaze_conflict="speech")
+
+
 def test_gaze_candidates_are_filtered_by_speech(table):
     # two objects within the gaze threshold, nearest first; speech keeps the red one
     result = Fuser().fuse(table, cmd(action="give", color="red"), gazed=["book-1", "book-2"])

@@ -21,11 +21,12 @@ def test_cases_are_deterministic_and_quick_is_a_subset():
 
 
 def _e2e_row(cue, truth, got, got_text=None):
-    return {"kind": "e2e", "case_id": f"e2e/{cue}-{truth}-{got}", "cue": cue, "target": None, "command": "c",
+    return {"kind": "e2e", "case_id": f"e2e/{cue}-{truth}-{got}", "cue": cue, "target": None, "command": "c", "voice": "en",
             "transcript": "c", "transcript_exact": True, "detected_all": True, "pointing_state": "-",
             "pointed": None, "gaze_state": None, "gazed": None, "gazed_truth": None, "truth": truth, "ambiguous": truth == "feedback",
             "got": got, "correct": got == truth, "got_from_text": got_text or got,
-            "correct_from_text": (got_text or got) == truth, "reason": None, "render_ms": 1.0, "detect_ms": 1.0,
+            "correct_from_text": (got_text or got) == truth, "got_gaze_ask": got, "correct_gaze_ask": got == truth,
+            "reason": None, "render_ms": 1.0, "detect_ms": 1.0,
             "cues_ms": 1.0, "speech_ms": 1.0, "fuse_ms": 1.0}
 
 
@@ -36,6 +37,7 @@ def test_summary_scores_objects_and_ambiguity_separately(tmp_path):
     assert s["e2e_accuracy"] == pytest.approx(1 / 3) and s["e2e_accuracy_from_text"] == pytest.approx(2 / 3)
     assert s["ambiguity_detected_rate"] == 0.5 and s["ambiguity_detected_rate_from_text"] == 1.0
     assert s["e2e_accuracy_by_cue"] == {"none": 0.0, "pointing": 1.0} and s["e2e_ambiguous_cases"] == 2
+    assert s["wrong_guess_rate"] == 0.2  # only the ambiguous scene answered with object "a"
     report = fusion.SUITE.report(rows, s, tmp_path)
     assert report.count("| e2e/") == 5 and "WRONG" in report
 

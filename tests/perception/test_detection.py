@@ -55,6 +55,17 @@ def test_asift_reaches_further_out_of_plane_than_sift(astronaut, K, background):
     assert corner_error(det, scene) < 2.0
 
 
+def test_template_pyramid_finds_a_face_four_times_smaller_than_the_template(astronaut, K, background):
+    """A 0.3 m face at 1.6 m is ~95 px wide, the template is described at 384 px: AKAZE finds it
+    through the padded template pyramid, not from the single padless template."""
+    scene = render_planes([(astronaut, facing_pose(0.02, -0.01, 1.6, (0, 20, 5)))], K, background=background)
+    assert np.linalg.norm(np.diff(scene.corners_px["astronaut"][:2], axis=0)) < 384 / 3.8
+    (det,) = ObjectDetector([astronaut], "akaze", pose=None).detect(scene.rgb)
+    assert corner_error(det, scene) < 2.0 and det.inliers >= 30
+    single = ObjectDetector([astronaut], "akaze", pose=None, feature_params={"template_scales": [1], "template_pad_px": 0})
+    assert all(d.inliers < det.inliers / 2 for d in single.detect(scene.rgb))
+
+
 def test_run_reports_stage_timings_and_detect_is_run_detections(astronaut, mild_scene, K):
     detector = ObjectDetector([astronaut], "orb", pose="ippe")
     result = detector.run(mild_scene.rgb, None, K)

@@ -52,3 +52,46 @@ def test_asift_views_and_template_description(astronaut):
     assert f.xy.min() > -5 and f.xy[:, 0].max() < w + 5 and f.xy[:, 1].max() < h + 5
     with pytest.raises(InputError, match="tilts"):
         AsiftFeatures(tilts=(0.5,))
+
+
+def test_template_pyramid_pools_levels_in_template_pixels(astronaut):
+    """Every level's keypoints land in full-size template pixels: blobs of a synthetic template are
+    found at their centres on every level, to about 1 / level pixels."""
+    centres = np.array([(x, y) for x in range(32, 360, 48) for y in range(32, 264, 48)], float)
+    blobs = np.full((288, 384), 230, np.uint8)
+    for i, (x, y) in enumerate(centres):
+        cv2.circle(blobs, (int(x), int(y)), 8, 20 + 3 * i, -1, lineType=cv2.LINE_AA)
+    f = make_features("akaze", template_scales=(1.0, 0.5, 0.25)).describe_template(blobs)
+    assert sorted(set(f.level)) == [0.25, 0.5, 1.0] and len(f.level) == len(f) == len(f.descriptors)
+    for level in (1.0, 0.5, 0.25):
+        xy = f.xy[f.level == level]
+        found = np.linalg.norm(xy[:, None] - centres[None], axis=2).min(axis=0) < 1.5 / level
+        assert found.mean() >= 0.9  # (other keypoints sit on the discs' rims)
+    half = make_features("akaze", template_scales=(0.5,)).describe_template(astronaut.gray)
+    full = make_features("akaze", template_scales=(1.0, 0.5)).describe_template(astronaut.gray)
+    np.testing.assert_allclose(half.xy, full.xy[full.level == 0.5])
+    w, h = astronaut.size_px
+    assert full.xy.min() >= -0.5 and full.xy[:, 0].max() <= w - 0.5 and full.xy[:, 1].max() <= h - 0.5
+
+
+def test_template_border_keeps_keypoints_near_the_edge(astronaut):
+    """Without the border ORB drops every keypoint within its edgeThreshold (31 px) of the edge."""
+    w, h = astronaut.size_px
+
+    def near_edge(pad):
+        f = make_features("orb", template_scales=(1.0,), template_pad_px=pad).describe_template(astronaut.gray)
+        return int((np.minimum(f.xy, [w, h] - f.xy).min(axis=1) < 20).sum())
+
+    assert near_edge(32) > 5 * near_edge(0) + 20
+
+
+@pytest.mark.parametrize("bad", [{"template_scales": ()}, {"template_scales": (1.0, 0.0)}, {"template_scales": (1.5,)},
+                                 {"template_scales": "big"}, {"template_pad_px": -1}, {"template_pad_px": 2.5}])
+def test_bad_pyramid_parameters_are_rejected(bad):
+    with pytest.raises(InputError, match="template_"):
+        make_features("akaze", **bad)
+
+
+def test_asift_takes_no_template_border():
+    with pytest.raises(InputError, match="template_pad_px"):
+        make_features("asift", template_pad_px=8)

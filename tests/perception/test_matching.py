@@ -77,3 +77,17 @@ def test_matching_is_deterministic(rng):
     b = FeatureMatcher("shared", seed=3).fit([template]).match(frame)[0]
     np.testing.assert_array_equal(a.template_idx, b.template_idx)
     np.testing.assert_array_equal(a.frame_idx, b.frame_idx)
+
+
+@pytest.mark.parametrize("strategy", ["per_template", "shared"])
+def test_same_point_distance_grows_on_coarse_pyramid_levels(strategy, rng):
+    """A point also described on a level shrunk 4x is localised to ~4 px: its copy 6 px away is the same point."""
+    base = rng.normal(size=(40, 16)).astype(np.float32)
+    xy = rng.uniform(0, 300, size=(40, 2))
+    desc = np.vstack([base, base + 0.01 * rng.normal(size=base.shape)]).astype(np.float32)
+    frame = feats(np.zeros((40, 2)), base + 0.02 * rng.normal(size=base.shape))
+    levels = np.r_[np.ones(40), np.full(40, 0.25)]
+    pyramid = Features(np.vstack([xy, xy + [6.0, 0.0]]), desc, False, levels)
+    assert len(FeatureMatcher(strategy, knn=4).fit([pyramid]).match(frame)[0]) == 40
+    flat = Features(np.vstack([xy, xy + [6.0, 0.0]]), desc, False)  # level 1: 6 px > same_point_px = 3
+    assert len(FeatureMatcher(strategy, knn=4).fit([flat]).match(frame)[0]) <= 2

@@ -54,3 +54,17 @@ def test_speaking_rejects_bad_input():
         SpeakingDetector(theta_s=0.0)
     with pytest.raises(InputError, match="lip distances"):
         SpeakingDetector().score(np.zeros((2, 3, 4)))
+
+
+def test_lip_motion_ignores_a_constant_bias_and_bridges_closures():
+    from hri.uoi import LipMotionDetector
+
+    det = LipMotionDetector(theta_m=0.15, n_frames=10)
+    biased_still = np.full(10, 0.2) + np.random.default_rng(0).normal(0, 0.01, 10)  # silent, reads "open"
+    assert not det.predict(biased_still)
+    assert SpeakingDetector(theta_s=0.05, n_frames=10).predict(biased_still)  # the paper's rule says speaking
+    talking = np.array([0.3, 0.05, 0.4, 0.35, 0.0, 0.0, 0.3, 0.45, 0.1, 0.0])  # ends on a closure
+    assert det.predict(talking)
+    assert det.score(talking) == pytest.approx(0.45)
+    with pytest.raises(InputError, match="n_frames must be >= 2"):
+        LipMotionDetector(n_frames=1)
