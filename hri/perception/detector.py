@@ -103,8 +103,8 @@ class ObjectDetector:
     ``descriptor``: sift, akaze, brisk, orb, kaze, asift (`hri.perception.features`);
     ``matcher``: shared or per_template (`hri.perception.matching`); ``pose``: paper, ippe,
     depth_plane (`hri.perception.pose`) or None for detection only.
-    ``feature_params``: OpenCV parameters of the descriptor (plus ``template_max_side`` and
-    ``template_scales``, the template pyramid; asift:
+    ``feature_params``: OpenCV parameters of the descriptor (plus ``template_max_side``, and the
+    template pyramid's ``template_scales`` and ``template_pad_px``; asift:
     ``base``, ``tilts``, ``rotation_step_deg``); ``pose_params``: the estimator's parameters.
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
     binary_index, seed) and homography (homography_method, reproj_threshold_px, min_matches,

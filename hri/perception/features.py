@@ -10,13 +10,13 @@ InputError. Templates larger than ``template_max_side`` pixels are described on 
 and their keypoints mapped back to full-resolution template pixels.
 
 Template scale pyramid (``template_scales``): the (size-limited) template is described at each
-relative scale, e.g. (1, 0.7, 0.5, 0.35, 0.25), and all levels' features are pooled, positions in
+relative scale, e.g. (1, 0.5, 0.25), and all levels' features are pooled, positions in
 full-resolution template pixels. A face much smaller in the frame than the template (a 512 px
-texture seen 110 px wide) then meets a template level described at about its own size: AKAZE's
-and KAZE's nonlinear scale spaces and ORB's and BRISK's pyramids do not bridge a 3-4x gap from
-one level (measured on MuJoCo renders of the bundled scenes). Defaults per descriptor are in
-`DEFAULT_TEMPLATE_SCALES`; the matcher treats a point seen at several levels as one point
-(`Features.level`, `hri.perception.matching`).
+texture described at 384 px, seen 100-130 px wide) then meets a template level described at
+about its own size: AKAZE's and KAZE's nonlinear scale spaces do not bridge a 3-4x gap from one
+level, and ORB and BRISK gain too (measured on MuJoCo renders of the bundled scenes; SIFT barely
+does). Defaults per descriptor are in `DEFAULT_TEMPLATE_SCALES`; the matcher treats a point seen
+at several levels as one point (`Features.level`, `hri.perception.matching`).
 
 Template border (``template_pad_px``, default 32): each level is described inside a border of its
 mean grey. Detectors drop keypoints whose descriptor support leaves the image (ORB's
@@ -76,8 +76,8 @@ class Features:
     template, even for asift views). ``descriptors``: (N, D) float32, or uint8 bytes for binary
     descriptors (``binary`` True, compared with the Hamming distance). ``level``: (N,) relative
     scale of the template pyramid level each keypoint was detected at (1 = the size-limited
-    template, 0.5 = half its size; all 1 for frames); a keypoint's position is known to about
-    1 / level template-limited pixels.
+    template, 0.5 = half its size; all 1 for frames): its position is known to about 1 / level
+    pixels of the size-limited template.
     """
 
     xy: np.ndarray
@@ -192,7 +192,8 @@ def _limit_size(gray: np.ndarray, max_side: int) -> tuple[np.ndarray, float]:
 
 
 def _pyramid(gray: np.ndarray, scales: tuple[float, ...], min_side: int = 32) -> list[tuple[np.ndarray, float]]:
-    """(level image, actual scale along x) per relative scale; levels below ``min_side`` px are skipped."""
+    """(level image, its actual scale along x after rounding) per relative scale; levels whose
+    longer side would be below ``min_side`` px are skipped."""
     out = []
     for s in scales:
         if s == 1.0:

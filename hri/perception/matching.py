@@ -19,10 +19,10 @@ template keeps a shared index from letting one object's features veto another's 
 over the two nearest neighbours of a shared index would compare across objects, and two similar
 templates would suppress each other); the location condition stops two descriptors of the same
 template point (SIFT's extra orientations, asift's simulated views, template pyramid levels) from
-failing the test against each other. For keypoints from a template pyramid level the distance is
-``same_point_px / level`` (the coarser of the two levels), since a point found on a level shrunk
-by ``level`` is localised to about 1 / level template pixels. When the k returned neighbours hold no valid second neighbour, d2 is bounded below
-by the k-th distance and that bound is used, which can only reject, never admit, a match.
+failing the test against each other; for keypoints from template pyramid levels the distance is
+``same_point_px / level`` of the coarser of the two (`Features.level`: a point found on a level
+shrunk by ``level`` is localised to about 1 / level pixels). When the k returned neighbours hold
+no valid second neighbour, d2 is bounded below by the k-th distance and that bound is used, which can only reject, never admit, a match.
 A frame descriptor may match several templates.
 """
 

@@ -205,8 +205,7 @@ def _maybe_location(d: _Draw, labels: dict, p=0.35) -> str:
 
 def _bring_me(d: _Draw):
     """bring me the red cup (on the left)."""
-    action = d.pick(("bring", "give", "hand", "fetch", "show", "find", "pass"))
-    action = action if action != "pass" else "hand"
+    action = d.pick(("bring", "give", "hand", "fetch", "show", "find", "hand"))
     np_, lab = d.noun_phrase()
     return _polite(d, _join(action, d.pick(RECIPIENTS), np_, _maybe_location(d, lab))), {"action": action, **lab}
 

@@ -70,3 +70,21 @@ def test_arpa_model_counts_and_probabilities():
     assert uni["go"] == pytest.approx(np.log10(3 / 9), abs=1e-3)
     big = {" ".join(ln.split()[1:3]): float(ln.split()[0]) for ln in lines[lines.index("\\2-grams:") + 1: lines.index("\\3-grams:") - 1]}
     assert big["go left"] == pytest.approx(np.log10((2 - 0.5) / 3), abs=1e-3)
+
+
+def test_parse_audio_cli_prints_slots_and_transcript(espeak, tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from evaluation.cli import app
+
+    samples, rate = synthesize("give me the plate", voice="en-us", speed=160)
+    path = tmp_path / "give.wav"
+    with wave.open(str(path), "wb") as w:
+        w.setnchannels(1), w.setsampwidth(2), w.setframerate(rate)
+        w.writeframes((samples * 32767).astype(np.int16).tobytes())
+    result = CliRunner().invoke(app, ["parse", "--audio", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    row = json.loads(result.stdout)
+    assert (row["action"], row["object"]) == ("give", "plate"), row["transcript"]
