@@ -2,24 +2,19 @@
 
 `FaceMotion(world, people).play(scripts, n_frames, seed)` drives each person's head, eyes and
 jaw frame by frame from a `FaceScript`, renders, and yields the frame with per-person
-`FaceTruth` (facing the camera, speaking, gaze ray and target).
-
-`mouth_builder(name)` (an `extra_builders` entry, after the person's own builder) reshapes the
-mannequin's mouth so a face-landmark model can read it: thinner lips that meet when the jaw is
-closed, and a dark mouth cavity with upper teeth behind them that only shows as the jaw opens.
-MediaPipe reads this mouth as open from about 0.35 of the jaw's range; speech-like jaw tracks
+`FaceTruth` (facing the camera, speaking, gaze ray and target). The mannequin's own mouth
+(`sim.human`) reads as open to MediaPipe from about 0.35 of the jaw's range; speech-like jaw tracks
 peak at 0.45-0.8, so the rising and falling edges of each syllable read as closed, like real lips.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from sim.errors import SceneError  # noqa: E402
@@ -28,29 +23,6 @@ from sim.human import Person  # noqa: E402
 from sim.sensor import apply_rgb_noise  # noqa: E402
 
 LOOKS = ("camera", "point")
-
-
-def mouth_builder(name: str) -> Callable[[mujoco.MjSpec], None]:
-    """An `extra_builders` entry reshaping person `name`'s mouth (apply after `person_builder`)."""
-
-    def build(spec: mujoco.MjSpec) -> None:
-        upper, lower = spec.geom(f"{name}/upper_lip"), spec.geom(f"{name}/lower_lip")
-        cavity, head = spec.geom(f"{name}/mouth_cavity"), spec.body(f"{name}/head")
-        if upper is None or lower is None or cavity is None or head is None:
-            raise SceneError(f"mouth_builder: no mannequin named {name!r} in the spec (add its person_builder first)")
-        lip_rgba = [0.65, 0.25, 0.25, 1.0]
-        upper.size, upper.rgba = [0.004, 0.0, 0.0], lip_rgba
-        upper.fromto = [0.090, -0.022, 0.071, 0.090, 0.022, 0.071]  # head frame
-        lower.size, lower.rgba = [0.004, 0.0, 0.0], lip_rgba
-        lower.fromto = [0.090, -0.0198, -0.012, 0.090, 0.0198, -0.012]  # jaw frame: meets the upper lip at rest
-        cavity.pos, cavity.size, cavity.rgba = [0.078, 0.0, 0.050], [0.008, 0.022, 0.022], [0.15, 0.02, 0.03, 1.0]
-        teeth = head.add_geom()
-        teeth.name = f"{name}/teeth"
-        teeth.type = mujoco.mjtGeom.mjGEOM_ELLIPSOID
-        teeth.size, teeth.pos, teeth.rgba = [0.004, 0.0165, 0.0035], [0.0855, 0.0, 0.0635], [0.95, 0.95, 0.9, 1.0]
-        teeth.contype = teeth.conaffinity = 0
-
-    return build
 
 
 def speech_jaw(n_frames: int, seed: int, fps: float = 30.0, amplitude: tuple[float, float] = (0.45, 0.8),

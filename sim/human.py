@@ -37,6 +37,19 @@ HIP_Z, HIP_Y = 0.92, 0.09
 NECK_TOP_Z = 1.50
 UPPER_ARM, FOREARM = 0.29, 0.26
 JAW_MAX_RAD = np.deg2rad(22.0)
+EYE_X, EYE_Z, EYE_RADIUS = 0.078, 0.135, 0.012  # eyeball centre in the head frame, radius (24 mm eyeball)
+IRIS_RADIUS = 0.00585  # 11.7 mm iris (with a dark limbal ring to 13.2 mm), 3.6 mm pupil
+PUPIL_X = 0.0122  # the pupil's front surface along the eye's optical axis from the eyeball centre
+# Eyelid caps (lid, part, colour (None = skin), sphere radius, cut-plane normal, offset) in the eye
+# frame (x forward, z up): the upper lid covers the top of the iris, a dark lid line shows below its
+# edge. The upper lid turns about the eye's pitch axis by UPPER_LID_FOLLOW of the eye's pitch (real
+# upper lids follow the gaze up and down), never with the eye's yaw; the lower lid stays put.
+_LID_CAPS = (
+    ("upper", "upper_lid", None, 0.0127, (-0.45, 0.0, 0.893), -0.0016),
+    ("upper", "lid_line", (0.06, 0.04, 0.03, 1.0), 0.0125, (-0.45, 0.0, 0.893), -0.0024),
+    ("lower", "lower_lid", None, 0.0127, (-0.30, 0.0, -0.954), 0.0028),
+)
+UPPER_LID_FOLLOW = 0.6
 BENT_ELBOW_DEG = 75.0
 
 ARM_PRESETS = ("not_pointing", "extended_outward", "extended_across", "bent_outward", "bent_across", "straight")
@@ -130,8 +143,10 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
     s = person.height_m / _REF_HEIGHT
     skin, shirt, trousers = list(person.skin_rgba), list(person.shirt_rgba), list(person.trousers_rgba)
     hair, shoes = list(person.hair_rgba), list(person.shoes_rgba)
-    white, iris, pupil = [0.96, 0.96, 0.94, 1], [0.30, 0.18, 0.08, 1], [0.02, 0.02, 0.02, 1]
-    lips, dark, brow = [0.70, 0.30, 0.30, 1], [0.25, 0.05, 0.05, 1], [0.12, 0.08, 0.05, 1]
+    white, iris, pupil = [0.93, 0.92, 0.89, 1], [0.36, 0.22, 0.10, 1], [0.02, 0.02, 0.02, 1]
+    limbus = [0.10, 0.06, 0.03, 1]
+    lips, dark, brow = [0.65, 0.25, 0.25, 1], [0.15, 0.02, 0.03, 1], [0.12, 0.08, 0.05, 1]
+    teeth = [0.95, 0.95, 0.9, 1]
 
     def v(*xyz: float) -> list[float]:
         return [float(c) * s for c in xyz]
@@ -151,6 +166,13 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
             g.size = v(*size)
             g.pos = v(*(pos or (0, 0, 0)))
         return g
+
+    def add_cap(body, part, rgba, radius, normal, offset, centre=(0.0, 0.0, 0.0)):
+        """A mesh geom: the spherical cap {|p| <= radius, p . normal >= offset} about `centre` (body frame)."""
+        mesh = spec.add_mesh()
+        mesh.name = f"{n}/{part}"
+        mesh.uservert = ((_cap_vertices(radius, normal, offset) + centre) * s).ravel().tolist()
+        geom(body, part, mujoco.mjtGeom.mjGEOM_MESH, rgba, size=(0, 0, 0)).meshname = mesh.name
 
     def site(body, part, pos):
         st = body.add_site()
@@ -205,8 +227,11 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
     hinge(head, "head_roll", (1, 0, 0), -0.7, 0.7)
     geom(head, "cranium", E, skin, size=(0.095, 0.08, 0.105), pos=(0, 0, 0.12))
     geom(head, "hair", E, hair, size=(0.096, 0.087, 0.094), pos=(-0.022, 0, 0.148))
-    geom(head, "mouth_cavity", E, dark, size=(0.010, 0.023, 0.016), pos=(0.079, 0, 0.058))
-    geom(head, "upper_lip", C, lips, size=(0.0055,), fromto=(0.090, -0.020, 0.071, 0.090, 0.020, 0.071))
+    # Mouth: thin lips that meet when the jaw is closed; the dark cavity and the upper teeth behind
+    # them only show as the jaw opens (MediaPipe reads it open from about 0.35 of the jaw's range).
+    geom(head, "mouth_cavity", E, dark, size=(0.008, 0.022, 0.022), pos=(0.078, 0, 0.050))
+    geom(head, "teeth", E, teeth, size=(0.004, 0.0165, 0.0035), pos=(0.0855, 0, 0.0635))
+    geom(head, "upper_lip", C, lips, size=(0.004,), fromto=(0.090, -0.022, 0.071, 0.090, 0.022, 0.071))
     geom(head, "nose", C, skin, size=(0.011,), fromto=(0.091, 0, 0.128, 0.108, 0, 0.098))
     site(head, "nose_tip", (0.119, 0, 0.098))
     site(head, "head_centre", (0, 0, 0.12))
@@ -216,17 +241,26 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
              fromto=(0.089, y * 0.017, 0.158, 0.082, y * 0.049, 0.161))
         site(head, f"{side}_eye_outer", (0.084, y * 0.045, 0.135))
         site(head, f"{side}_mouth_corner", (0.086, y * 0.024, 0.066))
-        eye = body(head, f"{side}_eye", (0.080, y * 0.031, 0.135))
+        eye = body(head, f"{side}_eye", (EYE_X, y * 0.031, EYE_Z))
         hinge(eye, f"{side[0]}_eye_yaw", (0, 0, 1), -0.8, 0.8)
         hinge(eye, f"{side[0]}_eye_pitch", (0, 1, 0), -0.8, 0.8)
-        geom(eye, f"{side}_sclera", S, white, size=(0.0125, 0, 0))
-        geom(eye, f"{side}_iris", E, iris, size=(0.0022, 0.0058, 0.0058), pos=(0.0112, 0, 0))
-        geom(eye, f"{side}_pupil", E, pupil, size=(0.0012, 0.0027, 0.0027), pos=(0.0128, 0, 0))
-        site(head, f"{side}_eye", (0.080, y * 0.031, 0.135))
+        geom(eye, f"{side}_sclera", S, white, size=(EYE_RADIUS, 0, 0))
+        # Limbal ring, iris and pupil: thin spherical caps on the eyeball's front (about its x axis).
+        for part, rgba, radius, half_width in (("limbus", limbus, 0.01210, 0.0066),
+                                               ("iris", iris, 0.01215, IRIS_RADIUS), ("pupil", pupil, PUPIL_X, 0.0018)):
+            add_cap(eye, f"{side}_{part}", rgba, radius, (1.0, 0.0, 0.0), np.sqrt(radius**2 - half_width**2))
+        site(head, f"{side}_eye", (EYE_X, y * 0.031, EYE_Z))
+        # Eyelids around the eyeball leave an almond opening in which the iris slides.
+        upper = body(head, f"{side}_upper_lid", (EYE_X, y * 0.031, EYE_Z))
+        hinge(upper, f"{side[0]}_upper_lid", (0, 1, 0), -0.8, 0.8)
+        for lid, part, rgba, radius, normal, offset in _LID_CAPS:
+            on_head = lid == "lower"
+            add_cap(head if on_head else upper, f"{side}_{part}", skin if rgba is None else rgba, radius, normal, offset,
+                    centre=(EYE_X, y * 0.031, EYE_Z) if on_head else (0.0, 0.0, 0.0))
     jaw = body(head, "jaw", (0.0, 0, 0.075))
     hinge(jaw, "jaw", (0, 1, 0), 0.0, float(JAW_MAX_RAD))
     geom(jaw, "jaw", E, skin, size=(0.064, 0.063, 0.042), pos=(0.028, 0, -0.030))
-    geom(jaw, "lower_lip", C, lips, size=(0.0055,), fromto=(0.087, -0.018, -0.018, 0.087, 0.018, -0.018))
+    geom(jaw, "lower_lip", C, lips, size=(0.004,), fromto=(0.090, -0.0198, -0.012, 0.090, 0.0198, -0.012))
     site(jaw, "chin", (0.068, 0, -0.062))
 
     # Arms: shoulder (3 hinges), elbow, wrist, a hand with an extended index finger.
@@ -455,6 +489,7 @@ class Person:
         for k in ("l", "r"):
             self._set(f"{k}_eye_yaw", np.deg2rad(yaw_deg))
             self._set(f"{k}_eye_pitch", np.deg2rad(pitch_deg))
+            self._set(f"{k}_upper_lid", UPPER_LID_FOLLOW * np.deg2rad(pitch_deg))
         self._forward()
 
     def look_at(self, world_point, head: bool = False) -> None:
@@ -478,6 +513,7 @@ class Person:
             pitch = np.arctan2(-d[2], np.hypot(d[0], d[1]))
             self._set(f"{side[0]}_eye_yaw", float(np.clip(yaw, -0.8, 0.8)))
             self._set(f"{side[0]}_eye_pitch", float(np.clip(pitch, -0.8, 0.8)))
+            self._set(f"{side[0]}_upper_lid", UPPER_LID_FOLLOW * float(np.clip(pitch, -0.8, 0.8)))
         self._forward()
 
     def _to_frame(self, part: str, v_world: np.ndarray, rest: bool) -> np.ndarray:
@@ -541,6 +577,19 @@ def project(K: np.ndarray, p_cam: np.ndarray) -> np.ndarray:
     p = np.asarray(p_cam, float)
     uvw = p @ np.asarray(K, float).T
     return uvw[..., :2] / uvw[..., 2:3]
+
+
+def _cap_vertices(radius: float, normal, offset: float, n: int = 24) -> np.ndarray:
+    """(M, 3) points of the spherical cap {|p| <= radius, p . normal >= offset} (its convex hull)."""
+    u = np.asarray(normal, float) / np.linalg.norm(normal)
+    a = np.cross(u, [0.0, 1.0, 0.0] if abs(u[1]) < 0.9 else [1.0, 0.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(u, a)
+    top = np.arccos(np.clip(offset / radius, -1.0, 1.0))  # polar angle of the cut circle about u
+    th, ph = np.meshgrid(np.linspace(0.0, top, n // 2), np.linspace(0.0, 2 * np.pi, n, endpoint=False))
+    th, ph = th.ravel(), ph.ravel()
+    pts = radius * (np.cos(th)[:, None] * u + np.sin(th)[:, None] * (np.cos(ph)[:, None] * a + np.sin(ph)[:, None] * b))
+    return np.unique(np.round(pts, 9), axis=0)
 
 
 def _jitter(d: np.ndarray, rng: np.random.Generator, max_deg: float) -> np.ndarray:

@@ -43,7 +43,7 @@ def _landmarker():
 def _world():
     if "world" not in _CACHE:
         os.environ.setdefault("MUJOCO_GL", "egl")
-        from sim.face_motion import FaceMotion, mouth_builder
+        from sim.face_motion import FaceMotion
         from sim.human import Person, PersonConfig, person_builder
         from sim.scene import BackdropConfig, CameraConfig, PlanarObjectConfig, Scene, TableConfig, WorldPose
         from sim.world import World
@@ -53,7 +53,7 @@ def _world():
         scene = Scene(objects=objects, camera=CameraConfig(tilt_deg=15.0), table=TableConfig(enabled=False),
                       backdrop=BackdropConfig(enabled=True, distance_m=2.6, bottom_m=0.0, height_m=2.6))
         cfg = PersonConfig("user", distance_m=1.0, height_m=1.85)
-        world = World(scene, extra_builders=[person_builder(cfg), mouth_builder("user")])
+        world = World(scene, extra_builders=[person_builder(cfg)])
         person = Person(world, "user")
         _CACHE["world"] = (world, person, FaceMotion(world, {"user": person}))
     return _CACHE["world"]

@@ -66,14 +66,14 @@ def stage(height_m: float) -> Stage:
     key = ("stage", height_m)
     if key not in _CACHE:
         os.environ.setdefault("MUJOCO_GL", "egl")
-        from sim.face_motion import FaceMotion, mouth_builder
+        from sim.face_motion import FaceMotion
         from sim.human import Person, PersonConfig, person_builder
         from sim.world import World
 
         cfgs = [PersonConfig("left", distance_m=1.0, bearing_deg=-12, height_m=height_m),
                 PersonConfig("right", distance_m=1.0, bearing_deg=12, height_m=height_m,
                              shirt_rgba=(0.7, 0.2, 0.2, 1.0), hair_rgba=(0.1, 0.08, 0.05, 1.0))]
-        world = World(face_scene(), extra_builders=[b for c in cfgs for b in (person_builder(c), mouth_builder(c.name))])
+        world = World(face_scene(), extra_builders=[person_builder(c) for c in cfgs])
         people = {c.name: Person(world, c.name) for c in cfgs}
         _CACHE[key] = Stage(world, people, FaceMotion(world, people))
     return _CACHE[key]

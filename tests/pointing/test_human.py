@@ -145,3 +145,33 @@ def test_head_angles_outside_the_joint_range_raise(scene):
     world, person, frame = scene
     with pytest.raises(SceneError, match="head_pitch"):
         person.set_head(0.0, 80.0)
+
+
+def _first_geom_hit(world, point):
+    """Name of the first geom on the ray from the camera to world `point`."""
+    import mujoco
+
+    cam = world.T_world_cam()[:3, 3]
+    geomid = np.array([-1], dtype=np.int32)
+    mujoco.mj_ray(world.model, world.data, cam, point - cam, None, 1, -1, geomid)
+    return mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_GEOM, int(geomid[0]))
+
+
+@pytest.mark.parametrize("eye_yaw,eye_pitch", [(0, 0), (25, 0), (-25, 0), (0, 20), (0, -15), (20, 25)])
+def test_lids_cover_the_top_of_the_iris_and_the_pupil_shows(scene, eye_yaw, eye_pitch):
+    from sim.human import PUPIL_X
+
+    world, person, frame = scene
+    person.place(0.9)
+    person.set_head(0.0, -10.0)  # the face turned up a little toward the lower camera
+    person.set_eyes(eye_yaw, eye_pitch)
+    for side in ("left", "right"):
+        c = person.points_world()[f"{side}_eye"]
+        R = world.data.xmat[person._body(f"{side}_eye")].reshape(3, 3)
+        s = person.scale
+        assert _first_geom_hit(world, c + R @ np.array([PUPIL_X, 0, 0]) * s) == f"user/{side}_pupil"
+        iris_top = c + R @ np.array([0.0115, 0, 0.0054]) * s  # 0.5 mm inside the iris's upper rim
+        assert _first_geom_hit(world, iris_top) in (f"user/{side}_upper_lid", f"user/{side}_lid_line")
+        trailing = -1.0 if eye_yaw > 0 else 1.0  # the iris rim on the side the eye turns away from
+        iris_side = c + R @ np.array([0.0115, trailing * 0.0045, 0]) * s
+        assert _first_geom_hit(world, iris_side) == f"user/{side}_iris"  # shows in the opening

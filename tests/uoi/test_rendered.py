@@ -10,6 +10,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from hri.uoi import FacingClassifier, UserOfInterest, lip_distance  # noqa: E402
 from hri.uoi.facing import DEFAULT_MODEL  # noqa: E402
+from sim.human import PUPIL_X  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +48,7 @@ def test_rendered_face_through_real_face_mesh(stage, mesh):
     # MediaPipe's nose tip and iris centres land on the painted ones
     assert np.linalg.norm(face.points_px[1, :2] - gt.points_px["nose_tip"]) < 6.0
     for side, idx in (("left", 473), ("right", 468)):
-        pupil = gt.points_cam[f"{side}_eye"] + 0.0128 * gt.eye_dirs_cam[side]
+        pupil = gt.points_cam[f"{side}_eye"] + PUPIL_X * stage.people["left"].scale * gt.eye_dirs_cam[side]
         uv = frame.K @ pupil
         assert np.linalg.norm(face.points_px[idx, :2] - uv[:2] / uv[2]) < 4.0
     assert truth["left"].facing and truth["left"].facing_angle_deg < 5.0
