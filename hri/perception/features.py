@@ -57,8 +57,11 @@ _FACTORIES = {
     "kaze": cv2.KAZE_create,
 }
 _BINARY = {"akaze", "brisk", "orb"}
-# Relative template scales described by default, chosen on the rotation suite (MuJoCo, faces
-# ~100-130 px wide at 1 m, templates limited to 384 px).
+# Relative template scales described by default, chosen on the rotation suite (six_objects, faces
+# ~100-130 px wide at 1 m, templates limited to 384 px; max yaw / pitch before -> after, deg):
+# akaze 6.7/6.7 -> 40/37.5, kaze 7.5/7.9 -> 46.7/43.3, brisk 30.8/25 -> 45/47.5, orb 6.2/14.2 ->
+# 45.8/44.2 ((1, 0.5, 0.25): ~2 deg farther, more CPU, 2.1 px corner error on a 300 px face),
+# sift 49.6/46.7 -> 51.2/50 from the border alone ((1, 0.5, 0.25) added < 1 deg).
 DEFAULT_TEMPLATE_SCALES: dict[str, tuple[float, ...]] = {
     "sift": (1.0,),
     "akaze": (1.0, 0.5, 0.25),

@@ -22,8 +22,8 @@ template point (SIFT's extra orientations, asift's simulated views, template pyr
 failing the test against each other; for keypoints from template pyramid levels the distance is
 ``same_point_px / level`` of the coarser of the two (`Features.level`: a point found on a level
 shrunk by ``level`` is localised to about 1 / level pixels). When the k returned neighbours hold
-no valid second neighbour, d2 is bounded below by the k-th distance and that bound is used, which can only reject, never admit, a match.
-A frame descriptor may match several templates.
+no valid second neighbour, d2 is bounded below by the k-th distance and that bound is used,
+which can only reject, never admit, a match. A frame descriptor may match several templates.
 """
 
 from __future__ import annotations

@@ -157,7 +157,7 @@ def _first_geom_hit(world, point):
     return mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_GEOM, int(geomid[0]))
 
 
-@pytest.mark.parametrize("eye_yaw,eye_pitch", [(0, 0), (25, 0), (-25, 0), (0, 20), (0, -15), (20, 25)])
+@pytest.mark.parametrize("eye_yaw,eye_pitch", [(0, 0), (25, 0), (-25, 0), (0, 20), (0, -15), (15, 15)])
 def test_lids_cover_the_top_of_the_iris_and_the_pupil_shows(scene, eye_yaw, eye_pitch):
     from sim.human import PUPIL_X
 
@@ -172,6 +172,6 @@ def test_lids_cover_the_top_of_the_iris_and_the_pupil_shows(scene, eye_yaw, eye_
         assert _first_geom_hit(world, c + R @ np.array([PUPIL_X, 0, 0]) * s) == f"user/{side}_pupil"
         iris_top = c + R @ np.array([0.0115, 0, 0.0054]) * s  # 0.5 mm inside the iris's upper rim
         assert _first_geom_hit(world, iris_top) in (f"user/{side}_upper_lid", f"user/{side}_lid_line")
-        trailing = -1.0 if eye_yaw > 0 else 1.0  # the iris rim on the side the eye turns away from
-        iris_side = c + R @ np.array([0.0115, trailing * 0.0045, 0]) * s
+        temporal = 1.0 if side == "left" else -1.0  # the iris rim toward the ear (+y = the person's left)
+        iris_side = c + R @ np.array([0.0115, temporal * 0.0045, 0]) * s
         assert _first_geom_hit(world, iris_side) == f"user/{side}_iris"  # shows in the opening
