@@ -12,8 +12,10 @@ Left/right in every name is the person's own left/right.
 Joints (hinges, radians): `head_yaw` (about z, + turns to the person's left), `head_pitch`
 (about y, + nods down), `head_roll` (about x, + tilts toward the right shoulder),
 `{l,r}_shoulder_{z,y,x}` (composed Rz Ry Rx in the torso frame), `{l,r}_elbow` (flexion, 0 =
-straight), `{l,r}_wrist` (flexion), `{l,r}_eye_yaw`, `{l,r}_eye_pitch` (+ looks down), `jaw`
-(+ opens). The person never collides and is posed kinematically (no physics).
+straight), `{l,r}_wrist` (flexion), `{l,r}_eye_yaw`, `{l,r}_eye_pitch` (+ looks down),
+`{l,r}_upper_lid` (follows the eye's pitch; set with the eyes), `jaw` (+ opens). The person never
+collides and is posed kinematically (no physics). The eyes (24 mm eyeballs, 11.7 mm irises with a
+dark limbal ring, 3.6 mm pupils) sit between eyelids that leave an almond opening.
 """
 
 from __future__ import annotations
