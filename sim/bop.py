@@ -4,7 +4,7 @@ Layout written under ``out_dir``::
 
     camera.json                      fx, fy, cx, cy, width, height, depth_scale
     objects.json                     obj_id -> name, texture, size (ours; BOP uses numeric ids)
-    models/obj_XXXXXX.ply            each box in mm, in the object frame (face centre, x right, y up)
+    models/obj_000001.ply            each box in mm, in the object frame (face centre, x right, y up)
     models/models_info.json          diameter and extents in mm
     test/SSSSSS/scene_camera.json    per image: cam_K, depth_scale, cam_R_w2c, cam_t_w2c (mm)
     test/SSSSSS/scene_gt.json        per image: obj_id, cam_R_m2c, cam_t_m2c (mm)

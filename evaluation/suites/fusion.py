@@ -282,6 +282,17 @@ def _pose_person(person, world, frame0, case: dict) -> None:
     person.point_at(T[:3, 3], hand="right" if centre_x < frame0.rgb.shape[1] / 2 else "left", target=case["target"])
 
 
+def _calibrated_face_model(world, person, frame0, case: dict, models: dict):
+    """The user's own face model (`hri.gaze.calibrate_face_model`) from one frame in which they face
+    and look at the robot, as at the start of an interaction; None when face mesh finds no face."""
+    from hri.gaze import calibrate_face_model
+
+    person.set_head(0.0, 0.0)
+    person.look_at(frame0.T_world_cam[:3, 3])
+    faces = models["face"].detect(world.render(seed=case["seed"] + 1).rgb)
+    return calibrate_face_model(faces[0], frame0.K) if faces else None
+
+
 def _within(dist: dict[str, float]) -> list[str]:
     """Names within THETA_D_PX of the gaze line, nearest first."""
     return sorted((n for n in dist if dist[n] <= THETA_D_PX), key=dist.get)
@@ -299,7 +310,9 @@ def _observe(case: dict, models: dict) -> dict:
 
     world, person = _e2e_world("gaze" if case["cue"] == "gaze" else "pointing")
     person.set_arm_preset("not_pointing")
-    _pose_person(person, world, world.render(seed=case["seed"], noise=False), case)
+    frame0 = world.render(seed=case["seed"], noise=False)
+    face_model = _calibrated_face_model(world, person, frame0, case, models) if case["cue"] == "gaze" else None
+    _pose_person(person, world, frame0, case)
     t = time.perf_counter()
     frame = world.render(seed=case["seed"])
     out = {"render_ms": 1000 * (time.perf_counter() - t)}
@@ -329,7 +342,8 @@ def _observe(case: dict, models: dict) -> dict:
         faces = models["face"].detect(frame.rgb)
         out["gaze_state"] = "no face found"
         if faces:
-            gaze = GazeEstimator(frame.K).estimate(faces[0])
+            estimator = GazeEstimator(frame.K, method="sphere", face_model=face_model) if face_model else GazeEstimator(frame.K)
+            gaze = estimator.estimate(faces[0])
             dist = gaze_distances(gaze.origin_px, gaze.direction_px, {o.id: o.center_px for o in out["objects"]})
             out["gazed"] = _within(dist) or None
             out["gaze_state"] = " ".join(f"{n}:{dist[n]:.0f}" for n in sorted(dist, key=dist.get))
