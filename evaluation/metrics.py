@@ -15,6 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from hri.geometry.camera import project
+from hri.geometry.transforms import transform_points
+
 
 def rotation_error_deg(R_est: np.ndarray, R_gt: np.ndarray) -> float:
     """Geodesic angle of R_est^T R_gt in degrees, in [0, 180].
@@ -58,25 +61,14 @@ def box_model_points(width_m: float, height_m: float, thickness_m: float = 0.0) 
     return np.array([[x, y, z] for z in depths for x, y in face])
 
 
-def _transform(T: np.ndarray, points: np.ndarray) -> np.ndarray:
-    T = np.asarray(T, dtype=float)
-    return points @ T[:3, :3].T + T[:3, 3]
-
-
 def mssd_mm(T_est: np.ndarray, T_gt: np.ndarray, model_points: np.ndarray) -> float:
     """BOP Maximum Symmetry-aware Surface Distance (symmetry set = identity), millimetres.
 
     max_i || T_est x_i - T_gt x_i || over the model vertices x_i (N, 3) in metres.
     """
     pts = np.asarray(model_points, dtype=float).reshape(-1, 3)
-    d = np.linalg.norm(_transform(T_est, pts) - _transform(T_gt, pts), axis=1)
+    d = np.linalg.norm(transform_points(T_est, pts) - transform_points(T_gt, pts), axis=1)
     return float(d.max() * 1000.0)
-
-
-def project_points(K: np.ndarray, points_cam: np.ndarray) -> np.ndarray:
-    """Pinhole projection of (N, 3) camera-frame points (OpenCV frame) to (N, 2) pixels."""
-    p = np.asarray(points_cam, dtype=float) @ np.asarray(K, dtype=float).T
-    return p[:, :2] / p[:, 2:3]
 
 
 def mspd_px(T_est: np.ndarray, T_gt: np.ndarray, model_points: np.ndarray, K: np.ndarray) -> float:
@@ -85,7 +77,7 @@ def mspd_px(T_est: np.ndarray, T_gt: np.ndarray, model_points: np.ndarray, K: np
     max_i || proj(K, T_est x_i) - proj(K, T_gt x_i) || over the model vertices x_i (N, 3), metres.
     """
     pts = np.asarray(model_points, dtype=float).reshape(-1, 3)
-    d = np.linalg.norm(project_points(K, _transform(T_est, pts)) - project_points(K, _transform(T_gt, pts)), axis=1)
+    d = np.linalg.norm(project(transform_points(T_est, pts), K) - project(transform_points(T_gt, pts), K), axis=1)
     return float(d.max())
 
 

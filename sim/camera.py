@@ -26,9 +26,9 @@ def intrinsics(width_px: int, height_px: int, fovy_deg: float) -> np.ndarray:
 
 
 def project(K: np.ndarray, points_cam: np.ndarray) -> np.ndarray:
-    """(N, 2) pixel coordinates of (N, 3) points in the OpenCV camera frame (metres)."""
-    uvw = np.asarray(points_cam, float) @ K.T
-    return uvw[:, :2] / uvw[:, 2:3]
+    """(..., 2) pixel coordinates of (..., 3) points in the OpenCV camera frame (metres)."""
+    uvw = np.asarray(points_cam, float) @ np.asarray(K, float).T
+    return uvw[..., :2] / uvw[..., 2:3]
 
 
 def transform(T: np.ndarray, points: np.ndarray) -> np.ndarray:

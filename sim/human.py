@@ -30,6 +30,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
+from sim.camera import project  # noqa: E402
 from sim.errors import SceneError  # noqa: E402
 
 # Mannequin dimensions for a 1.75 m person (metres, person frame); scaled by height_m / 1.75.
@@ -572,13 +573,6 @@ class Person:
             jaw_open=self._get("jaw") / float(JAW_MAX_RAD),
             T_cam_head=T_cam_world @ T_world_head,
         )
-
-
-def project(K: np.ndarray, p_cam: np.ndarray) -> np.ndarray:
-    """Pinhole projection of camera-frame points (..., 3) to pixels (..., 2)."""
-    p = np.asarray(p_cam, float)
-    uvw = p @ np.asarray(K, float).T
-    return uvw[..., :2] / uvw[..., 2:3]
 
 
 def _cap_vertices(radius: float, normal, offset: float, n: int = 24) -> np.ndarray:

@@ -6,6 +6,8 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
+from hri.geometry.camera import project as project_points
+from hri.geometry.transforms import transform_points
 
 
 def solve_head_pose(model_points: np.ndarray, image_points: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -46,6 +48,4 @@ def image_to_model_affine(image_points: np.ndarray, model_points: np.ndarray) ->
 
 def project(points: np.ndarray, T_cam_face: np.ndarray, K: np.ndarray) -> np.ndarray:
     """Pixels (N, 2) of model-frame points (N, 3) through pose T_cam_face and intrinsics K (Eq. 14)."""
-    p = np.asarray(points, dtype=np.float64) @ T_cam_face[:3, :3].T + T_cam_face[:3, 3]
-    uvw = p @ np.asarray(K, dtype=np.float64).T
-    return uvw[:, :2] / uvw[:, 2:3]
+    return project_points(transform_points(T_cam_face, points), K)

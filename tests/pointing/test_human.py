@@ -7,7 +7,8 @@ from evaluation.suites.pointing import build_world
 from hri.landmarks import BodyKeypoints
 from hri.pointing import PointingClassifier
 from sim.errors import SceneError
-from sim.human import ARM_PRESETS, PersonConfig, project
+from sim.camera import project
+from sim.human import ARM_PRESETS, PersonConfig
 
 
 @pytest.fixture(scope="module")
