@@ -5,7 +5,8 @@ front of and below its face (the head turning part of the way, the eyes finishin
 robot's camera (no object). MediaPipe face mesh reads every frame; the gaze is voted over
 n = 5 frames (Eq. 17) and scored against the mannequin's true eye rays. Variants: Algorithm 4 with
 the generic face model ("paper"), and with a face model calibrated on one frame in which the
-person looks at the camera ("paper_calibrated", "sphere_calibrated").
+person looks at the camera ("paper_calibrated", "sphere_calibrated"), and the iris read against the
+eye corners with the eyes calibrated on that frame and only the head rotation used ("corners_calibrated").
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot)
 N_FRAMES = 5
 THETA_D_PX = 45.0  # 2D: object centre within this many pixels of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
-VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated")
+VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated")
 TARGETS = (*OBJECTS, "camera")
 
 _CACHE: dict = {}
@@ -84,7 +85,7 @@ def _place(case: dict):
 def _run(case: dict) -> dict:
     from sim.face_motion import FaceScript
 
-    from hri.gaze import GazeEstimator, calibrate_face_model, gaze_object
+    from hri.gaze import GazeEstimator, calibrate_eyes, calibrate_face_model, gaze_object, solve_head_pose
 
     world, person, motion, centres = _place(case)
     cam = world.T_world_cam()[:3, 3]
@@ -115,6 +116,10 @@ def _run(case: dict) -> dict:
         if not faces or (variant.endswith("calibrated") and calib is None):
             continue
         model = {} if variant == "paper" else {"face_model": calibrate_face_model(calib, frame.K)}
+        if variant == "corners_calibrated":
+            fm = model["face_model"]
+            T0 = solve_head_pose(fm.points, calib.points_px[list(fm.landmarks), :2], frame.K)
+            model["eye_calibration"] = calibrate_eyes(calib, frame.K, T0[:3, :3])
         g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(faces)
         err = np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0)))
         row[f"{variant}_error_deg"] = float(err)

@@ -1,11 +1,12 @@
 """Gaze (Section 3.6, Algorithm 4): head pose by solvePnP, pupils, gaze line, object of interest."""
 
+from hri.gaze.corners import EyeCalibration, calibrate_eyes, corner_gaze
 from hri.gaze.estimator import METHODS, GazeEstimator, GazeResult
 from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
 from hri.gaze.model import GENERIC_FACE, FaceModel, calibrate_face_model
 from hri.gaze.ooi import gaze_distances, gaze_object
 
 __all__ = [
-    "GENERIC_FACE", "METHODS", "FaceModel", "calibrate_face_model", "GazeEstimator", "GazeResult", "gaze_distances", "gaze_object",
+    "GENERIC_FACE", "METHODS", "EyeCalibration", "calibrate_eyes", "corner_gaze", "FaceModel", "calibrate_face_model", "GazeEstimator", "GazeResult", "gaze_distances", "gaze_object",
     "image_to_model_affine", "project", "solve_head_pose",
 ]

@@ -9,12 +9,13 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hri.errors import InputError
+from hri.gaze.corners import EyeCalibration, corner_gaze
 from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
 from hri.gaze.model import GENERIC_FACE, FaceModel
 from hri.landmarks.face import FaceLandmarks
 from hri.uoi.weights import recency_weights
 
-METHODS = ("paper", "sphere")
+METHODS = ("paper", "sphere", "corners")
 
 
 @dataclass
@@ -48,18 +49,23 @@ class GazeEstimator:
 
     K: 3x3 intrinsics. method: "paper" maps the pupil pixels into the model by the image-to-model
     affine (Algorithm 4, lines 11-13); "sphere" back-projects each pupil pixel through the head pose
-    onto the model's eyeball sphere, which keeps the pupil's depth. gaze_distance: d of Eq. 15
+    onto the model's eyeball sphere, which keeps the pupil's depth; "corners" reads each iris against
+    its eye corners (`hri.gaze.corners`, needs `eye_calibration`) and uses only the head ROTATION,
+    the gaze starting between the model's eyeball centres. gaze_distance: d of Eq. 15
     (model units are metres; any value > 1 works, it only lengthens the line).
     n_frames, alpha, base: the Eq. 17 weighted vote of `estimate_sequence`.
     """
 
     def __init__(self, K: np.ndarray, method: str = "paper", face_model: FaceModel = GENERIC_FACE,
-                 gaze_distance: float = 10.0, n_frames: int = 5, alpha: float = 0.1, base: float = 2.0):
+                 gaze_distance: float = 10.0, n_frames: int = 5, alpha: float = 0.1, base: float = 2.0,
+                 eye_calibration: EyeCalibration | None = None):
         K = np.asarray(K, dtype=np.float64)
         if K.shape != (3, 3):
             raise InputError(f"camera matrix K must be 3x3, got shape {K.shape}")
         if method not in METHODS:
             raise InputError(f"unknown gaze method {method!r}; choose one of {', '.join(METHODS)}")
+        if method == "corners" and eye_calibration is None:
+            raise InputError("gaze method 'corners' needs an eye_calibration (hri.gaze.calibrate_eyes)")
         self.K = K
         self.method = method
         self.face_model = face_model
@@ -67,6 +73,7 @@ class GazeEstimator:
         self.n_frames = n_frames
         self.alpha = alpha
         self.base = base
+        self.eye_calibration = eye_calibration
 
     def _pupils_in_model(self, P: np.ndarray, f: np.ndarray, T: np.ndarray) -> np.ndarray:
         m = self.face_model
@@ -94,6 +101,8 @@ class GazeEstimator:
         f = face.points_px[list(m.landmarks), :2]
         T = solve_head_pose(m.points, f, self.K)
         P = face.points_px[list(m.iris), :2]
+        if self.method == "corners":
+            return self._estimate_corners(face, T, P)
         Pw = self._pupils_in_model(P, f, T)
         G = m.eye_centers + (Pw - m.eye_centers) * self.gaze_distance  # Eq. 15
         g = project(G, T, self.K)
@@ -110,6 +119,25 @@ class GazeEstimator:
             direction_px=_unit((g - P).mean(axis=0)),
             origin_cam=T[:3, :3] @ m.eye_centers.mean(axis=0) + T[:3, 3],
             direction_cam=direction_cam,
+        )
+
+    def _estimate_corners(self, face: FaceLandmarks, T: np.ndarray, P: np.ndarray) -> GazeResult:
+        m = self.face_model
+        gaze = corner_gaze(face.points_px, self.K, T[:3, :3], self.eye_calibration)  # (2, 3) camera frame
+        centres = m.eye_centers @ T[:3, :3].T + T[:3, 3]
+        r = m.eye_radius
+        p_i = project(centres + r * gaze, np.eye(4), self.K)
+        g = P + project(centres + r * self.gaze_distance * gaze, np.eye(4), self.K) - p_i
+        euler = Rotation.from_matrix(T[:3, :3]).as_euler("ZYX", degrees=True)[::-1]
+        return GazeResult(
+            T_cam_face=T,
+            head_euler_deg=euler,
+            pupils_px=P,
+            gaze_points_px=g,
+            origin_px=P.mean(axis=0),
+            direction_px=_unit((g - P).mean(axis=0)),
+            origin_cam=centres.mean(axis=0),
+            direction_cam=_unit(gaze.mean(axis=0)),
         )
 
     def estimate_sequence(self, faces: list[FaceLandmarks]) -> GazeResult:

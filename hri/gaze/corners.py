@@ -1,0 +1,113 @@
+"""Eye-in-head gaze from the iris centre relative to the eye corners (the "corners" method).
+
+Each eye is read on its own: the iris centre's offset from the midpoint of that eye's two corners,
+measured on the plane through the eye perpendicular to the camera ray (so off-axis eyes are not
+skewed), scaled to metres by the eye width (`EYE_WIDTH_M` along the head's x axis, foreshortened
+by the head rotation), is the projection of (eyeball-centre offset + eye_radius * gaze). One frame
+in which the person looks at the camera fixes the eyeball-centre offset; afterwards only the head
+ROTATION enters, not its position, and the gaze follows from the orthographic sphere model
+sin(eye angle) ~ iris offset / eye radius.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.landmarks.face import (
+    LEFT_EYE_INNER,
+    LEFT_EYE_OUTER,
+    LEFT_IRIS_CENTER,
+    RIGHT_EYE_INNER,
+    RIGHT_EYE_OUTER,
+    RIGHT_IRIS_CENTER,
+)
+
+EYE_WIDTH_M = 0.030  # corner to corner of a typical eye opening
+EYE_RADIUS_M = 0.012  # a typical 24 mm eyeball
+# Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
+EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))
+
+
+@dataclass(frozen=True)
+class EyeCalibration:
+    """centers_face: (2, 3) eyeball centre minus corner midpoint, metres, face-model frame (rows
+    person's left, right eye). eye_width, eye_radius: metres.
+    """
+
+    centers_face: np.ndarray
+    eye_width: float = EYE_WIDTH_M
+    eye_radius: float = EYE_RADIUS_M
+
+
+def _plane(points_px: np.ndarray, K: np.ndarray, ray: np.ndarray) -> np.ndarray:
+    """(N, 3) camera-frame points on the plane ray . X = 1 hit by the pixels' rays (units: metres / depth)."""
+    r = np.c_[points_px, np.ones(len(points_px))] @ np.linalg.inv(K).T
+    return r / (r @ ray)[:, None]
+
+
+def eye_geometry(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, eye_width: float = EYE_WIDTH_M):
+    """Per eye: camera ray to the corner midpoint (2, 3), iris offset from the midpoint (2, 3) in metres
+    on the plane perpendicular to that ray (camera frame), and the metres-per-plane-unit scale (2,).
+
+    points_px: (478, >=2) MediaPipe landmarks in pixels; R_cam_face: head rotation (face-model frame).
+    """
+    K = np.asarray(K, dtype=np.float64)
+    rays, offsets, depth = np.empty((2, 3)), np.empty((2, 3)), np.empty(2)
+    axis = R_cam_face[:, 0]  # the head's x axis (toward the person's left) in the camera frame
+    for e, (a, b, iris) in enumerate(EYES):
+        mid = 0.5 * (points_px[a, :2] + points_px[b, :2])
+        ray = np.linalg.solve(K, np.append(mid, 1.0))
+        ray /= np.linalg.norm(ray)
+        pa, pb, pi = _plane(points_px[[a, b, iris], :2], K, ray)
+        axis_perp = np.linalg.norm(axis - (axis @ ray) * ray)
+        if axis_perp < 1e-3 or np.linalg.norm(pa - pb) < 1e-9:
+            raise InputError("corner gaze: the eye is seen edge-on or its corners coincide")
+        depth[e] = eye_width * axis_perp / np.linalg.norm(pa - pb)  # metres per plane unit = eye depth
+        rays[e] = ray
+        offsets[e] = (pi - 0.5 * (pa + pb)) * depth[e]
+    return rays, offsets, depth
+
+
+def calibrate_eyes(face, K: np.ndarray, R_cam_face: np.ndarray, eye_width: float = EYE_WIDTH_M,
+                   eye_radius: float = EYE_RADIUS_M, mesh_depth: bool = False) -> EyeCalibration:
+    """Eyeball-centre offsets from one frame in which the person looks at the camera.
+
+    face: `FaceLandmarks` of that frame; R_cam_face: its head rotation. Each pupil lies at its
+    measured offset from the corner midpoint, on the corners' depth (mesh_depth=False, the plain
+    sphere model) or shifted by MediaPipe's relative z of iris vs corners (mesh_depth=True); the
+    eyeball centre is `eye_radius` behind the pupil along the camera ray.
+    """
+    pts = np.asarray(face.points_px, dtype=np.float64)
+    K = np.asarray(K, dtype=np.float64)
+    rays, offsets, depth = eye_geometry(pts, K, R_cam_face, eye_width)
+    centers = np.empty((2, 3))
+    for e, (a, b, iris) in enumerate(EYES):
+        pupil = offsets[e]
+        if mesh_depth:  # MediaPipe z is in pixels like x; nearer the camera = smaller
+            pupil = pupil + (pts[iris, 2] - 0.5 * (pts[a, 2] + pts[b, 2])) / K[0, 0] * depth[e] * rays[e]
+        centers[e] = R_cam_face.T @ (pupil + eye_radius * rays[e])
+    return EyeCalibration(centers_face=centers, eye_width=eye_width, eye_radius=eye_radius)
+
+
+def corner_gaze(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, calib: EyeCalibration) -> np.ndarray:
+    """(2, 3) unit gaze directions (camera frame) of the (person's left, right) eye.
+
+    Orthographic along each eye's camera ray: iris offset = proj(R c + r g); the gaze's component
+    along the ray is chosen pointing back toward the camera (the eye is visible).
+    """
+    rays, offsets, _ = eye_geometry(np.asarray(points_px, dtype=np.float64), K, R_cam_face, calib.eye_width)
+    out = np.empty((2, 3))
+    for e in range(2):
+        ray = rays[e]
+        c = R_cam_face @ calib.centers_face[e]
+        b = (offsets[e] - (c - (c @ ray) * ray)) / calib.eye_radius
+        b -= (b @ ray) * ray
+        n = np.linalg.norm(b)
+        if n > 1.0:
+            b /= n
+            n = 1.0
+        out[e] = b - np.sqrt(1.0 - n * n) * ray
+    return out
