@@ -102,43 +102,41 @@ class GazeEstimator:
         T = solve_head_pose(m.points, f, self.K)
         P = face.points_px[list(m.iris), :2]
         if self.method == "corners":
-            return self._estimate_corners(face, T, P)
+            g, origin_cam, direction_cam = self._gaze_corners(face, T, P)
+        else:
+            g, origin_cam, direction_cam = self._gaze_model(f, T, P)
+        euler = Rotation.from_matrix(T[:3, :3]).as_euler("ZYX", degrees=True)[::-1]
+        return GazeResult(
+            T_cam_face=T,
+            head_euler_deg=euler,
+            pupils_px=P,
+            gaze_points_px=g,
+            origin_px=P.mean(axis=0),
+            direction_px=_unit((g - P).mean(axis=0)),
+            origin_cam=origin_cam,
+            direction_cam=direction_cam,
+        )
+
+    def _gaze_model(self, f: np.ndarray, T: np.ndarray, P: np.ndarray):
+        """Algorithm 4 ("paper", "sphere"): gaze points (2, 2) px, origin (3,) and direction (3,) in the camera frame."""
+        m = self.face_model
         Pw = self._pupils_in_model(P, f, T)
         G = m.eye_centers + (Pw - m.eye_centers) * self.gaze_distance  # Eq. 15
         g = project(G, T, self.K)
         p_i = project(Pw, T, self.K)
         g = P + (g - P) - (p_i - P)  # Eq. 16: head-motion compensation
         direction_cam = _unit(_unit(Pw - m.eye_centers).mean(axis=0) @ T[:3, :3].T)
-        euler = Rotation.from_matrix(T[:3, :3]).as_euler("ZYX", degrees=True)[::-1]
-        return GazeResult(
-            T_cam_face=T,
-            head_euler_deg=euler,
-            pupils_px=P,
-            gaze_points_px=g,
-            origin_px=P.mean(axis=0),
-            direction_px=_unit((g - P).mean(axis=0)),
-            origin_cam=T[:3, :3] @ m.eye_centers.mean(axis=0) + T[:3, 3],
-            direction_cam=direction_cam,
-        )
+        return g, T[:3, :3] @ m.eye_centers.mean(axis=0) + T[:3, 3], direction_cam
 
-    def _estimate_corners(self, face: FaceLandmarks, T: np.ndarray, P: np.ndarray) -> GazeResult:
+    def _gaze_corners(self, face: FaceLandmarks, T: np.ndarray, P: np.ndarray):
+        """Iris against the eye corners ("corners"): gaze points (2, 2) px, origin and direction in the camera frame."""
         m = self.face_model
         gaze = corner_gaze(face.points_px, self.K, T[:3, :3], self.eye_calibration)  # (2, 3) camera frame
         centres = m.eye_centers @ T[:3, :3].T + T[:3, 3]
         r = m.eye_radius
         p_i = project(centres + r * gaze, np.eye(4), self.K)
         g = P + project(centres + r * self.gaze_distance * gaze, np.eye(4), self.K) - p_i
-        euler = Rotation.from_matrix(T[:3, :3]).as_euler("ZYX", degrees=True)[::-1]
-        return GazeResult(
-            T_cam_face=T,
-            head_euler_deg=euler,
-            pupils_px=P,
-            gaze_points_px=g,
-            origin_px=P.mean(axis=0),
-            direction_px=_unit((g - P).mean(axis=0)),
-            origin_cam=centres.mean(axis=0),
-            direction_cam=_unit(gaze.mean(axis=0)),
-        )
+        return g, centres.mean(axis=0), _unit(gaze.mean(axis=0))
 
     def estimate_sequence(self, faces: list[FaceLandmarks]) -> GazeResult:
         """The newest frame's gaze with directions replaced by the Eq. 17 vote over the last n frames.
