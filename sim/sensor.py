@@ -38,6 +38,7 @@ class SensorProfile:
     baseline_m: float = 0.075
     disparity_step_px: float = 0.125
     rgb_noise_sigma: float = 0.0
+    has_depth: bool = True  # False: an RGB-only camera, every depth pixel NaN
 
 
 PROFILES: dict[str, SensorProfile] = {
@@ -47,6 +48,11 @@ PROFILES: dict[str, SensorProfile] = {
     "ideal": SensorProfile(
         name="ideal", width_px=640, height_px=480, fovy_deg=fovy_from_focal(525.0, 480),
         depth_noise=False, min_depth_m=0.0, max_depth_m=math.inf, max_incidence_deg=90.0),
+    # Logitech C920 Pro HD webcam at 1080p, the paper's camera for the person modules: horizontal field
+    # of view 70.42 deg (Section 4.3) -> vertical 43.3 deg at 16:9. RGB only.
+    "c920": SensorProfile(
+        name="c920", width_px=1920, height_px=1080, fovy_deg=43.3, depth_noise=False, min_depth_m=0.0,
+        max_depth_m=math.inf, max_incidence_deg=90.0, rgb_noise_sigma=2.0, has_depth=False),
 }
 
 

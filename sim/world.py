@@ -210,6 +210,8 @@ class World:
             rng = np.random.default_rng(seed)
             depth = apply_depth_noise(depth, self.K, self.sensor, rng)
             rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma, rng)
+        if not self.sensor.has_depth:
+            depth = np.full_like(depth, np.nan)
         owner, face = self._geom_object[geom], self._geom_face[geom]
         T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
         T_cam_world = np.linalg.inv(T_world_cam)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from evaluation.suite import SuiteOptions
+from evaluation.suites.gaze import HEAD_FRACTION
 
 _CACHE: dict = {}
 
@@ -57,9 +58,10 @@ def _paper_case(case: dict) -> dict:
 # ---- end to end on rendered scenes ------------------------------------------------------------
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
-# image and the objects' centres; objects within THETA_D_PX (about half the spacing of adjacent
-# objects in the gaze layout's image) are gazed at, nearest first.
-THETA_D_PX = 50.0
+# image and the objects' centres; objects within THETA_D_DEG of visual angle (50 px at the Kinect's
+# 525 px focal length, about half the spacing of adjacent objects in the gaze layout's image) are
+# gazed at, nearest first.
+THETA_D_DEG = 5.4
 # Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
 # guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
@@ -94,6 +96,7 @@ E2E_OBJECTS = (
     E2EObject("cracker_box", "box", "orange", "large", "coffee.png", "CRACKERS", (235, 120, 20), 0.21, 0.29),
     E2EObject("tea_box", "box", "green", "small", "motorcycle.png", "TEA", (30, 140, 60), 0.16, 0.20),
 )
+E2E_SCALE = {"pointing": 1.0, "gaze": 0.7}  # object size per layout, times E2E_OBJECTS' sizes
 # lateral positions on the table per layout (m, + = the robot's right = image right)
 E2E_LAYOUT = {
     "pointing": {"red_book": -0.68, "cracker_box": -0.42, "tea_box": 0.42, "blue_book": 0.68},
@@ -148,16 +151,19 @@ def e2e_scene(layout: str = "pointing"):
     """The four objects standing on a table in front of the robot.
 
     "pointing": a table at 1.35 m with the objects spread out, the head camera tilted to see the
-    whole person standing behind it. "gaze": MediaPipe face mesh needs the face within ~1.2 m,
-    so a tall table (1.35 m, below the eyes) at 0.8 m with the objects at 0.7 scale, the person at
-    1.25 m behind it looking at an object with the eyes (a pitched-down head loses the face).
+    whole person standing behind it (the Kinect, as the paper for objects). "gaze": MediaPipe face
+    mesh needs the face within ~1.2 m, so a tall table (1.35 m, below the eyes) at 0.8 m with the
+    objects at 0.7 scale, the person at 1.25 m behind it turning the head part of the way to an
+    object (the gaze suite's HEAD_FRACTION); the camera is the C920 webcam the paper used for the
+    person modules (RGB only, so the objects' pose is IPPE's).
     """
     from sim.scene import CameraConfig, PlanarObjectConfig, Scene, TableConfig, TablePose
 
     textures = _textures()
-    scale, camera, table = {
-        "pointing": (1.0, CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
-        "gaze": (0.7, CameraConfig(tilt_deg=16.0), TableConfig(distance_m=0.8, height_m=1.35, width_m=1.0, depth_m=0.4)),
+    scale = E2E_SCALE[layout]
+    camera, table = {
+        "pointing": (CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
+        "gaze": (CameraConfig(profile="c920", tilt_deg=16.0), TableConfig(distance_m=0.8, height_m=1.35, width_m=1.0, depth_m=0.4)),
     }[layout]
     objects = [PlanarObjectConfig(o.name, scale * o.width_m, scale * o.height_m, 0.03, textures[o.name], o.attributes,
                                   TablePose(lateral_m=E2E_LAYOUT[layout][o.name])) for o in E2E_OBJECTS]
@@ -181,18 +187,29 @@ def _e2e_models():
     if "models" not in _CACHE:
         from hri.landmarks.face import FaceMeshLandmarker
         from hri.landmarks.pose import PoseLandmarker
-        from hri.perception import ObjectDetector, Template
         from hri.pointing import PointingClassifier
         from hri.verbal.speech import SpeechRecognizer
 
-        textures = _textures()
-        templates = [Template.from_file(o.name, textures[o.name], o.width_m, o.height_m) for o in E2E_OBJECTS]
         _CACHE["models"] = {
-            "detector": ObjectDetector(templates, descriptor="sift", matcher="shared", pose="paper"),
+            "detector": e2e_detectors(),
             "pose": PoseLandmarker(), "face": FaceMeshLandmarker(max_faces=1),
             "pointing": PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY), "speech": SpeechRecognizer(), "parser": _parser(),
         }
     return _CACHE["models"]
+
+
+def e2e_detectors() -> dict:
+    """layout -> SIFT ObjectDetector of the four objects at that layout's size: the paper's pose
+    from the Kinect's point cloud ("pointing"), IPPE for the RGB-only webcam ("gaze")."""
+    from hri.perception import ObjectDetector, Template
+
+    textures = _textures()
+    out = {}
+    for layout, pose in (("pointing", "paper"), ("gaze", "ippe")):
+        k = E2E_SCALE[layout]
+        templates = [Template.from_file(o.name, textures[o.name], k * o.width_m, k * o.height_m) for o in E2E_OBJECTS]
+        out[layout] = ObjectDetector(templates, descriptor="sift", matcher="shared", pose=pose)
+    return out
 
 
 def _catalog() -> dict[str, dict[str, str]]:
@@ -261,15 +278,20 @@ def _e2e_cases(options: SuiteOptions) -> list[dict]:
 
 
 def _pose_person(person, world, frame0, case: dict) -> None:
-    """Point at the case's target (outward with the hand on its side), look at it (eyes only), or
-    rest the arms and look at the camera."""
+    """Point at the case's target (outward with the hand on its side), look at it (the head turning
+    HEAD_FRACTION of the way, drawn from the case's seed, as in the gaze suite), or rest the arms and
+    look at the camera."""
     import numpy as np
 
     person.set_arm_preset("not_pointing")
     person.set_head(0.0, 0.0)
     person.look_at(frame0.T_world_cam[:3, 3])
     if case["cue"] == "gaze" and case["target"] != "camera":
-        person.look_at((frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj)[:3, 3])
+        cam = frame0.T_world_cam[:3, 3]
+        target = (frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj)[:3, 3]
+        head_fraction = np.random.default_rng(case["seed"]).uniform(*HEAD_FRACTION)
+        person.look_at(cam + head_fraction * (target - cam), head=True)
+        person.look_at(target)
     if case["cue"] != "pointing":
         return
     if case["target"] == "nothing":  # up and out to the person's left, above every object
@@ -282,20 +304,28 @@ def _pose_person(person, world, frame0, case: dict) -> None:
     person.point_at(T[:3, 3], hand="right" if centre_x < frame0.rgb.shape[1] / 2 else "left", target=case["target"])
 
 
-def _calibrated_face_model(world, person, frame0, case: dict, models: dict):
-    """The user's own face model (`hri.gaze.calibrate_face_model`) from one frame in which they face
-    and look at the robot, as at the start of an interaction; None when face mesh finds no face."""
-    from hri.gaze import calibrate_face_model
+def _gaze_calibration(world, person, frame0, case: dict, models: dict) -> dict | None:
+    """The user's own face model and eyes (`hri.gaze.calibrate_face_model`, `calibrate_eyes`, on
+    refined irises) from one frame in which they face and look at the robot, as at the start of an
+    interaction: GazeEstimator keyword arguments, or None when face mesh finds no face."""
+    from hri.gaze import calibrate_eyes, calibrate_face_model, refine_iris, solve_head_pose
 
     person.set_head(0.0, 0.0)
     person.look_at(frame0.T_world_cam[:3, 3])
-    faces = models["face"].detect(world.render(seed=case["seed"] + 1).rgb)
-    return calibrate_face_model(faces[0], frame0.K) if faces else None
+    rgb = world.render(seed=case["seed"] + 1).rgb
+    faces = models["face"].detect(rgb)
+    if not faces:
+        return None
+    face = refine_iris(faces[0], rgb)
+    model = calibrate_face_model(face, frame0.K)
+    T = solve_head_pose(model.points, face.points_px[list(model.landmarks), :2], frame0.K)
+    return {"method": "corners", "face_model": model, "eye_calibration": calibrate_eyes(face, frame0.K, T[:3, :3])}
 
 
-def _within(dist: dict[str, float]) -> list[str]:
-    """Names within THETA_D_PX of the gaze line, nearest first."""
-    return sorted((n for n in dist if dist[n] <= THETA_D_PX), key=dist.get)
+
+def _within(dist: dict[str, float], theta_d: float) -> list[str]:
+    """Names within `theta_d` pixels of the gaze line, nearest first."""
+    return sorted((n for n in dist if dist[n] <= theta_d), key=dist.get)
 
 
 def _observe(case: dict, models: dict) -> dict:
@@ -305,20 +335,21 @@ def _observe(case: dict, models: dict) -> dict:
     import numpy as np
 
     from hri.fusion import objects_from_detections
-    from hri.gaze import GazeEstimator, gaze_distances
+    from hri.gaze import GazeEstimator, camera_angle_deg, gaze_distances, looks_at_camera, refine_iris, theta_d_pixels
     from hri.pointing import object_of_interest
 
-    world, person = _e2e_world("gaze" if case["cue"] == "gaze" else "pointing")
+    layout = "gaze" if case["cue"] == "gaze" else "pointing"
+    world, person = _e2e_world(layout)
     person.set_arm_preset("not_pointing")
     frame0 = world.render(seed=case["seed"], noise=False)
-    face_model = _calibrated_face_model(world, person, frame0, case, models) if case["cue"] == "gaze" else None
+    calibration = _gaze_calibration(world, person, frame0, case, models) if case["cue"] == "gaze" else None
     _pose_person(person, world, frame0, case)
     t = time.perf_counter()
     frame = world.render(seed=case["seed"])
     out = {"render_ms": 1000 * (time.perf_counter() - t)}
 
     t = time.perf_counter()
-    detections = models["detector"].detect(frame.rgb, frame.depth, frame.K)
+    detections = models["detector"][layout].detect(frame.rgb, frame.depth, frame.K)
     out["objects"] = objects_from_detections(detections, _catalog())
     out["detect_ms"] = 1000 * (time.perf_counter() - t)
 
@@ -334,19 +365,22 @@ def _observe(case: dict, models: dict) -> dict:
     if case["cue"] == "gaze":
         # the rendered gaze ray projected into the image: what a perfect gaze estimate would find
         truth = person.truth(frame)
+        theta_d = theta_d_pixels(THETA_D_DEG, frame.K)
         ends = np.array([truth.gaze_origin_cam, truth.gaze_origin_cam + 0.5 * truth.gaze_dir_cam]) @ frame.K.T
         ends = ends[:, :2] / ends[:, 2:]
         if np.linalg.norm(ends[1] - ends[0]) > 1.0:  # (a look into the camera projects to a point)
             centres = {n: o.corners_px.mean(axis=0) for n, o in frame.objects.items()}
-            out["gazed_truth"] = ",".join(_within(gaze_distances(ends[0], ends[1] - ends[0], centres))) or None
+            out["gazed_truth"] = ",".join(_within(gaze_distances(ends[0], ends[1] - ends[0], centres), theta_d)) or None
         faces = models["face"].detect(frame.rgb)
         out["gaze_state"] = "no face found"
         if faces:
-            estimator = GazeEstimator(frame.K, method="sphere", face_model=face_model) if face_model else GazeEstimator(frame.K)
-            gaze = estimator.estimate(faces[0])
+            estimator = GazeEstimator(frame.K, **calibration) if calibration else GazeEstimator(frame.K)
+            gaze = estimator.estimate(refine_iris(faces[0], frame.rgb))
             dist = gaze_distances(gaze.origin_px, gaze.direction_px, {o.id: o.center_px for o in out["objects"]})
-            out["gazed"] = _within(dist) or None
-            out["gaze_state"] = " ".join(f"{n}:{dist[n]:.0f}" for n in sorted(dist, key=dist.get))
+            mutual = looks_at_camera(gaze.origin_cam, gaze.direction_cam)  # a look at the robot picks no object
+            out["gazed"] = None if mutual else _within(dist, theta_d) or None
+            out["gaze_state"] = (f"camera:{camera_angle_deg(gaze.origin_cam, gaze.direction_cam):.0f}deg "
+                                 + " ".join(f"{n}:{dist[n]:.0f}px" for n in sorted(dist, key=dist.get)))
     out["cues_ms"] = 1000 * (time.perf_counter() - t)
     return out
 
@@ -493,7 +527,8 @@ class FusionSuite:
                 f"(voices {', '.join(sorted({r['voice'] for r in e2e}))}), "
                 "transcribed by pocketsphinx, parsed by the shipped parser; objects come from SIFT detection, the "
                 "pointed object from MediaPipe pose + Algorithm 3, the gazed objects from MediaPipe face mesh + "
-                f"Algorithm 4 (every object within {THETA_D_PX:.0f} px of the gaze line projected onto the image, nearest first).", "",
+                f"Algorithm 4 (every object within {THETA_D_DEG} deg of visual angle of the gaze line projected onto the image, nearest first; "
+                "none when the gaze is a look at the robot, `hri.gaze.looks_at_camera`).", "",
                 f"- accuracy on unambiguous scenes: **{pct(summary['e2e_accuracy'])}** of {summary['e2e_cases']} "
                 f"(with the command text instead of the transcript: {pct(summary['e2e_accuracy_from_text'])}); "
                 f"by cue: {', '.join(f'{k} {pct(v)}' for k, v in summary['e2e_accuracy_by_cue'].items())}",

@@ -1,12 +1,14 @@
 """Suite `gaze`: gaze direction and the gazed object (Section 4.5, Algorithm 4, Eqs. 14-17).
 
-A rendered mannequin 0.65-1.0 m from the robot looks at one of four objects standing in a row in
-front of and below its face (the head turning part of the way, the eyes finishing), or at the
-robot's camera (no object). MediaPipe face mesh reads every frame; the gaze is voted over
-n = 5 frames (Eq. 17) and scored against the mannequin's true eye rays. Variants: Algorithm 4 with
-the generic face model ("paper"), and with a face model calibrated on one frame in which the
-person looks at the camera ("paper_calibrated", "sphere_calibrated"), and the iris read against the
-eye corners with the eyes calibrated on that frame and only the head rotation used ("corners_calibrated").
+A rendered mannequin 0.65-1.0 m from the robot's head camera, the C920 webcam the paper used for
+this module (1920x1080), looks at one of four objects standing in a row in front of and below its
+face (the head turning part of the way, the eyes finishing), or at the robot's camera (no object).
+MediaPipe face mesh reads every frame; the gaze is voted over n = 5 frames (Eq. 17) and scored
+against the mannequin's true eye rays. Variants: Algorithm 4 with the generic face model
+("paper"), and with a face model calibrated on one frame in which the person looks at the camera
+("paper_calibrated", "sphere_calibrated"); the iris read against the eye corners with the eyes
+calibrated on that frame and only the head rotation used ("corners_calibrated"), and the same on
+iris centres refined on the image (`hri.gaze.refine_iris`, "corners_refined").
 """
 
 from __future__ import annotations
@@ -24,9 +26,10 @@ OBJECTS = ("coffee", "chelsea", "coins", "rocket")  # left to right as the robot
 LATERAL_M = (-0.3, -0.1, 0.1, 0.3)  # object centres beside the face, + = image right
 AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot) and below the eyes
 N_FRAMES = 5
-THETA_D_PX = 45.0  # 2D: object centre within this many pixels of the image gaze line
+HEAD_FRACTION = (0.5, 0.9)  # the head turns this part of the way to the target, the eyes finish
+THETA_D_DEG = 4.9  # 2D: object centre within this visual angle (45 px at a 525 px focal length) of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
-VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated")
+VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined")
 TARGETS = (*OBJECTS, "camera")
 
 _CACHE: dict = {}
@@ -51,7 +54,7 @@ def _world():
 
         objects = [PlanarObjectConfig(n, 0.14, 0.10, 0.02, TEXTURES / f"{n}.png", {}, WorldPose((3.0, 2.0 * i, 0.5)))
                    for i, n in enumerate(OBJECTS)]
-        scene = Scene(objects=objects, camera=CameraConfig(tilt_deg=15.0), table=TableConfig(enabled=False),
+        scene = Scene(objects=objects, camera=CameraConfig(profile="c920", tilt_deg=15.0), table=TableConfig(enabled=False),
                       backdrop=BackdropConfig(enabled=True, distance_m=2.6, bottom_m=0.0, height_m=2.6))
         cfg = PersonConfig("user", distance_m=1.0, height_m=1.85)
         world = World(scene, extra_builders=[person_builder(cfg)])
@@ -85,7 +88,8 @@ def _place(case: dict):
 def _run(case: dict) -> dict:
     from sim.face_motion import FaceScript
 
-    from hri.gaze import GazeEstimator, calibrate_eyes, calibrate_face_model, gaze_object, solve_head_pose
+    from hri.gaze import (GazeEstimator, calibrate_eyes, calibrate_face_model, camera_angle_deg, gaze_object,
+                          looks_at_camera, refine_iris, solve_head_pose, theta_d_pixels)
 
     world, person, motion, centres = _place(case)
     cam = world.T_world_cam()[:3, 3]
@@ -95,13 +99,15 @@ def _run(case: dict) -> dict:
     mesh = _landmarker()
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
     calib = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
+    calib_refined = None if calib is None else refine_iris(calib, frame.rgb)
     head_point = cam + case["head_fraction"] * (target - cam)
-    faces, truths = [], []
+    faces, refined, truths = [], [], []
     for frame, truth in motion.play({"user": FaceScript(look="point", point=head_point, gaze=target,
                                                          gaze_target=case["target"])}, N_FRAMES, case["seed"] + 1):
         face = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
         if face is not None:
             faces.append(face)
+            refined.append(refine_iris(face, frame.rgb))
         truths.append(truth["user"])
     t = truths[-1]
     T_cam_world = np.linalg.inv(frame.T_world_cam)
@@ -112,19 +118,24 @@ def _run(case: dict) -> dict:
     row.update(detected_frames=len(faces), calibrated=calib is not None, eye_in_head_deg=float(eye_in_head))
     expected = None if case["target"] == "camera" else case["target"]
     for variant in VARIANTS:
-        row.update({f"{variant}_error_deg": None, f"{variant}_ooi_2d": None, f"{variant}_ooi_3d": None})
-        if not faces or (variant.endswith("calibrated") and calib is None):
+        row.update({f"{variant}_error_deg": None, f"{variant}_ooi_2d": None, f"{variant}_ooi_3d": None,
+                    f"{variant}_camera_angle_deg": None})
+        if not faces or (variant != "paper" and calib is None):
             continue
-        model = {} if variant == "paper" else {"face_model": calibrate_face_model(calib, frame.K)}
-        if variant == "corners_calibrated":
+        c0, seq = (calib_refined, refined) if variant == "corners_refined" else (calib, faces)
+        model = {} if variant == "paper" else {"face_model": calibrate_face_model(c0, frame.K)}
+        if variant.startswith("corners"):
             fm = model["face_model"]
-            T0 = solve_head_pose(fm.points, calib.points_px[list(fm.landmarks), :2], frame.K)
-            model["eye_calibration"] = calibrate_eyes(calib, frame.K, T0[:3, :3])
-        g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(faces)
+            T0 = solve_head_pose(fm.points, c0.points_px[list(fm.landmarks), :2], frame.K)
+            model["eye_calibration"] = calibrate_eyes(c0, frame.K, T0[:3, :3])
+        g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(seq)
         err = np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0)))
         row[f"{variant}_error_deg"] = float(err)
-        row[f"{variant}_ooi_2d"] = gaze_object(g.origin_px, g.direction_px, centres_px, THETA_D_PX) or "none"
-        row[f"{variant}_ooi_3d"] = gaze_object(g.origin_cam, g.direction_cam, centres_cam, THETA_D_M) or "none"
+        row[f"{variant}_camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
+        mutual = looks_at_camera(g.origin_cam, g.direction_cam)  # a look at the robot gazes at no object
+        row[f"{variant}_ooi_2d"] = (None if mutual else gaze_object(g.origin_px, g.direction_px, centres_px,
+                                                                    theta_d_pixels(THETA_D_DEG, frame.K))) or "none"
+        row[f"{variant}_ooi_3d"] = (None if mutual else gaze_object(g.origin_cam, g.direction_cam, centres_cam, THETA_D_M)) or "none"
     row["expected"] = expected or "none"
     return row
 
@@ -140,7 +151,7 @@ class GazeSuite:
             for k in range(per_target):
                 cases.append({"case_id": f"{target}:{k:02d}", "target": target, "seed": int(rng.integers(2**31)),
                               "distance_m": float(rng.uniform(0.65, 1.0)), "bearing_deg": float(rng.uniform(-6, 6)),
-                              "head_fraction": float(rng.uniform(0.5, 0.9))})
+                              "head_fraction": float(rng.uniform(*HEAD_FRACTION))})
         return cases
 
     def run_case(self, case: dict, options: SuiteOptions) -> dict:
@@ -168,12 +179,15 @@ class GazeSuite:
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        from hri.gaze import MUTUAL_GAZE_DEG
+
         lines = ["## Gaze (`gaze`)", "",
-                 f"A mannequin 0.65-1.0 m away looks at one of {len(OBJECTS)} objects in a row in front of and below its "
+                 f"A mannequin 0.65-1.0 m from the robot's C920 webcam (1920x1080) looks at one of {len(OBJECTS)} objects in a row in front of and below its "
                  "face, or at the camera; its head turns 50-90 % of the way, its eyes finish (median eye-in-head angle "
                  f"{summary.get('median_eye_in_head_deg', float('nan')):.1f} deg). Gaze voted over {N_FRAMES} frames (Eq. 17). "
-                 f"OOI: nearest object centre within {THETA_D_PX:.0f} px of the image gaze line (2D, the paper's) or within "
-                 f"{THETA_D_M} m of the 3D gaze ray; 'none' expected when looking at the camera.", "",
+                 f"OOI: nearest object centre within {THETA_D_DEG} deg of visual angle of the image gaze line (2D, the paper's) or within "
+                 f"{THETA_D_M} m of the 3D gaze ray; none when the gaze is within {MUTUAL_GAZE_DEG:.0f} deg of the camera "
+                 "(mutual gaze, `hri.gaze.looks_at_camera`; not the paper's), which is what is expected when looking at the camera.", "",
                  "| variant | median angular error (deg) | mean (deg) | OOI accuracy 2D | OOI accuracy 3D | cases |",
                  "|---|---|---|---|---|---|"]
         for v in VARIANTS:

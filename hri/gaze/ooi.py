@@ -6,6 +6,11 @@ import numpy as np
 
 from hri.errors import InputError
 
+# A gaze within this angle of the eyes-to-camera line is a look at the robot (mutual gaze), not at
+# an object. Chosen on the gaze suite's validation seeds 1 and 2 (corners_refined): looks into the
+# camera came out at 0.6-9.7 deg, looks at objects at 31.6 deg and more.
+MUTUAL_GAZE_DEG = 15.0
+
 
 def gaze_distances(origin: np.ndarray, direction: np.ndarray, centers: dict[str, np.ndarray]) -> dict[str, float]:
     """Distance of each object centre from the gaze ray (origin + s * direction, s >= 0).
@@ -43,3 +48,28 @@ def gaze_object(origin: np.ndarray, direction: np.ndarray, centers: dict[str, np
         return None
     name = min(dist, key=dist.get)
     return name if dist[name] <= theta_d else None
+
+
+def theta_d_pixels(theta_d_deg: float, K: np.ndarray) -> float:
+    """The image threshold theta_d (pixels) that a visual angle of `theta_d_deg` degrees spans at
+    the centre of a camera with intrinsics K (3x3): fx * tan(angle). The same angle serves every
+    camera resolution and field of view."""
+    if not 0 < theta_d_deg < 90:
+        raise InputError(f"theta_d_deg must be in (0, 90), got {theta_d_deg}")
+    return float(np.asarray(K, dtype=np.float64)[0, 0] * np.tan(np.radians(theta_d_deg)))
+
+
+
+def camera_angle_deg(origin_cam: np.ndarray, direction_cam: np.ndarray) -> float:
+    """Angle (degrees) between a 3D gaze ray (camera frame, metres) and the line from its origin
+    (the eyes) to the camera: 0 when the person looks straight into the robot's camera."""
+    o = np.asarray(origin_cam, dtype=np.float64).reshape(3)
+    d = np.asarray(direction_cam, dtype=np.float64).reshape(3)
+    if np.linalg.norm(o) < 1e-9 or np.linalg.norm(d) < 1e-12:
+        raise InputError("camera_angle_deg needs a gaze origin away from the camera and a non-zero direction")
+    return float(np.degrees(np.arccos(np.clip(-o @ d / (np.linalg.norm(o) * np.linalg.norm(d)), -1.0, 1.0))))
+
+
+def looks_at_camera(origin_cam: np.ndarray, direction_cam: np.ndarray, theta_deg: float = MUTUAL_GAZE_DEG) -> bool:
+    """Whether the 3D gaze ray (camera frame) points at the camera within `theta_deg` (mutual gaze)."""
+    return camera_angle_deg(origin_cam, direction_cam) < theta_deg

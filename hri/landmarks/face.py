@@ -76,12 +76,18 @@ class FaceMeshLandmarker:
 
     max_faces: most faces returned per image. static_image_mode: detect on every image (True,
     deterministic, what the evaluation uses) or track across a video stream (False, faster).
-    Faces are returned sorted left to right by their centre in the image.
+    zoom_retry (static mode only): when the whole image gives no face, search the 3x3 grid of
+    half-size windows (50% overlap, nearest the centre first) until one gives faces. MediaPipe's
+    face detector sees the image at 128x128, so a face under ~10% of a wide image's width is
+    found only in a window (a full-HD webcam at 1.2 m). Faces are returned sorted left to right
+    by their centre in the image.
     """
 
-    def __init__(self, max_faces: int = 2, static_image_mode: bool = True, min_detection_confidence: float = 0.5):
+    def __init__(self, max_faces: int = 2, static_image_mode: bool = True, min_detection_confidence: float = 0.5,
+                 zoom_retry: bool = True):
         if max_faces < 1:
             raise InputError(f"max_faces must be >= 1, got {max_faces}")
+        self.zoom_retry = zoom_retry and static_image_mode
         try:
             from mediapipe.python.solutions import face_mesh
         except ImportError as err:
@@ -100,6 +106,21 @@ class FaceMeshLandmarker:
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
             raise InputError(f"face mesh needs an RGB uint8 HxWx3 image, got dtype {rgb.dtype} shape {rgb.shape}")
         h, w = rgb.shape[:2]
+        faces = self._run(rgb, 0, 0, (w, h))
+        if not faces and self.zoom_retry:
+            ww, wh = w // 2, h // 2
+            windows = [(x0, y0) for y0 in (0, h // 4, h - wh) for x0 in (0, w // 4, w - ww)]
+            windows.sort(key=lambda c: (c[0] + ww / 2 - w / 2) ** 2 + (c[1] + wh / 2 - h / 2) ** 2)
+            for x0, y0 in windows:
+                faces = self._run(rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h))
+                if faces:
+                    break
+        faces.sort(key=lambda f: f.center_px[0])
+        return faces
+
+    def _run(self, rgb: np.ndarray, x0: int, y0: int, image_size: tuple[int, int]) -> list[FaceLandmarks]:
+        """Faces in `rgb` (a window at x0, y0 of an image of `image_size`), in that image's pixels."""
+        h, w = rgb.shape[:2]
         result = self._mesh.process(np.ascontiguousarray(rgb))
         faces = []
         for lm in result.multi_face_landmarks or []:
@@ -107,8 +128,8 @@ class FaceMeshLandmarker:
             if arr.shape[0] != N_WITH_IRIS:
                 continue
             arr *= np.array([w, h, w])
-            faces.append(FaceLandmarks(points_px=arr, image_size=(w, h)))
-        faces.sort(key=lambda f: f.center_px[0])
+            arr[:, :2] += (x0, y0)
+            faces.append(FaceLandmarks(points_px=arr, image_size=image_size))
         return faces
 
     def close(self) -> None:

@@ -53,12 +53,9 @@ def test_outcome_of_a_missing_action():
 @pytest.fixture(scope="module")
 def vision():
     from hri.landmarks.pose import PoseLandmarker
-    from hri.perception import ObjectDetector, Template
     from hri.pointing import PointingClassifier
 
-    textures = fusion._textures()
-    templates = [Template.from_file(o.name, textures[o.name], o.width_m, o.height_m) for o in fusion.E2E_OBJECTS]
-    return {"detector": ObjectDetector(templates, pose="paper"), "pose": PoseLandmarker(),
+    return {"detector": fusion.e2e_detectors(), "pose": PoseLandmarker(),
             "pointing": PointingClassifier(min_visibility=fusion.POINTING_MIN_VISIBILITY)}
 
 

@@ -33,3 +33,13 @@ def test_bad_input_is_reported():
         gaze_object(np.zeros(2), np.ones(2), CENTERS, theta_d=0)
     with pytest.raises(InputError, match="centre has shape"):
         gaze_object(np.zeros(3), np.ones(3), CENTERS, theta_d=10)
+
+
+def test_theta_d_is_a_visual_angle():
+    from hri.gaze import theta_d_pixels
+
+    K = np.array([[525.0, 0, 319.5], [0, 525.0, 239.5], [0, 0, 1]])
+    assert theta_d_pixels(45.0, K) == pytest.approx(525.0)
+    assert theta_d_pixels(4.9, 2 * K) == pytest.approx(2 * theta_d_pixels(4.9, K))
+    with pytest.raises(InputError, match="theta_d_deg"):
+        theta_d_pixels(0.0, K)

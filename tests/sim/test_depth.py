@@ -104,3 +104,16 @@ def test_disparity_quantisation_gives_discrete_depths(kinect_plane_world):
     disparity = fb / values.astype(float)
     np.testing.assert_allclose(disparity * 8, np.round(disparity * 8), atol=1e-3)
     assert len(np.unique(values)) < 30
+
+
+def test_c920_webcam_is_full_hd_rgb_only():
+    world = World(plane_scene("c920"))
+    try:
+        frame = world.render(seed=0)
+    finally:
+        world.close()
+    assert frame.rgb.shape == (1080, 1920, 3)
+    assert frame.depth.shape == (1080, 1920) and np.isnan(frame.depth).all()
+    assert frame.face_masks["board"].sum() > 100_000  # masks and ground truth do not need depth
+    # horizontal field of view 70.42 deg (the paper's C920)
+    assert np.degrees(2 * np.arctan(960 / frame.K[0, 0])) == pytest.approx(70.42, abs=0.05)

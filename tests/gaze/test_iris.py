@@ -1,0 +1,61 @@
+"""Iris refinement: the darkest iris-sized disc inside the lid contour."""
+
+import cv2
+import numpy as np
+import pytest
+
+from hri.errors import InputError
+from hri.gaze import refine_iris
+from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, darkest_disc
+from hri.landmarks.face import LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_IRIS_CENTER, FaceLandmarks
+
+
+def _eye_image(iris_centres, radius=9, size=(400, 200)):
+    """Skin-grey image, two white almond openings, a dark iris in each at `iris_centres`."""
+    img = np.full((size[1], size[0], 3), 170, np.uint8)
+    for cx in (100, 300):
+        cv2.ellipse(img, (cx, 100), (40, 16), 0, 0, 360, (235, 235, 235), -1)
+    for c in iris_centres:
+        cv2.circle(img, tuple(int(v) for v in c), radius, (60, 40, 30), -1)
+    return img
+
+
+def _face(iris_guess, radius=9):
+    """FaceLandmarks with lid contours on the two openings and iris landmarks at `iris_guess`."""
+    pts = np.zeros((N_WITH_IRIS, 3))
+    t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    for contour, cx in ((RIGHT_EYE_CONTOUR, 100), (LEFT_EYE_CONTOUR, 300)):
+        pts[list(contour), 0] = cx + 40 * np.cos(t)
+        pts[list(contour), 1] = 100 + 16 * np.sin(t)
+    for centre, g in zip((RIGHT_IRIS_CENTER, LEFT_IRIS_CENTER), iris_guess):
+        pts[centre, :2] = g
+        pts[centre + 1 : centre + 5, :2] = np.asarray(g) + radius * np.array([[1, 0], [0, 1], [-1, 0], [0, -1]])
+    return FaceLandmarks(points_px=pts, image_size=(400, 200))
+
+
+def test_iris_moves_to_the_dark_disc():
+    true = [(118.0, 104.0), (283.0, 97.0)]
+    face = _face([(100.0, 100.0), (300.0, 100.0)])  # landmarks left in the middle of the eyes
+    out = refine_iris(face, _eye_image(true))
+    assert np.linalg.norm(out.points_px[RIGHT_IRIS_CENTER, :2] - true[0]) < 1.0
+    assert np.linalg.norm(out.points_px[LEFT_IRIS_CENTER, :2] - true[1]) < 1.0
+    # only the two centres change, and the input is not modified
+    changed = np.flatnonzero(np.any(out.points_px != face.points_px, axis=1))
+    assert set(changed) <= {RIGHT_IRIS_CENTER, LEFT_IRIS_CENTER}
+    assert face.points_px[RIGHT_IRIS_CENTER, 0] == 100.0
+
+
+def test_darkest_disc_is_sub_pixel():
+    img = np.full((60, 60), 200.0, np.float32)
+    yy, xx = np.mgrid[:60, :60]
+    img[(xx - 30.5) ** 2 + (yy - 28.0) ** 2 <= 36] = 20.0
+    contour = np.array([[15, 15], [45, 15], [45, 45], [15, 45]], float)
+    assert darkest_disc(img, contour, 6.0) == pytest.approx([30.5, 28.0], abs=0.3)
+
+
+def test_bad_images_are_reported():
+    face = _face([(100.0, 100.0), (300.0, 100.0)])
+    with pytest.raises(InputError, match="RGB uint8"):
+        refine_iris(face, np.zeros((200, 400), np.uint8))
+    with pytest.raises(InputError, match="landmarks are of a"):
+        refine_iris(face, np.zeros((100, 400, 3), np.uint8))
