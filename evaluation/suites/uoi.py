@@ -170,24 +170,40 @@ def build_facing_dataset(n_sequences: int, seed: int) -> dict:
 
 
 def build_speaking_dataset(n_sequences: int, n_frames: int, seed: int) -> dict:
-    """Render `n_sequences` sequences of `n_frames` frames; store per-frame lip distances (NaN: no face)."""
-    from hri.uoi import lip_distance
+    """Render `n_sequences` sequences of `n_frames` frames; store per frame what `lip_opening` reads:
+    the `LIP_LANDMARKS` points (pixels, z scaled like x) and the `mesh_radius` (NaN: no face)."""
+    from hri.uoi.features import LIP_LANDMARKS, mesh_radius
 
     rng = np.random.default_rng(seed)
-    rows = {"lips": [], "speaking": [], "facing": [], "distance": [], "jaw": [], "seed": []}
+    rows = {"lip_points": [], "mesh_radius": [], "speaking": [], "facing": [], "distance": [], "jaw": [], "seed": []}
+    missing = np.full((len(LIP_LANDMARKS), 3), np.nan)
     for i in range(n_sequences):
         spec = random_face_spec(rng)
         s = int(rng.integers(2**31))
         faces, truths = render_face_sequence(spec, n_frames, s)
         if i % 10 == 0:
             print(f"speaking dataset: {i}/{n_sequences} sequences", flush=True)
-        rows["lips"].append([float(lip_distance(f.points_px)) if f is not None else np.nan for f in faces])
+        rows["lip_points"].append([f.points_px[list(LIP_LANDMARKS)] if f is not None else missing for f in faces])
+        rows["mesh_radius"].append([float(mesh_radius(f.points_px)) if f is not None else np.nan for f in faces])
         rows["jaw"].append([t.jaw_open for t in truths])
         rows["speaking"].append(spec["speaking"])
         rows["facing"].append(truths[-1].facing)
         rows["distance"].append(spec["distance_m"])
         rows["seed"].append(s)
-    return {k: np.array(v) for k, v in rows.items()}
+    out = {k: np.array(v) for k, v in rows.items()}
+    out["lip_points"] = out["lip_points"].astype(np.float32)
+    out["mesh_radius"] = out["mesh_radius"].astype(np.float32)
+    return out
+
+
+def load_speaking_dataset(path: Path = SPEAKING_DATA) -> dict:
+    """The stored speaking arrays plus "lips": (N, frames) per-frame `lip_opening`, NaN without a face."""
+    from hri.uoi.features import lip_opening
+
+    with np.load(path, allow_pickle=False) as z:
+        d = {k: z[k] for k in z.files}
+    d["lips"] = lip_opening(d["lip_points"], d["mesh_radius"])
+    return d
 
 
 def load_facing_dataset(path: Path = FACING_DATA) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -232,8 +248,8 @@ def speaking_split(d: dict) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(0, n, 2), np.arange(1, n, 2)
 
 
-THETAS = np.round(np.linspace(0.01, 0.4, 40), 3)  # theta_s sweep (Figure 21b)
-THETAS_M = np.round(np.linspace(0.05, 0.8, 31), 3)  # lip-motion range thresholds
+THETAS = np.round(np.linspace(0.05, 2.0, 40), 3)  # theta_s sweep (Figure 21b), units of the face's RMS radius
+THETAS_M = np.round(np.linspace(0.1, 3.0, 30), 3)  # lip-motion range thresholds, same units
 
 
 def build(facing_sequences: int, speaking_sequences: int, speaking_frames: int, seed: int) -> dict:
@@ -309,8 +325,7 @@ def _facing_case(case: dict) -> dict:
 
 def _speaking_data() -> dict:
     if "speaking_data" not in _CACHE:
-        with np.load(SPEAKING_DATA, allow_pickle=False) as z:
-            _CACHE["speaking_data"] = {k: z[k] for k in z.files}
+        _CACHE["speaking_data"] = load_speaking_dataset()
     return _CACHE["speaking_data"]
 
 
@@ -471,7 +486,9 @@ class UoiSuite:
                       f"of {f['rerender_detected']} (sequences where the face was found in every frame)."]
         sp = summary.get("speaking")
         if sp:
-            lines += ["", f"Speaking (test half of the sequences, decision at every frame from frame {SPEAKING_WARMUP}): "
+            lines += ["", "Lip distance per frame: the inner-lip gaps summed along the head's own vertical axis in 3D "
+                      "(MediaPipe's z is scaled like x), over the face mesh's RMS radius, so a rigid turn of the head does not change it.",
+                      "", f"Speaking (test half of the sequences, decision at every frame from frame {SPEAKING_WARMUP}): "
                       f"{100 * sp['accuracy']:.1f} % with n = {sp['n_frames']}, theta_s = {sp['theta_s']} "
                       f"(calibration half picks {sp['calibrated_theta_s']}; the paper used ~0.009 on its own scaling); "
                       f"facing {100 * sp['accuracy_facing']:.1f} %, not facing {100 * sp['accuracy_not_facing']:.1f} %, "

@@ -1,12 +1,12 @@
 """Users of interest (Section 3.4, Algorithm 2): who faces the camera and speaks."""
 
 from hri.uoi.facing import CLASSIFIERS, FacingClassifier, make_classifier, sequence_features
-from hri.uoi.features import lip_distance, normalize_landmarks
+from hri.uoi.features import LIP_LANDMARKS, lip_distance, lip_opening, mesh_radius, normalize_landmarks
 from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
 from hri.uoi.users import UserOfInterest, UserState
 from hri.uoi.weights import recency_weights
 
 __all__ = [
-    "CLASSIFIERS", "FacingClassifier", "LipMotionDetector", "SpeakingDetector", "UserOfInterest", "UserState",
-    "lip_distance", "make_classifier", "normalize_landmarks", "recency_weights", "sequence_features",
+    "CLASSIFIERS", "LIP_LANDMARKS", "FacingClassifier", "LipMotionDetector", "SpeakingDetector", "UserOfInterest", "UserState",
+    "lip_distance", "lip_opening", "make_classifier", "mesh_radius", "normalize_landmarks", "recency_weights", "sequence_features",
 ]

@@ -8,7 +8,7 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from hri.uoi import FacingClassifier, UserOfInterest, lip_distance  # noqa: E402
+from hri.uoi import FacingClassifier, SpeakingDetector, UserOfInterest, lip_distance  # noqa: E402
 from hri.uoi.facing import DEFAULT_MODEL  # noqa: E402
 from sim.human import PUPIL_X  # noqa: E402
 
@@ -54,15 +54,17 @@ def test_rendered_face_through_real_face_mesh(stage, mesh):
     assert truth["left"].facing and truth["left"].facing_angle_deg < 5.0
 
 
-def test_open_jaw_reads_wider_than_closed(stage, mesh):
-    closed, opened = [], []
-    for d in (0.5, 0.8, 1.0):
-        stage.people["left"].place(d, 0.0, 0.0)
-        _play(stage, 1, 1, head_jitter_deg=0.0)
-        for jaw, out in ((0.0, closed), (0.35, opened)):
-            stage.people["left"].set_jaw(jaw)
-            out.append(lip_distance(mesh.detect(stage.world.render(noise=False).rgb)[0].points_px))
-    assert np.mean(opened) > np.mean(closed) + 0.2, (closed, opened)
+def test_shipped_theta_s_splits_an_open_from_a_closed_jaw_facing_and_turned(stage, mesh):
+    theta = SpeakingDetector().theta_s
+    for yaw in (0.0, 40.0):
+        closed, opened = [], []
+        for d in (0.5, 0.8, 1.0):
+            stage.people["left"].place(d, 0.0, 0.0)
+            _play(stage, 1, 1, head_jitter_deg=0.0, yaw_deg=yaw)
+            for jaw, out in ((0.0, closed), (0.35, opened)):
+                stage.people["left"].set_jaw(jaw)
+                out.append(lip_distance(mesh.detect(stage.world.render(noise=False).rgb)[0].points_px))
+        assert max(closed) < theta < min(opened), (yaw, closed, opened)
 
 
 def test_shipped_facing_model_on_rendered_sequences(stage, mesh):

@@ -1,14 +1,16 @@
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from hri.errors import InputError
-from hri.uoi import SpeakingDetector, lip_distance
+from hri.uoi import LIP_LANDMARKS, SpeakingDetector, lip_distance, lip_opening, mesh_radius
 
 from .synth import face_model_points, head_pose, landmarks
 
 
-def _lips(open_m, yaw=0.0, distance=0.8):
-    return float(lip_distance(landmarks(head_pose(yaw, distance_m=distance), face_model_points(open_m)).points_px))
+def _lips(open_m, yaw=0.0, distance=0.8, pitch=0.0, slip=0.0):
+    T = head_pose(yaw, pitch, distance_m=distance)
+    return float(lip_distance(landmarks(T, face_model_points(open_m, lip_slip_m=slip)).points_px))
 
 
 def test_lip_distance_is_zero_closed_and_grows_with_opening():
@@ -20,6 +22,52 @@ def test_lip_distance_is_zero_closed_and_grows_with_opening():
 def test_lip_distance_does_not_depend_on_distance_or_image_position():
     near, far = _lips(0.01, distance=0.4), _lips(0.01, distance=1.2)
     assert near == pytest.approx(far, rel=0.05)
+
+
+def test_lip_distance_is_invariant_to_a_3d_rotation_of_the_landmarks():
+    pts = landmarks(head_pose(0.0, distance_m=0.8), face_model_points(0.01)).points_px
+    centre = pts.mean(axis=0)
+    ref = float(lip_distance(pts))
+    for angles in ((50, 0, 0), (0, 35, 0), (-40, 20, 15), (10, -30, -25)):
+        turned = Rotation.from_euler("YXZ", angles, degrees=True).apply(pts - centre) + centre
+        assert float(lip_distance(turned)) == pytest.approx(ref, rel=1e-9), angles
+
+
+def test_lip_distance_barely_changes_when_the_projected_head_turns():
+    # through the camera (perspective, MediaPipe-like depth): within 7 % from frontal to 60 deg yaw / 30 deg pitch
+    ref = _lips(0.01)
+    for yaw, pitch in ((45, 0), (-60, 0), (0, 30), (20, -30)):
+        assert _lips(0.01, yaw=yaw, pitch=pitch) == pytest.approx(ref, rel=0.07), (yaw, pitch)
+        assert _lips(0.0, yaw=yaw, pitch=pitch) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_sideways_slip_of_the_lips_is_not_an_opening():
+    assert _lips(0.01, slip=0.005) == pytest.approx(_lips(0.01), rel=1e-3)  # (the slip moves the mesh radius a little)
+    assert _lips(0.0, slip=0.005) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_lip_opening_matches_lip_distance_and_rejects_bad_input():
+    pts = np.stack([landmarks(head_pose(yaw, distance_m=0.7), face_model_points(0.008)).points_px for yaw in (0, 30)])
+    parts = lip_opening(pts[:, list(LIP_LANDMARKS)], mesh_radius(pts))
+    assert np.allclose(parts, lip_distance(pts))
+    assert np.isnan(lip_opening(np.full((len(LIP_LANDMARKS), 3), np.nan), np.nan))  # no face in the frame
+    with pytest.raises(InputError, match="lip points"):
+        lip_opening(np.zeros((5, 3)), 1.0)
+    with pytest.raises(InputError, match="face landmarks"):
+        lip_distance(np.zeros((100, 3)))
+
+
+def test_a_turned_face_with_a_bilabial_closure_stays_speaking_with_the_default_threshold():
+    det = SpeakingDetector()  # the shipped theta_s and n
+    openings = 0.004 + 0.008 * np.abs(np.sin(np.arange(det.n_frames) * 0.9))  # metres: talking
+    for closure in ([det.n_frames - 1], [det.n_frames - 2, det.n_frames - 1], [4, 5, 6]):  # "b"/"p"/"m"
+        mouth = openings.copy()
+        mouth[closure] = 0.0
+        seq = [lip_distance(landmarks(head_pose(40.0, 10.0, distance_m=0.9), face_model_points(m)).points_px) for m in mouth]
+        assert det.predict(np.array(seq)), closure
+    silent = [lip_distance(landmarks(head_pose(40.0, 10.0, distance_m=0.9), face_model_points(0.0), noise_px=0.3, seed=k).points_px)
+              for k in range(det.n_frames)]
+    assert not det.predict(np.array(silent))
 
 
 def test_bilabial_closure_does_not_flip_a_speaking_decision():
