@@ -14,18 +14,28 @@ definitions: the pointing hand predicted pointing = TP, missed = FN; the other h
 pointing = FP, else TN. A frame where MediaPipe finds nobody predicts "not pointing" for both
 hands (it counts; the detection rate is reported separately). Scored twice: through real
 MediaPipe pose on the render, and from the projected ground-truth joints with N(0, 3 px) noise.
+A MediaPipe joint outside the image is not observed (`PoseLandmarks.body` gives it visibility 0,
+which the classifier treats as missing). Two consistency rules, both with defaults chosen on seeds
+3-5 (not on the reported seeds): `PoseLandmarker.mirror_check` (an elbow or wrist less visible
+than 0.6: MediaPipe also runs on the mirrored image, the more confident result is kept) and the
+classifier's duplicated forearm (a raised forearm lying on the other raised forearm does not point).
 
 Object of interest part: two books and a box stand on a table 1.6 m from the camera, 0.45 m
 apart; the person stands behind it at 3.0 m and points (either hand, extended or bent) at one
-object's face centre (`Person.point_at`); Algorithm 3 runs over the objects' ground-truth face
+object's face centre (`Person.point_at`). The objects are given: their ground-truth face
 quadrilaterals in the image. Correct = the predicted object is the pointed one (a gesture missed
-or a line that meets no object counts as wrong). Also scored with the line drawn from the elbow
-through the index fingertip (`PointingClassifier(line_end="index")`, not the paper's).
+or no object found counts as wrong). Four rules: the main one (`ooi_accuracy`) is
+`nearest_object` on the line from the elbow through the index fingertip
+(`PointingClassifier(line_end="index")`): the object whose centre is at the smallest angle from
+the ray; the paper's (`ooi_accuracy_paper`) is Algorithm 3 on the elbow -> wrist line (Eq. 12);
+also Algorithm 3 on the elbow -> index line (`ooi_accuracy_index`) and `nearest_object` on the
+elbow -> wrist line (`ooi_accuracy_angle_wrist`). The main rule was chosen on validation cases
+(seeds 1-6 of these OOI cases), not on the reported ones.
 
 Summary keys: `mediapipe.<d>.accuracy|precision|recall` and `keypoints.<d>...` with the distance
 as one key (summary["mediapipe"]["1.22"]; the gate key "pointing.mediapipe.1.22.accuracy" finds it),
 the same numbers grouped per distance under `table5["1.22"]` for the report, `ooi_accuracy`
-(MediaPipe, paper line), timings.
+(MediaPipe, main rule), `ooi_accuracy_paper` (MediaPipe, Algorithm 3), timings.
 """
 
 from __future__ import annotations
@@ -59,6 +69,13 @@ OOI_OBJECTS = (
     ("book-1", "astronaut.png", 0.19, 0.243, 0.03, -0.45, {"color": "orange", "category": "book"}),
     ("cheez-it", "coffee.png", 0.16, 0.22, 0.06, 0.0, {"color": "red", "category": "box"}),
     ("book-2", "rocket.png", 0.18, 0.256, 0.03, 0.45, {"color": "blue", "category": "book"}),
+)
+# Object-of-interest rules: (description, suffix of the summary key ooi_accuracy<suffix>).
+OOI_RULES = (
+    ("nearest object by angle, elbow -> index line (main)", ""),
+    ("Algorithm 3, elbow -> wrist line (the paper's)", "_paper"),
+    ("Algorithm 3, elbow -> index line", "_index"),
+    ("nearest object by angle, elbow -> wrist line", "_angle_wrist"),
 )
 # The paper's Table 5: distance -> (accuracy, precision, recall).
 PAPER_TABLE5 = {"4.88": (1.0, 1.0, 1.0), "3.66": (0.995, 1.0, 0.99), "2.44": (0.995, 1.0, 0.99), "1.22": (0.995, 1.0, 0.99)}
@@ -176,7 +193,7 @@ class PointingSuite:
         if case["part"] == "timing":
             return _timing_case(case)
         from hri.landmarks import BodyKeypoints, Keypoint
-        from hri.pointing import PointingClassifier, object_of_interest
+        from hri.pointing import PointingClassifier, nearest_object, object_angles, object_of_interest
 
         clf, clf_index = PointingClassifier(), PointingClassifier(line_end="index")
         ooi = case["part"] == "ooi"
@@ -219,10 +236,16 @@ class PointingSuite:
         if ooi:
             quads = {name: t.corners_px for name, t in frame.objects.items()}
             row["target"] = case["target"]
-            for src, res in results.items():
-                row[f"{src}_ooi"] = object_of_interest(res.line, quads) if res and res.pointing else None
-            for src, res in index_lines.items():
-                row[f"{src}_ooi_index"] = object_of_interest(res.line, quads) if res and res.pointing else None
+            for src in results:
+                wrist, index = results[src], index_lines[src]
+                row[f"{src}_ooi_paper"] = object_of_interest(wrist.line, quads) if wrist and wrist.pointing else None
+                row[f"{src}_ooi_index"] = object_of_interest(index.line, quads) if index and index.pointing else None
+                row[f"{src}_ooi_angle_wrist"] = nearest_object(wrist.line, quads) if wrist and wrist.pointing else None
+                row[f"{src}_ooi"] = nearest_object(index.line, quads) if index and index.pointing else None
+                if index and index.pointing:  # main rule: next object's angle - the pointed one's (< 0: wrong)
+                    a = object_angles(index.line, quads)
+                    others = min(v for n, v in a.items() if n != case["target"])
+                    row[f"{src}_ooi_margin_deg"] = others - a[case["target"]]
         return row
 
     # ---- summary ------------------------------------------------------------------------------
@@ -240,16 +263,17 @@ class PointingSuite:
                 out[name][dkey(d)] = stats
         ooi = [r for r in rows if r["part"] == "ooi"]
         if ooi:
-            out["ooi_accuracy"] = _mean([r["mp_ooi"] == r["target"] for r in ooi])
-            out["ooi_accuracy_keypoints"] = _mean([r["kp_ooi"] == r["target"] for r in ooi])
             out["ooi_frames"] = len(ooi)
-            out["ooi_ambiguous_rate"] = _mean([r["mp_ooi"] is None for r in ooi])
-            out["ooi_accuracy_index"] = _mean([r["mp_ooi_index"] == r["target"] for r in ooi])
-            out["ooi_accuracy_index_keypoints"] = _mean([r["kp_ooi_index"] == r["target"] for r in ooi])
+            for _, suffix in OOI_RULES:
+                out[f"ooi_accuracy{suffix}"] = _mean([r[f"mp_ooi{suffix}"] == r["target"] for r in ooi])
+                out[f"ooi_accuracy{suffix}_keypoints"] = _mean([r[f"kp_ooi{suffix}"] == r["target"] for r in ooi])
+                out[f"ooi_ambiguous_rate{suffix}"] = _mean([r[f"mp_ooi{suffix}"] is None for r in ooi])
+            margins = [r.get("mp_ooi_margin_deg") for r in ooi]
+            out["ooi_margin_deg_min"] = min((m for m in margins if m is not None), default=None)
+            out["ooi_margin_deg_median"] = _pct(margins, 50)
             out["ooi_by_object"] = {
-                name: {"mediapipe": _mean([r["mp_ooi"] == name for r in ooi if r["target"] == name]),
-                       "keypoints": _mean([r["kp_ooi"] == name for r in ooi if r["target"] == name]),
-                       "mediapipe_index": _mean([r["mp_ooi_index"] == name for r in ooi if r["target"] == name])}
+                name: {f"{label}{suffix}": _mean([r[f"{src}_ooi{suffix}"] == name for r in ooi if r["target"] == name])
+                       for src, label in (("mp", "mediapipe"), ("kp", "keypoints")) for _, suffix in OOI_RULES}
                 for name, *_ in OOI_OBJECTS}
         total = [r["render_ms"] + r["pose_ms"] for r in rows]
         out["timing"] = {
@@ -271,6 +295,8 @@ class PointingSuite:
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        from hri.landmarks.pose import MIRROR_CHECK_VISIBILITY
+
         out_dir = Path(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         plot = _plot(summary, out_dir)
@@ -280,8 +306,14 @@ class PointingSuite:
             f"Mannequin rendered by MuJoCo with a webcam-like camera ({CAMERA['width_px']}x{CAMERA['height_px']}, "
             f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high); two samples per frame (one per "
             "hand), TP/FP/TN/FN as in Section 4.4. *MediaPipe*: real MediaPipe pose (full model, static "
-            "image mode, mirror and zoom retries when nobody is found) on the render. *Keypoints*: projected "
-            f"ground-truth joints with N(0, {KEYPOINT_NOISE_PX:g} px) noise. Thresholds theta_t = 15 deg, rho_t = 0.8.",
+            "image mode, mirror and zoom retries when nobody is found, a mirrored second opinion when an elbow or "
+            f"wrist has visibility < {MIRROR_CHECK_VISIBILITY:g}) on the render. A raised forearm lying on the "
+            "other raised forearm is MediaPipe explaining one forearm twice and does not point "
+            "(`PointingClassifier.duplicated_forearm`). "
+            "*Keypoints*: projected "
+            f"ground-truth joints with N(0, {KEYPOINT_NOISE_PX:g} px) noise. Thresholds theta_t = 15 deg, rho_t = 0.8. "
+            "A MediaPipe joint outside the image is not observed (visibility 0): a hand whose elbow or wrist is "
+            "outside never points (at 1.22 m the hanging wrists are below the image).",
             "",
             "| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe acc | prec | rec | detected | "
             "median joint err (px) | Keypoints acc | prec | rec |",
@@ -294,7 +326,8 @@ class PointingSuite:
             lines.append(f"| {k} | {pa[0]:g} | {pa[1]:g} | {pa[2]:g} | {_f(m['accuracy'])} | {_f(m['precision'])} | "
                          f"{_f(m['recall'])} | {_f(m['detection_rate'])} | {_f(summary['keypoint_error_px_median'][k], 1)} | "
                          f"{_f(g['accuracy'])} | {_f(g['precision'])} | {_f(g['recall'])} |")
-        lines += ["", "Frames where MediaPipe needed the mirrored image or a zoomed window (`PoseLandmarker.search`): "
+        lines += ["", "Frames whose landmarks came from the mirrored image (nobody found otherwise, or kept by the mirror "
+                  "check) or a zoomed window (`PoseLandmarker.search`): "
                   + ", ".join(f"{dkey(d)} m {_f(summary['table5'][dkey(d)]['mediapipe']['retry_rate'])}" for d in DISTANCES)
                   + "."]
         lines += ["", f"Frames: {summary['frames']} (x2 hand samples). Counts per distance (MediaPipe): " + "; ".join(
@@ -302,18 +335,28 @@ class PointingSuite:
             f"TN {summary['table5'][dkey(d)]['mediapipe']['tn']} FN {summary['table5'][dkey(d)]['mediapipe']['fn']}"
             for d in DISTANCES) + "."]
         if "ooi_accuracy" in summary:
-            lines += ["", f"Object of interest (two books and a box on a table, person at {OOI_PERSON_M} m, "
-                      f"{summary['ooi_frames']} frames, Algorithm 3 over ground-truth face quadrilaterals): "
-                      f"MediaPipe {_f(summary['ooi_accuracy'])}, keypoints {_f(summary['ooi_accuracy_keypoints'])}, "
-                      f"ambiguous (no object hit) {_f(summary['ooi_ambiguous_rate'])}. Per pointed object "
-                      "(MediaPipe / keypoints): " + ", ".join(
-                          f"{n} {_f(v['mediapipe'])} / {_f(v['keypoints'])}" for n, v in summary["ooi_by_object"].items())
-                      + ". The middle object is straight in front of the person: the forearm points at the camera and "
-                      "down, so its image is short and its direction (Eq. 12) is dominated by keypoint error — a "
-                      "limitation of the paper's 2D elbow-wrist line. With the line drawn from the elbow through "
-                      f"MediaPipe's index fingertip instead (not the paper's): {_f(summary['ooi_accuracy_index'])} "
-                      f"(keypoints {_f(summary['ooi_accuracy_index_keypoints'])}; middle object "
-                      f"{_f(summary['ooi_by_object']['cheez-it']['mediapipe_index'])})."]
+            lines += ["", "### Object of interest", "",
+                      f"Two books and a box on a table at {OOI_TABLE_M} m, 0.45 m apart; the person behind it at "
+                      f"{OOI_PERSON_M} m points at one of them ({summary['ooi_frames']} frames). The objects are given "
+                      "(ground-truth face quadrilaterals). A missed gesture or no object found counts as wrong. The main "
+                      "rule (`nearest_object`, not the paper's) takes the object whose centre is at the smallest angle "
+                      "from the ray elbow -> index fingertip; it was chosen on validation cases (other seeds), not on "
+                      "these.", "",
+                      "| rule | MediaPipe | no object found | GT keypoints + noise | " + " | ".join(
+                          f"MediaPipe, {n} pointed" for n, *_ in OOI_OBJECTS) + " |",
+                      "|---|---|---|---|" + "---|" * len(OOI_OBJECTS)]
+            for rule, suffix in OOI_RULES:
+                lines.append(f"| {rule} | {_f(summary['ooi_accuracy' + suffix])} | "
+                             f"{_f(summary['ooi_ambiguous_rate' + suffix])} | "
+                             f"{_f(summary['ooi_accuracy' + suffix + '_keypoints'])} | " + " | ".join(
+                                 _f(summary["ooi_by_object"][n]["mediapipe" + suffix]) for n, *_ in OOI_OBJECTS) + " |")
+            lines += ["", "The middle object is straight in front of the person: the forearm points toward the camera "
+                      "and down, so it is short in the image and its direction (Eq. 12) carries the keypoints' pixel "
+                      "error over a short baseline. The paper's Algorithm 3 needs the line to cross the object's "
+                      "quadrilateral and mostly finds nothing there; the object nearest the ray's direction is still "
+                      "the pointed one, and the index fingertip lengthens the baseline. Main rule's margin (angle of "
+                      "the nearest other object minus the pointed object's, MediaPipe): smallest "
+                      f"{_f(summary['ooi_margin_deg_min'], 1)} deg, median {_f(summary['ooi_margin_deg_median'], 1)} deg."]
         t = summary["timing"]
         lines += ["", f"Timing (shared 2-core machine, noisy), medians: an RGB-only {CAMERA['width_px']}x"
                   f"{CAMERA['height_px']} render + MediaPipe search {_f(t['rgb_render_pose_ms_median'], 1)} ms (p95 "

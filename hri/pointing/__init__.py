@@ -1,5 +1,6 @@
 """Pointing gestures (paper Section 3.5): state, hand, direction, the pointing line and the object
-of interest (Algorithm 3). Pure functions over pixel keypoints; works with any keypoint source."""
+of interest (Algorithm 3, and the object nearest the pointing ray's direction). Pure functions
+over pixel keypoints; works with any keypoint source."""
 
 from hri.pointing.classifier import HandPointing, PointingClassifier, PointingResult
 from hri.pointing.geometry import (
@@ -7,11 +8,13 @@ from hri.pointing.geometry import (
     minimum_object_distance,
     pointing_line,
     quad_segments,
+    ray_angle_deg,
     segment_parameters,
 )
-from hri.pointing.target import object_distances, object_of_interest
+from hri.pointing.target import nearest_object, object_angles, object_distances, object_of_interest
 
 __all__ = [
     "HandPointing", "PointingClassifier", "PointingResult", "forearm_angle_deg", "minimum_object_distance",
-    "object_distances", "object_of_interest", "pointing_line", "quad_segments", "segment_parameters",
+    "nearest_object", "object_angles", "object_distances", "object_of_interest", "pointing_line", "quad_segments",
+    "ray_angle_deg", "segment_parameters",
 ]

@@ -7,6 +7,17 @@ shorter in the image than the other (rho_a = |forearm| / |other forearm| < rho_t
 straight toward the camera. The reference length for rho_a is the OTHER forearm, as in the paper:
 one hand points at a time, so the other arm hangs unforeshortened (both arms toward the camera
 are missed). A gesture pointing straight DOWN looks like a hanging arm and is not detected.
+A keypoint with visibility 0 is not observed (the pose adapter gives 0 to a joint outside the
+image, whose position is the model's extrapolation) and is treated as missing whatever
+min_visibility: a hand whose elbow or wrist is not observed never points, and its forearm has no
+measured length, so neither hand gets rho_a.
+
+Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
+and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
+the wrist of a hanging or hidden arm onto the other arm when that one points across the body — so
+it does not point. "On the segment": within duplicate_tol shoulder widths of the line and within
+duplicate_slack forearm lengths beyond its ends. When each lies on the other (one segment, drawn
+from either end), the duplicate is the arm more folded at the elbow (shoulder -> elbow -> wrist).
 """
 
 from __future__ import annotations
@@ -16,14 +27,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from hri.errors import InputError
-from hri.landmarks.types import BodyKeypoints
+from hri.landmarks.types import BodyKeypoints, Keypoint
 from hri.pointing.geometry import forearm_angle_deg, pointing_line
 
 
 @dataclass
 class HandPointing:
     """One hand's assessment. theta_deg: Eq. 10; rho: forearm length ratio (None without a
-    usable other forearm); visible: elbow and wrist both at least min_visibility."""
+    usable other forearm); visible: elbow and wrist both observed (visibility > 0) and at least
+    min_visibility."""
 
     hand: str
     visible: bool
@@ -55,16 +67,20 @@ class PointingResult:
 
 class PointingClassifier:
     """theta_t_deg: angle threshold (paper: 15); rho_t: forearm ratio threshold (paper: 0.8);
-    min_visibility: keypoints below this visibility are treated as missing (0 = use every
+    min_visibility: keypoints below this visibility are treated as missing (0 = use every observed
     keypoint, as the paper did; MediaPipe's visibilities are unreliable on crossed arms);
     one_hand: the paper's assumption that one hand points at a time — when both forearms pass
     theta_t only the larger theta_a counts;
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
-    fingertip when the keypoints have it (a longer baseline, steadier when the forearm is
-    foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist."""
+    fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
+    foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
+    duplicate_tol (shoulder widths, 0 = off) and duplicate_slack (forearm lengths): the duplicated
+    forearm rule (module docstring). Defaults chosen on the pointing suite's seeds 3-5, not on the
+    reported seeds 0-2."""
 
     def __init__(self, theta_t_deg: float = 15.0, rho_t: float = 0.8, min_visibility: float = 0.0,
-                 one_hand: bool = True, line_end: str = "wrist"):
+                 one_hand: bool = True, line_end: str = "wrist", duplicate_tol: float = 0.35,
+                 duplicate_slack: float = 0.2):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -72,7 +88,11 @@ class PointingClassifier:
         self.theta_t_deg, self.rho_t, self.min_visibility = theta_t_deg, rho_t, min_visibility
         if line_end not in ("wrist", "index"):
             raise InputError(f"PointingClassifier: line_end={line_end!r} must be 'wrist' or 'index'")
+        if duplicate_tol < 0 or duplicate_slack < 0:
+            raise InputError(f"PointingClassifier: duplicate_tol={duplicate_tol} and duplicate_slack={duplicate_slack} "
+                             "must be >= 0")
         self.one_hand, self.line_end = one_hand, line_end
+        self.duplicate_tol, self.duplicate_slack = duplicate_tol, duplicate_slack
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -83,12 +103,16 @@ class PointingClassifier:
         """
         lat = _lateral_axis(body, self.min_visibility)
         arms = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
-        ok = {h: min(e.visibility, w.visibility) >= self.min_visibility for h, (e, w) in arms.items()}
+        ok = {h: _observed(e, self.min_visibility) and _observed(w, self.min_visibility) for h, (e, w) in arms.items()}
         length = {h: float(np.linalg.norm(w.xy - e.xy)) for h, (e, w) in arms.items()}
         theta = {h: forearm_angle_deg(e.xy, w.xy) if ok[h] else float("nan") for h, (e, w) in arms.items()}
         rho = {h: length[h] / length[o] if ok[h] and ok[o] and length[o] > 0 else None
                for h, o in (("left", "right"), ("right", "left"))}
         raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg) for h in arms}
+        if all(raised.values()) and self.duplicate_tol > 0:
+            dup = self.duplicated_forearm(body)
+            if dup is not None:
+                raised[dup] = False
         if self.one_hand and all(raised.values()):
             raised[min(raised, key=lambda h: theta[h])] = False
         out = {}
@@ -105,6 +129,38 @@ class PointingClassifier:
                 out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
         return out
 
+    def duplicated_forearm(self, body: BodyKeypoints) -> str | None:
+        """The hand ("left" | "right") whose forearm, elbow and wrist, lies on the other forearm's
+        image segment (see the module docstring), or None. Needs both shoulders observed (their
+        distance is the scale) and both forearms observed."""
+        ls, rs = body.left_shoulder, body.right_shoulder
+        if not (_observed(ls, self.min_visibility) and _observed(rs, self.min_visibility)):
+            return None
+        width = float(np.linalg.norm(ls.xy - rs.xy))
+        joints = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
+        if width <= 1.0 or not all(_observed(k, self.min_visibility) for pair in joints.values() for k in pair):
+            return None
+        length = {h: float(np.linalg.norm(w.xy - e.xy)) for h, (e, w) in joints.items()}
+        dups = []
+        for hand, other in (("left", "right"), ("right", "left")):
+            e, w = joints[other]
+            if length[other] <= 1.0:
+                continue
+            seg = w.xy - e.xy
+            on = True
+            for k in joints[hand]:
+                rel = k.xy - e.xy
+                t = float(rel @ seg) / length[other] ** 2
+                off = abs(float(seg[0] * rel[1] - seg[1] * rel[0])) / length[other]
+                on &= off <= self.duplicate_tol * width and -self.duplicate_slack <= t <= 1.0 + self.duplicate_slack
+            if on:
+                dups.append(hand)
+        if len(dups) < 2:
+            return dups[0] if dups else None
+        # both on each other (one segment, drawn from either end): it belongs to the arm it makes the
+        # straighter elbow with; the duplicate is the arm folded more at the elbow
+        return max(dups, key=lambda h: _elbow_flexion_deg(getattr(body, f"{h}_shoulder"), *joints[h]))
+
     def classify(self, body: BodyKeypoints) -> PointingResult:
         """The person's gesture (with one_hand=False and both hands pointing, the larger theta_a)."""
         hands = self.assess(body)
@@ -114,10 +170,16 @@ class PointingClassifier:
         best = max(cands, key=lambda h: h.theta_deg or 0.0)
         e, w = getattr(body, f"{best.hand}_elbow"), getattr(body, f"{best.hand}_wrist")
         tip = getattr(body, f"{best.hand}_index")
-        if self.line_end == "index" and tip is not None and np.linalg.norm(tip.xy - e.xy) > 0:
+        if (self.line_end == "index" and tip is not None and _observed(tip, self.min_visibility)
+                and np.linalg.norm(tip.xy - e.xy) > 0):
             w = tip
         line = pointing_line(e.xy, w.xy)
         return PointingResult(True, best.hand, best.direction, best.kind, line, hands)
+
+
+def _observed(k: Keypoint, min_visibility: float) -> bool:
+    """The keypoint is observed (visibility > 0) and at least min_visibility."""
+    return k.visibility > 0.0 and k.visibility >= min_visibility
 
 
 def _lateral_axis(body: BodyKeypoints, min_visibility: float) -> np.ndarray:
@@ -130,3 +192,13 @@ def _lateral_axis(body: BodyKeypoints, min_visibility: float) -> np.ndarray:
         if n > 1.0:
             return d / n
     return np.array([1.0, 0.0])
+
+
+def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> float:
+    """Image angle (degrees, 0 = straight arm, 180 = folded back) between shoulder -> elbow and
+    elbow -> wrist; 0 when either segment has no length."""
+    u, v = elbow.xy - shoulder.xy, wrist.xy - elbow.xy
+    nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+    if nu == 0.0 or nv == 0.0:
+        return 0.0
+    return float(np.degrees(np.arccos(np.clip(float(u @ v) / (nu * nv), -1.0, 1.0))))

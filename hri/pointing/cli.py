@@ -29,15 +29,20 @@ def point_command(
     obj: Annotated[list[str], typer.Option("--object", help="NAME=x1,y1,...,x4,y4: an object's quadrilateral in pixels (repeatable).")] = [],  # noqa: B006
     theta_t: Annotated[float, typer.Option(help="Forearm angle threshold theta_t (degrees).")] = 15.0,
     rho_t: Annotated[float, typer.Option(help="Forearm length ratio threshold rho_t.")] = 0.8,
+    rule: Annotated[str, typer.Option(help=(
+        "Pointed-object rule: 'paper' (Algorithm 3 on the elbow-wrist line) or 'nearest' (the object "
+        "nearest in angle to the elbow-index-fingertip ray)."))] = "paper",
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON.")] = False,
 ) -> None:
     """Pointing state, hand, direction and the object of interest (paper Section 3.5) via MediaPipe pose."""
     from hri.landmarks.pose import PoseLandmarker
     from hri.perception.template import read_rgb
-    from hri.pointing import PointingClassifier, object_distances, object_of_interest
+    from hri.pointing import PointingClassifier, nearest_object, object_angles, object_distances, object_of_interest
 
+    if rule not in ("paper", "nearest"):
+        raise InputError(f"--rule {rule!r}: choose 'paper' or 'nearest'")
     quads = dict(parse_object_spec(s) for s in obj)
-    classifier = PointingClassifier(theta_t_deg=theta_t, rho_t=rho_t)
+    classifier = PointingClassifier(theta_t_deg=theta_t, rho_t=rho_t, line_end="wrist" if rule == "paper" else "index")
     bodies = PoseLandmarker().detect(read_rgb(rgb, "--rgb"))
     if not bodies:
         result = {"person": False, "pointing": False}
@@ -48,9 +53,12 @@ def point_command(
             "line": None if r.line is None else {"point_px": r.line[0].tolist(), "direction_px": r.line[1].tolist()},
             "hands": {h: {"pointing": s.pointing, "theta_deg": s.theta_deg, "rho": s.rho} for h, s in r.hands.items()},
         }
-        if quads:
+        if quads and rule == "paper":
             result["object"] = object_of_interest(r.line, quads)
             result["delta_px"] = object_distances(r.line, quads) if r.line is not None else {}
+        elif quads:
+            result["object"] = nearest_object(r.line, quads)
+            result["angle_deg"] = object_angles(r.line, quads) if r.line is not None else {}
     if as_json:
         typer.echo(json.dumps(result, indent=2))
     elif not result["person"]:

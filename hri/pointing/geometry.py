@@ -1,4 +1,5 @@
-"""The paper's pointing geometry (Section 3.5), pure functions over pixel arrays.
+"""The paper's pointing geometry (Section 3.5), pure functions over pixel arrays; `ray_angle_deg`
+(for `nearest_object`) is ours.
 
 Image frame: pixels, x right, y down. A line is (point (2,), direction (2,)).
 """
@@ -33,6 +34,18 @@ def pointing_line(elbow_px, wrist_px) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 12: l_p = (a_p, t b_p) with a_p = elbow (x1, y1), b_p = wrist - elbow; -inf < t < inf."""
     a_p = np.asarray(elbow_px, float).reshape(2)
     return a_p, np.asarray(wrist_px, float).reshape(2) - a_p
+
+
+def ray_angle_deg(line, point_px) -> float:
+    """Angle (degrees, 0-180) at the line's origin a_p between its direction b_p and the point:
+    0 = the point lies on the ray ahead, 180 = straight behind. NaN when b_p has zero length or
+    the point is the origin."""
+    a_p, b_p = (np.asarray(x, float).reshape(2) for x in line)
+    v = np.asarray(point_px, float).reshape(2) - a_p
+    nb, nv = float(np.linalg.norm(b_p)), float(np.linalg.norm(v))
+    if nb < _EPS or nv < _EPS:
+        return float("nan")
+    return float(np.degrees(np.arctan2(abs(cross2(b_p, v)), float(b_p @ v))))
 
 
 def quad_segments(vertices) -> tuple[np.ndarray, np.ndarray]:

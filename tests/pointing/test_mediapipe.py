@@ -101,3 +101,97 @@ def test_search_reports_how_and_finds_nobody_in_an_empty_image(landmarker):
     blank = np.full((240, 320, 3), 128, np.uint8)
     assert landmarker.search(blank) == (None, "none")
     assert landmarker.detect(blank) == []
+
+
+def test_hri_point_nearest_rule_on_the_object_straight_ahead(tmp_path):
+    """The middle object, straight in front of the person: the forearm points toward the camera."""
+    import json
+
+    from PIL import Image
+    from typer.testing import CliRunner
+
+    from evaluation.cli import app
+
+    world, person = build_world(True)
+    try:
+        person.point_at(world.T_world_obj("cheez-it")[:3, 3], "right", bent=True, target="cheez-it")
+        frame = world.render(seed=3)
+    finally:
+        world.close()
+    Image.fromarray(frame.rgb).save(tmp_path / "frame.png")
+    objects = [f"{n}=" + ",".join(f"{v:.1f}" for v in t.corners_px.ravel()) for n, t in frame.objects.items()]
+    args = ["point", "--rgb", str(tmp_path / "frame.png"), "--json"] + [a for o in objects for a in ("--object", o)]
+    result = CliRunner().invoke(app, [*args, "--rule", "nearest"])
+    assert result.exit_code == 0, result.output
+    out = json.loads(result.output)
+    assert (out["pointing"], out["hand"], out["object"]) == (True, "right", "cheez-it")
+    assert min(out["angle_deg"], key=out["angle_deg"].get) == "cheez-it"
+    bad = CliRunner().invoke(app, [*args, "--rule", "eyes"])
+    assert bad.exit_code != 0 and "--rule 'eyes'" in str(bad.exception or bad.output)
+
+
+def test_joints_outside_the_image_are_not_observed(landmarker):
+    """At 1.22 m the hanging wrists are below the image; MediaPipe extrapolates them. Once this
+    frame's extrapolated left forearm read as 15.1 deg from vertical, a false "pointing across"."""
+    from evaluation.suite import SuiteOptions
+    from evaluation.suites.pointing import JITTER_DEG, SUITE
+    from hri.landmarks.pose import MEDIAPIPE_INDEX
+
+    case = next(c for c in SUITE.cases(SuiteOptions()) if c["case_id"] == "t5/1.22/not_pointing/none/0/10")
+    world, person = build_world(False)
+    try:
+        person.place(case["distance_m"], case["bearing_deg"], case["yaw_deg"])
+        person.set_arm_preset("not_pointing", jitter_deg=JITTER_DEG, seed=case["seed"])
+        frame = world.render(seed=case["seed"])
+        truth = person.truth(frame)
+    finally:
+        world.close()
+    assert not truth.in_view["left_wrist"] and not truth.in_view["right_wrist"]
+    lm, how = landmarker.search_landmarks(frame.rgb)
+    assert how == "full"
+    h, w = frame.rgb.shape[:2]
+    inside = (lm.image_px[:, 0] >= 0) & (lm.image_px[:, 0] < w) & (lm.image_px[:, 1] >= 0) & (lm.image_px[:, 1] < h)
+    np.testing.assert_array_equal(lm.in_view, inside)
+    assert np.all(np.isfinite(lm.world_m))
+    hips = lm.world_m[[MEDIAPIPE_INDEX["left_hip"], MEDIAPIPE_INDEX["right_hip"]]]
+    assert np.linalg.norm(hips.mean(axis=0)) < 0.05  # world landmarks are centred between the hips
+    body = lm.body()
+    assert not lm.in_view[MEDIAPIPE_INDEX["left_wrist"]] and body.left_wrist.visibility == 0.0
+    assert body.left_shoulder.visibility == pytest.approx(lm.visibility[MEDIAPIPE_INDEX["left_shoulder"]])
+    assert not PointingClassifier().classify(body).pointing
+
+
+def test_mirror_check_recovers_an_arm_pointing_at_the_camera(landmarker):
+    """A left arm pointing straight at the camera at 3.66 m (a case of the pointing suite's seed 3):
+    MediaPipe on the image draws it hanging (wrist visibility ~0.05: a miss); the mirrored image
+    sees the short, raised forearm with more confidence, and the mirror check keeps that."""
+    from evaluation.suite import SuiteOptions
+    from evaluation.suites.pointing import JITTER_DEG, SUITE
+    from hri.landmarks.pose import arm_confidence
+
+    case = next(c for c in SUITE.cases(SuiteOptions(seed=3)) if c["case_id"] == "t5/3.66/straight/left/2/8")
+    world, person = build_world(False)
+    try:
+        person.place(case["distance_m"], case["bearing_deg"], case["yaw_deg"])
+        person.set_arm_preset("straight", "left", jitter_deg=JITTER_DEG, seed=case["seed"])
+        frame = world.render(seed=case["seed"], noise=True)
+    finally:
+        world.close()
+    lm, how = landmarker.search_landmarks(frame.rgb)
+    assert how == "mirror"
+    r = PointingClassifier().classify(lm.body())
+    assert (r.pointing, r.hand) == (True, "left")
+    unchecked = PoseLandmarker(mirror_check=0.0)
+    try:
+        first, how0 = unchecked.search_landmarks(frame.rgb)
+    finally:
+        unchecked.close()
+    assert how0 == "full" and arm_confidence(first) < min(landmarker.mirror_check, arm_confidence(lm))
+    assert not PointingClassifier().classify(first.body()).pointing
+
+
+def test_bad_mirror_check_is_refused():
+    from hri.errors import InputError
+
+    with pytest.raises(InputError, match="mirror_check"):
+        PoseLandmarker(mirror_check=1.5)
