@@ -53,6 +53,19 @@ def _splits():
     return _cache["splits"]
 
 
+def _checkpoint_note() -> str:
+    """One sentence on how the shipped checkpoint was trained and selected."""
+    from hri.verbal.dataset import VALIDATION_FAMILIES
+    from hri.verbal.parser import DEFAULT_CHECKPOINT
+
+    cfg = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())["train_config"]
+    k = cfg.get("ensemble", 1)
+    return (f"The checkpoint is {'one network' if k == 1 else f'the average of {k} networks trained from different seeds'}, "
+            f"{cfg['epochs']} epochs, word dropout {cfg['word_dropout']}, <unk> insertion {cfg.get('unk_insert', 0.0)}, "
+            f"rotation {cfg.get('rotate', 0.0)}, {cfg.get('pooling', 'max')} pooling; these settings were chosen on "
+            f"validation families ({', '.join(VALIDATION_FAMILIES)}) held out of training, never on the test sets.")
+
+
 def _recognizer():
     if "asr" not in _cache:
         from hri.verbal.speech import SpeechRecognizer
@@ -123,6 +136,12 @@ class VerbalSuite:
         for s in SLOTS:
             row[f"ok_{s}"] = sum(m[s] for m in ok)
             row[f"baseline_ok_{s}"] = sum(m[s] for m in bok)
+        families: dict[str, list[int]] = {}
+        for x, m in zip(data, ok):
+            counts = families.setdefault(x.family, [0, 0])
+            counts[0] += all(m.values())
+            counts[1] += 1
+        row["family_exact"] = json.dumps(families)  # family -> [exact, n]
         fails = [(x.text, x.family, {k: getattr(p, k) for k in SLOTS if not m[k]}) for x, p, m in zip(data, parsed, ok)
                  if not all(m.values())]
         row["failures"] = json.dumps(fails[:5])
@@ -167,7 +186,7 @@ class VerbalSuite:
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
         text = [r for r in rows if r["kind"] == "text"]
-        summary: dict = {"exact_match": {}, "per_slot": {}, "per_slot_by_split": {},
+        summary: dict = {"exact_match": {}, "per_slot": {}, "per_slot_by_split": {}, "per_family": {},
                          "baseline": {"exact_match": {}, "per_slot": {}}, "n": {}}
         for sp in SPLITS:
             rs = [r for r in text if r["split"] == sp]
@@ -176,6 +195,13 @@ class VerbalSuite:
             summary["exact_match"][sp] = sum(r["exact"] for r in rs) / n
             summary["baseline"]["exact_match"][sp] = sum(r["baseline_exact"] for r in rs) / n
             summary["per_slot_by_split"][sp] = {s: sum(r[f"ok_{s}"] for r in rs) / n for s in SLOTS}
+            if sp == "heldout_templates":
+                counts: dict[str, list[int]] = {}
+                for r in rs:
+                    for fam, (k, m) in json.loads(r["family_exact"]).items():
+                        c = counts.setdefault(fam, [0, 0])
+                        c[0], c[1] = c[0] + k, c[1] + m
+                summary["per_family"] = {fam: k / m for fam, (k, m) in sorted(counts.items())}
         n_all = sum(r["n"] for r in text)
         for s in SLOTS:
             summary["per_slot"][s] = sum(r[f"ok_{s}"] for r in text) / n_all
@@ -201,7 +227,8 @@ class VerbalSuite:
         lines = ["## Verbal commands (paper Section 4.2, Figures 18-20, Table 3)", "",
                  "Shipped Bi-LSTM checkpoint on regenerated test sets it never trained on "
                  f"({summary['n']['random']} random-split commands of the trained template families, "
-                 f"{summary['n']['heldout_templates']} commands of held-out families), against the keyword/rule baseline.", "",
+                 f"{summary['n']['heldout_templates']} commands of held-out families), against the keyword/rule baseline. "
+                 f"{_checkpoint_note()}", "",
                  "| parser | exact match random | exact match held-out families |", "|---|---|---|",
                  f"| Bi-LSTM | {pct(summary['exact_match']['random'])} | {pct(summary['exact_match']['heldout_templates'])} |",
                  f"| rule baseline | {pct(summary['baseline']['exact_match']['random'])} | "
@@ -210,6 +237,9 @@ class VerbalSuite:
         for s in SLOTS:
             lines.append(f"| {s} | {pct(summary['per_slot_by_split']['random'][s])} | "
                          f"{pct(summary['per_slot_by_split']['heldout_templates'][s])} | {pct(summary['baseline']['per_slot'][s])} |")
+        if summary["per_family"]:
+            lines += ["", "| held-out family | Bi-LSTM exact match |", "|---|---|"]
+            lines += [f"| {fam} | {pct(v)} |" for fam, v in summary["per_family"].items()]
         if summary.get("parse_ms") is not None:
             lines += ["", f"Parse time: median **{summary['parse_ms']:.2f} ms** per command (one at a time, CPU)."]
         fails = [f for r in rows if r["kind"] == "text" for f in json.loads(r["failures"])][:6]

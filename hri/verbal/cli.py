@@ -65,26 +65,43 @@ def train_command(
     out: Path = typer.Option(Path("hri/verbal/data/parser.pt"), help="Checkpoint to write (.pt + .json)."),
     cell: str = typer.Option("lstm", help="rnn, gru or lstm."),
     bidirectional: bool = typer.Option(True, "--bi/--uni"),
-    epochs: int = typer.Option(3, min=1),
-    samples: int = typer.Option(154_065, min=1000, help="Generated commands (train + both test splits)."),
-    hidden: int = typer.Option(96, min=4),
-    embed: int = typer.Option(64, min=4),
-    word_dropout: float = typer.Option(0.25, min=0.0, max=0.9, help="Probability of replacing a training word by <unk>."),
-    dropout: float = typer.Option(0.0, min=0.0, max=0.9, help="Dropout on the pooled features."),
-    seed: int = typer.Option(0),
+    epochs: int = typer.Option(None, min=1),
+    samples: int = typer.Option(154_065, min=1000, help="Generated commands (train, validation and both test splits)."),
+    hidden: int = typer.Option(None, min=4),
+    embed: int = typer.Option(None, min=4),
+    word_dropout: float = typer.Option(None, min=0.0, max=0.9,
+                                       help="Probability of replacing a training word by <unk>."),
+    unk_insert: float = typer.Option(None, min=0.0, max=1.0,
+                                     help="Probability of inserting 1-3 <unk> words into a training sentence."),
+    rotate: float = typer.Option(None, min=0.0, max=1.0,
+                                 help="Probability of swapping the two parts of a training sentence cut at a random word."),
+    pooling: str = typer.Option(None, help="max or attention over the words."),
+    dropout: float = typer.Option(None, min=0.0, max=0.9, help="Dropout on the pooled features."),
+    ensemble: int = typer.Option(None, min=1, help="Networks (model seeds) averaged in the checkpoint."),
+    hold_out_validation: bool = typer.Option(False, "--hold-out-validation/--train-on-validation",
+                                             help="Model selection: keep the validation families and slice out of training "
+                                                  "and report on them (default: train on them, for the shipped model)."),
+    seed: int = typer.Option(0, help="Seed of the generated dataset and its splits."),
+    model_seed: int = typer.Option(0, help="Seed of the (first) network's weights, batch order and training noise."),
 ) -> None:
-    """Train the command network on the generated dataset and save the checkpoint."""
+    """Train the command network on the generated dataset and save the checkpoint.
+
+    Options left out take the shipped settings (`hri.verbal.train.TrainConfig`), chosen on the validation sets.
+    """
     from hri.verbal.train import TrainConfig, save_checkpoint, train
 
-    config = TrainConfig(cell=cell, bidirectional=bidirectional, epochs=epochs, n_samples=samples,
-                         hidden_dim=hidden, embed_dim=embed, word_dropout=word_dropout, dropout=dropout, seed=seed)
+    given = dict(epochs=epochs, hidden_dim=hidden, embed_dim=embed, word_dropout=word_dropout, unk_insert=unk_insert,
+                 rotate=rotate, pooling=pooling, dropout=dropout, ensemble=ensemble)
+    config = TrainConfig(cell=cell, bidirectional=bidirectional, n_samples=samples,
+                         train_on_validation=not hold_out_validation, seed=seed, model_seed=model_seed,
+                         **{k: v for k, v in given.items() if v is not None})
     result = train(config, progress=lambda r: typer.echo(
-        f"epoch {r['epoch']}: loss {r['loss']:.4f}  exact match random {r['exact_match.random']:.4f}  "
-        f"held-out {r['exact_match.heldout_templates']:.4f}  ({r['seconds']:.0f} s)"))
+        f"member {r['member']} epoch {r['epoch']}: loss {r['loss']:.4f}  "
+        + "  ".join(f"{k.removeprefix('exact_match.')} {v:.4f}" for k, v in r.items() if k.startswith("exact_match."))
+        + f"  ({r['seconds']:.0f} s)"))
     pt, meta = save_checkpoint(result, out)
-    m = result.metrics
-    typer.echo(f"{result.n_params} parameters; exact match random {m['random']['exact_match']:.4f} "
-               f"held-out families {m['heldout_templates']['exact_match']:.4f}; wrote {pt} and {meta}")
+    typer.echo(f"{result.n_params} parameters, {result.train_seconds:.0f} s; exact match "
+               + ", ".join(f"{k} {m['exact_match']:.4f}" for k, m in result.metrics.items()) + f"; wrote {pt} and {meta}")
 
 
 @verbal_app.command("compare")

@@ -10,7 +10,7 @@ import numpy as np
 
 from hri.verbal.dataset import CommandSample
 from hri.verbal.rules import RuleParser
-from hri.verbal.train import TrainConfig, make_splits, train
+from hri.verbal.train import TrainConfig, make_splits, train, training_samples
 from hri.verbal.vocabulary import NONE, SLOTS
 
 ARCHITECTURES = (("rnn", False), ("rnn", True), ("gru", False), ("gru", True), ("lstm", False), ("lstm", True))
@@ -30,11 +30,13 @@ def rule_baseline_metrics(samples: list[CommandSample]) -> dict:
 
 
 def compare_architectures(config: TrainConfig = TrainConfig(n_samples=60000, epochs=4), progress=None) -> dict:
-    """Train the six architectures with the same data and budget; returns a JSON-ready dict."""
+    """Train the six architectures (single networks) with the same data and budget; returns a JSON-ready dict."""
+    config = replace(config, ensemble=1)
     splits = make_splits(config)
     out = {"config": {k: getattr(config, k) for k in ("n_samples", "epochs", "batch_size", "lr", "embed_dim",
-                                                        "hidden_dim", "word_dropout", "seed")},
-           "n_train": len(splits.train), "n_test_random": len(splits.test_random),
+                                                        "hidden_dim", "word_dropout", "unk_insert", "rotate",
+                                                        "pooling", "train_on_validation", "seed", "model_seed")},
+           "n_train": len(training_samples(config, splits)), "n_test_random": len(splits.test_random),
            "n_test_heldout": len(splits.test_heldout), "heldout_families": list(splits.heldout_families),
            "models": {}}
     for cell, bi in ARCHITECTURES:
@@ -54,7 +56,8 @@ def comparison_markdown(result: dict) -> str:
     lines = [f"Same data and budget for every model: {cfg['n_samples']} generated commands "
              f"({result['n_train']} train, {result['n_test_random']} random test, {result['n_test_heldout']} "
              f"held-out-family test), {cfg['epochs']} epochs, batch {cfg['batch_size']}, embedding {cfg['embed_dim']}, "
-             f"hidden {cfg['hidden_dim']}, word dropout {cfg['word_dropout']}, seed {cfg['seed']}.", "",
+             f"hidden {cfg['hidden_dim']}, word dropout {cfg['word_dropout']}, <unk> insertion {cfg.get('unk_insert', 0.0)}, "
+             f"rotation {cfg.get('rotate', 0.0)}, seed {cfg['seed']}.", "",
              "| model | parameters | train s | exact match random % | exact match held-out % | "
              + " | ".join(f"{s} held-out %" for s in SLOTS) + " |",
              "|---" * (5 + len(SLOTS)) + "|"]

@@ -5,7 +5,8 @@ Every sample comes from one *template family* (a sentence frame such as "put NP 
 ("please", "for me"), noun phrases (pronouns, several attributes, relative clauses) and the
 surface words of every label (synonyms from the vocabulary file) are drawn independently, so the
 same building blocks appear in many families. `split` holds out whole families (`HELDOUT_FAMILIES`:
-about every fifth family) to measure generalisation to phrasings never trained on.
+about every fifth family) to measure generalisation to phrasings never trained on, and sets aside
+other whole families (`VALIDATION_FAMILIES`) and a random slice on which training choices are made.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hri.errors import InputError
 from hri.verbal.vocabulary import NONE, SLOTS, Vocabulary
 
 PAPER_DATASET_SIZE = 154_065
@@ -39,12 +41,19 @@ class CommandSample:
 
 @dataclass(frozen=True)
 class Splits:
-    """train / random test (same families as train) / held-out families test."""
+    """train / random test / held-out families test, and the validation sets that choices are made on.
+
+    validation_random: a random slice of the training families; validation_families: every sample of
+    the validation families. Neither is in ``train``; ``test_random`` is a random slice of all
+    non-held-out families (validation families included).
+    """
 
     train: list[CommandSample]
     test_random: list[CommandSample]
     test_heldout: list[CommandSample]
     heldout_families: tuple[str, ...] = field(default=())
+    validation_random: list[CommandSample] = field(default_factory=list)
+    validation_families: list[CommandSample] = field(default_factory=list)
 
 
 PREFIXES = (
@@ -523,6 +532,14 @@ FAMILIES: tuple[str, ...] = tuple(FAMILY_FUNCTIONS)
 # Every fifth family, except that "short" (the only family saying "stop") is replaced by the
 # family after it, so every label is still trained on.
 HELDOUT_FAMILIES: tuple[str, ...] = ("pick_up_particle", "topic_pronoun", "appositive", "follow_find", "need_you")
+# Model-selection families, never the test: for each held-out family, the training family that
+# shares its structural trait (so validation predicts generalisation of that kind) without copying it:
+# a particle after the object ("put it down" / "pick it up"), the object named in a first clause and
+# acted on through a pronoun in a second ("there is a cup, bring it" / "the cup, bring it"),
+# attributes after the noun ("the box that is green" / "the box, the green one"), the action verb
+# inside a longer verb phrase ("help me find the cup" / "look for the cup"), and no action word with
+# the goal stated by a predicate ("i want the cup moved to the sink" / "the cup goes in the sink").
+VALIDATION_FAMILIES: tuple[str, ...] = ("put_down", "there_is", "relative_attribute", "where_question", "want")
 
 
 class CommandGenerator:
@@ -561,13 +578,24 @@ class CommandGenerator:
 
 
 def split(samples: list[CommandSample], test_fraction: float = 0.1, seed: int = 0,
-          heldout_families: tuple[str, ...] = HELDOUT_FAMILIES) -> Splits:
-    """Random test split over the trained families, plus every sample of the held-out families."""
+          heldout_families: tuple[str, ...] = HELDOUT_FAMILIES, validation_fraction: float = 0.0,
+          validation_families: tuple[str, ...] = ()) -> Splits:
+    """Random test split over the non-held-out families, every sample of the held-out families, and
+    out of the rest the validation families' samples and a random ``validation_fraction`` slice.
+
+    The two test sets do not depend on the validation arguments.
+    """
     held = set(heldout_families)
+    if held & set(validation_families):
+        raise InputError(f"validation families {sorted(held & set(validation_families))} are held-out test families")
     rest = [s for s in samples if s.family not in held]
     heldout = [s for s in samples if s.family in held]
     order = np.random.default_rng(seed).permutation(len(rest))
     n_test = int(round(test_fraction * len(rest)))
     test = [rest[i] for i in order[:n_test]]
-    train = [rest[i] for i in order[n_test:]]
-    return Splits(train, test, heldout, tuple(heldout_families))
+    remaining = [rest[i] for i in order[n_test:]]
+    val_fams = set(validation_families)
+    val_families = [s for s in remaining if s.family in val_fams]
+    remaining = [s for s in remaining if s.family not in val_fams]
+    n_val = int(round(validation_fraction * len(remaining)))
+    return Splits(remaining[n_val:], test, heldout, tuple(heldout_families), remaining[:n_val], val_families)

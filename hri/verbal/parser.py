@@ -10,7 +10,7 @@ import torch
 from hri.errors import InputError
 from hri.verbal.command import ParsedCommand
 from hri.verbal.dataset import tokenize
-from hri.verbal.model import CommandNet, TokenEncoder, predict_indices
+from hri.verbal.model import CommandEnsemble, CommandNet, TokenEncoder, predict_indices
 from hri.verbal.vocabulary import DATA_DIR, NONE, SLOTS
 
 DEFAULT_CHECKPOINT = DATA_DIR / "parser.pt"
@@ -22,7 +22,7 @@ class CommandParser:
     Unknown words map to ``<unk>``; empty text parses to all-None.
     """
 
-    def __init__(self, model: CommandNet, encoder: TokenEncoder, classes: dict[str, tuple[str, ...]]):
+    def __init__(self, model: CommandNet | CommandEnsemble, encoder: TokenEncoder, classes: dict[str, tuple[str, ...]]):
         self.model = model.eval()
         self.encoder = encoder
         self.classes = classes
@@ -41,7 +41,12 @@ class CommandParser:
         if missing or set(meta.get("classes", {})) != set(SLOTS):
             raise InputError(f"{meta_path}: not a parser vocabulary (missing {missing or 'slots'})")
         classes = {s: tuple(meta["classes"][s]) for s in SLOTS}
-        model = CommandNet(len(meta["tokens"]), {s: len(c) for s, c in classes.items()}, **meta["model"])
+        n_members = meta.get("ensemble", 1)
+        if not isinstance(n_members, int) or n_members < 1:
+            raise InputError(f"{meta_path}: ensemble must be a positive integer, got {n_members!r}")
+        members = [CommandNet(len(meta["tokens"]), {s: len(c) for s, c in classes.items()}, **meta["model"])
+                   for _ in range(n_members)]
+        model = members[0] if n_members == 1 else CommandEnsemble(members)
         try:
             model.load_state_dict(state)
         except RuntimeError as err:

@@ -1,6 +1,9 @@
 """The command generator: determinism, label consistency, held-out families, the rule baseline."""
 
-from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, split, tokenize
+import pytest
+
+from hri.errors import InputError
+from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, VALIDATION_FAMILIES, CommandGenerator, split, tokenize
 from hri.verbal.rules import RuleParser
 from hri.verbal.vocabulary import NONE, SLOTS, Vocabulary
 
@@ -55,6 +58,32 @@ def test_split_holds_out_whole_families():
     vocab = Vocabulary.load()
     for slot in SLOTS:
         assert {s.labels[slot] for s in sp.train} == set(vocab.classes(slot)), slot
+
+
+def test_validation_sets_are_disjoint_from_train_and_leave_the_test_sets_unchanged():
+    samples = CommandGenerator(seed=0).generate(5000)
+    plain = split(samples, test_fraction=0.1, seed=0)
+    sp = split(samples, test_fraction=0.1, seed=0, validation_fraction=0.05, validation_families=VALIDATION_FAMILIES)
+    assert [s.text for s in sp.test_random] == [s.text for s in plain.test_random]
+    assert [s.text for s in sp.test_heldout] == [s.text for s in plain.test_heldout]
+    assert not set(VALIDATION_FAMILIES) & set(HELDOUT_FAMILIES)
+    assert {s.family for s in sp.validation_families} == set(VALIDATION_FAMILIES)
+    assert not {s.family for s in sp.train + sp.validation_random} & set(VALIDATION_FAMILIES)
+    train, val = {s.text for s in sp.train}, {s.text for s in sp.validation_random}
+    assert val and not train & val and not (train | val) & {s.text for s in sp.test_random}
+    assert abs(len(val) - 0.05 * (len(train) + len(val))) <= 1
+    # the same samples as without validation sets, split three ways
+    assert sorted(s.text for s in sp.train + sp.validation_random + sp.validation_families) == sorted(s.text for s in plain.train)
+    # every label of every slot is still trained on when both validation sets are held out
+    vocab = Vocabulary.load()
+    for slot in SLOTS:
+        assert {s.labels[slot] for s in sp.train} == set(vocab.classes(slot)), slot
+
+
+def test_a_held_out_family_cannot_be_a_validation_family():
+    samples = CommandGenerator(seed=0).generate(500)
+    with pytest.raises(InputError, match="held-out"):
+        split(samples, validation_families=(HELDOUT_FAMILIES[0],))
 
 
 def test_tokenize_lowercases_and_drops_punctuation():

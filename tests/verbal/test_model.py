@@ -1,15 +1,17 @@
 """The command network, the shipped checkpoint and the task queue."""
 
 import json
+from dataclasses import replace
 
 import pytest
 import torch
 
 from hri.errors import InputError
 from hri.verbal.command import ParsedCommand
-from hri.verbal.model import CommandNet, TokenEncoder, count_parameters
+from hri.verbal.model import CommandEnsemble, CommandNet, TokenEncoder, count_parameters
 from hri.verbal.parser import DEFAULT_CHECKPOINT, CommandParser
 from hri.verbal.queue import CommandQueue
+from hri.verbal.train import TrainConfig, save_checkpoint, train
 
 SLOT_SIZES = {"action": 21, "object": 24, "color": 12, "size": 4, "position": 6, "destination": 11}
 
@@ -28,13 +30,54 @@ def test_forward_gives_one_logit_row_per_command_per_slot(cell, bidirectional):
         assert out[slot].shape == (4, n)
 
 
-def test_padding_does_not_change_the_output():
+@pytest.mark.parametrize("pooling", ["max", "attention"])
+def test_padding_does_not_change_the_output(pooling):
     torch.manual_seed(0)
-    net = CommandNet(20, SLOT_SIZES, hidden_dim=6, embed_dim=8).eval()
+    net = CommandNet(20, SLOT_SIZES, hidden_dim=6, embed_dim=8, pooling=pooling).eval()
     short = net(torch.tensor([[3, 4, 5]]), torch.tensor([3]))
     padded = net(torch.tensor([[3, 4, 5, 0, 0]]), torch.tensor([3]))
     for slot in SLOT_SIZES:
         torch.testing.assert_close(short[slot], padded[slot])
+
+
+def test_unknown_pooling_is_an_input_error():
+    with pytest.raises(InputError, match="pooling"):
+        CommandNet(20, SLOT_SIZES, pooling="mean")
+
+
+def test_ensemble_averages_the_members_log_probabilities():
+    torch.manual_seed(0)
+    members = [CommandNet(20, SLOT_SIZES, hidden_dim=6, embed_dim=8).eval() for _ in range(3)]
+    tokens, lengths = torch.tensor([[3, 4, 5], [6, 7, 0]]), torch.tensor([3, 2])
+    out = CommandEnsemble(members)(tokens, lengths)
+    for slot in SLOT_SIZES:
+        expected = sum(m(tokens, lengths)[slot].log_softmax(-1) for m in members) / 3
+        torch.testing.assert_close(out[slot], expected)
+    assert count_parameters(CommandEnsemble(members)) == 3 * count_parameters(members[0])
+
+
+def test_selection_run_holds_validation_out_and_an_ensemble_checkpoint_round_trips(tmp_path):
+    config = TrainConfig(n_samples=2000, epochs=1, embed_dim=8, hidden_dim=8, ensemble=2, unk_insert=0.5, rotate=0.3,
+                         train_on_validation=False)
+    result = train(config)
+    assert set(result.metrics) == {"validation_random", "validation_families", "random", "heldout_templates"}
+    assert [(h["member"], h["epoch"]) for h in result.history] == [(0, 1), (1, 1)]
+    assert isinstance(result.model, CommandEnsemble)
+    pt, _ = save_checkpoint(result, tmp_path / "p.pt")
+    loaded = CommandParser.load(pt)
+    texts = ["give me the plate", "go left", "put the jar on the table"]
+    assert loaded.parse_many(texts) == CommandParser(result.model, result.encoder, result.classes).parse_many(texts)
+    final = train(TrainConfig(n_samples=2000, epochs=1, embed_dim=8, hidden_dim=8))
+    assert set(final.metrics) == {"random", "heldout_templates"}  # trained on the validation sets
+
+
+def test_same_config_same_weights_with_training_noise():
+    config = TrainConfig(n_samples=1500, epochs=1, embed_dim=8, hidden_dim=8, ensemble=1, unk_insert=0.5, rotate=0.5,
+                         word_dropout=0.2)
+    a, b = train(config).model.state_dict(), train(config).model.state_dict()
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    other = train(replace(config, model_seed=1)).model.state_dict()
+    assert not torch.equal(a["embedding.weight"], other["embedding.weight"])
 
 
 def test_bidirectional_lstm_has_more_parameters_than_unidirectional():

@@ -1,0 +1,21 @@
+"""The `verbal` evaluation suite's text cases: per-family exact match of the held-out families."""
+
+import json
+
+from evaluation.suite import SuiteOptions
+from evaluation.suites.verbal import SUITE
+from hri.verbal.dataset import HELDOUT_FAMILIES
+
+
+def test_quick_text_cases_report_every_held_out_family():
+    options = SuiteOptions(seed=0, quick=True)
+    cases = [c for c in SUITE.cases(options) if c["kind"] == "text"]
+    rows = [SUITE.run_case(c, options) for c in cases]
+    summary = SUITE.summarize(rows, options)
+    assert set(summary["per_family"]) == set(HELDOUT_FAMILIES)
+    assert all(0.0 <= v <= 1.0 for v in summary["per_family"].values())
+    held = next(r for r in rows if r["split"] == "heldout_templates")
+    assert summary["exact_match"]["heldout_templates"] == held["exact"] / held["n"]
+    # the families' exact counts add up to the split's
+    counts = json.loads(held["family_exact"]).values()
+    assert sum(k for k, _ in counts) == held["exact"] and sum(n for _, n in counts) == held["n"]
