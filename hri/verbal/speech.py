@@ -25,6 +25,19 @@ MODEL_RATE = 16000
 EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
 
+def lot_vowel_variants(word: str, pronunciations: list[str]) -> list[str]:
+    """`pronunciations` plus, for a word spelled with "o" but without "a", each one with the
+    American AA replaced by AO: British English says the LOT vowel of box, block or bottle rounded,
+    close to the AO of ball, which the en-us acoustic model otherwise hears as another word."""
+    out = list(pronunciations)
+    if "o" in word and "a" not in word:
+        for phones in pronunciations:
+            rounded = " ".join("AO" if p == "AA" else p for p in phones.split())
+            if rounded not in out:
+                out.append(rounded)
+    return out
+
+
 def arpa_trigram(sentences: Iterable[list[str]], discount: float = 0.5) -> str:
     """ARPA text of a back-off trigram model of token lists (absolute discounting)."""
     c1, c2, c3 = Counter(), Counter(), Counter()
@@ -126,6 +139,7 @@ class SpeechRecognizer:
             pron.setdefault(word, [phones])
         words = {w for s in sentences for w in s}
         self.words = frozenset(w for w in words if w in pron)
+        pron = {w: lot_vowel_variants(w, pron[w]) for w in self.words}
         sentences = [s for s in sentences if all(w in self.words for w in s)]
         if not sentences:
             raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")

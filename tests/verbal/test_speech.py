@@ -8,7 +8,7 @@ import pytest
 
 from evaluation.speech_synth import espeak_available, synthesize
 from hri.errors import InputError
-from hri.verbal.speech import arpa_trigram, load_audio
+from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants
 
 
 @pytest.fixture(scope="module")
@@ -88,3 +88,12 @@ def test_parse_audio_cli_prints_slots_and_transcript(espeak, tmp_path):
     assert result.exit_code == 0, result.output
     row = json.loads(result.stdout)
     assert (row["action"], row["object"]) == ("give", "plate"), row["transcript"]
+
+
+def test_lot_vowel_gets_the_british_rounded_variant():
+    assert lot_vowel_variants("box", ["B AA K S"]) == ["B AA K S", "B AO K S"]
+    assert lot_vowel_variants("bottle", ["B AA T AH L"]) == ["B AA T AH L", "B AO T AH L"]
+    # already there, no AA, or spelled with an "a": unchanged
+    assert lot_vowel_variants("on", ["AA N", "AO N"]) == ["AA N", "AO N"]
+    assert lot_vowel_variants("phone", ["F OW N"]) == ["F OW N"]
+    assert lot_vowel_variants("father", ["F AA DH ER"]) == ["F AA DH ER"]
