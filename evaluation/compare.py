@@ -14,7 +14,9 @@ from hri.errors import InputError
 
 # Sections of summary.json that describe the run, not its results.
 META_SECTIONS = ("run", "gates")
-_LOWER_IS_BETTER = re.compile(r"(err|error|time|_ms|_s$|epsilon|mssd|mspd|wer|cer|loss|latency|miss|false)")
+# Timing keys: a "ms" word (render_ms, ms_per_sample, time_ms_median) or "time".
+_TIMING = re.compile(r"((^|[._])ms([._]|$)|_ms|time)")
+_LOWER_IS_BETTER = re.compile(r"(err|error|time|(^|[._])ms([._]|$)|_ms|_s$|epsilon|mssd|mspd|wer|cer|loss|latency|miss|false)")
 
 
 @dataclass(frozen=True)
@@ -85,7 +87,7 @@ def compare_summaries(a: dict, b: dict, tolerance_pct: float = 5.0, skip_timing:
     fa, fb = flatten_numeric(a), flatten_numeric(b)
     out = []
     for key in sorted(set(fa) | set(fb)):
-        if skip_timing and re.search(r"(_ms|time)", key):
+        if skip_timing and _TIMING.search(key):
             continue
         va, vb = fa.get(key), fb.get(key)
         low = lower_is_better(key)

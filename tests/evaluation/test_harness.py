@@ -246,3 +246,15 @@ def test_compare_flags_direction_aware_regressions(tmp_path):
     assert not any(c.regression for c in compare_summaries(a, slow, 50.0))
     res = cli.invoke(app, ["compare", str(tmp_path / "a"), str(tmp_path / "nowhere")])
     assert isinstance(res.exception, InputError)
+
+
+def test_compare_reads_every_ms_key_as_a_time():
+    from evaluation.compare import compare_summaries, lower_is_better
+
+    for key in ("uoi.facing.knn.ms_per_sample", "fusion.time_ms_median.render_ms", "verbal.parse_ms"):
+        assert lower_is_better(key), key
+    assert not lower_is_better("uoi.speaking.accuracy") and not lower_is_better("gaze.ooi_accuracy")
+    a = {"u": {"ms_per_sample": 0.1, "accuracy": 0.9}}
+    b = {"u": {"ms_per_sample": 0.5, "accuracy": 0.9}}
+    assert [c.key for c in compare_summaries(a, b, 5.0) if c.regression] == ["u.ms_per_sample"]
+    assert [c.key for c in compare_summaries(a, b, 5.0, skip_timing=True)] == ["u.accuracy"]
