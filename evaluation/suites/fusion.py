@@ -305,10 +305,10 @@ def _pose_person(person, world, frame0, case: dict) -> None:
 
 
 def _gaze_calibration(world, person, frame0, case: dict, models: dict) -> dict | None:
-    """The user's own face model and eyes (`hri.gaze.calibrate_face_model`, `calibrate_eyes`, on
-    refined irises) from one frame in which they face and look at the robot, as at the start of an
-    interaction: GazeEstimator keyword arguments, or None when face mesh finds no face."""
-    from hri.gaze import calibrate_eyes, calibrate_face_model, refine_iris, solve_head_pose
+    """The user's own face model and eyes (`hri.gaze.calibrate_user`, on refined irises) from one
+    frame in which they face and look at the robot, as at the start of an interaction:
+    GazeEstimator keyword arguments, or None when face mesh finds no face."""
+    from hri.gaze import calibrate_user, refine_iris
 
     person.set_head(0.0, 0.0)
     person.look_at(frame0.T_world_cam[:3, 3])
@@ -316,11 +316,8 @@ def _gaze_calibration(world, person, frame0, case: dict, models: dict) -> dict |
     faces = models["face"].detect(rgb)
     if not faces:
         return None
-    face = refine_iris(faces[0], rgb)
-    model = calibrate_face_model(face, frame0.K)
-    T = solve_head_pose(model.points, face.points_px[list(model.landmarks), :2], frame0.K)
-    return {"method": "corners", "face_model": model, "eye_calibration": calibrate_eyes(face, frame0.K, T[:3, :3])}
-
+    model, eyes = calibrate_user(refine_iris(faces[0], rgb), frame0.K)
+    return {"method": "corners", "face_model": model, "eye_calibration": eyes}
 
 
 def _within(dist: dict[str, float], theta_d: float) -> list[str]:

@@ -88,8 +88,8 @@ def _place(case: dict):
 def _run(case: dict) -> dict:
     from sim.face_motion import FaceScript
 
-    from hri.gaze import (GazeEstimator, calibrate_eyes, calibrate_face_model, camera_angle_deg, gaze_object,
-                          looks_at_camera, refine_iris, solve_head_pose, theta_d_pixels)
+    from hri.gaze import (GazeEstimator, calibrate_face_model, calibrate_user, camera_angle_deg, gaze_object,
+                          looks_at_camera, refine_iris, theta_d_pixels)
 
     world, person, motion, centres = _place(case)
     cam = world.T_world_cam()[:3, 3]
@@ -123,11 +123,12 @@ def _run(case: dict) -> dict:
         if not faces or (variant != "paper" and calib is None):
             continue
         c0, seq = (calib_refined, refined) if variant == "corners_refined" else (calib, faces)
-        model = {} if variant == "paper" else {"face_model": calibrate_face_model(c0, frame.K)}
-        if variant.startswith("corners"):
-            fm = model["face_model"]
-            T0 = solve_head_pose(fm.points, c0.points_px[list(fm.landmarks), :2], frame.K)
-            model["eye_calibration"] = calibrate_eyes(c0, frame.K, T0[:3, :3])
+        if variant == "paper":
+            model = {}
+        elif variant.startswith("corners"):
+            model = dict(zip(("face_model", "eye_calibration"), calibrate_user(c0, frame.K)))
+        else:
+            model = {"face_model": calibrate_face_model(c0, frame.K)}
         g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(seq)
         err = np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0)))
         row[f"{variant}_error_deg"] = float(err)

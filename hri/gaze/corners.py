@@ -111,3 +111,15 @@ def corner_gaze(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, ca
             n = 1.0
         out[e] = b - np.sqrt(1.0 - n * n) * ray
     return out
+
+
+def calibrate_user(face, K: np.ndarray):
+    """The user's own face model (`hri.gaze.calibrate_face_model`) and eyes (`calibrate_eyes`) from
+    one frame in which they face and look at the camera: (FaceModel, EyeCalibration), the
+    `face_model` and `eye_calibration` of a "corners" GazeEstimator."""
+    from hri.gaze.head_pose import solve_head_pose
+    from hri.gaze.model import calibrate_face_model
+
+    model = calibrate_face_model(face, K)
+    T = solve_head_pose(model.points, np.asarray(face.points_px)[list(model.landmarks), :2], K)
+    return model, calibrate_eyes(face, K, T[:3, :3])

@@ -42,13 +42,12 @@ def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> 
     cv2.fillPoly(mask, [np.round(contour_px - (x0, y0)).astype(np.int32)], 1)
     mask = cv2.dilate(mask, np.ones((2 * r + 1, 2 * r + 1), np.uint8))
     inside = mask > 0
-    lowest = float(mean[inside].min())
+    y, x = np.unravel_index(np.argmin(np.where(inside, mean, np.inf)), mean.shape)
+    lowest = float(mean[y, x])
     # the disc may be smaller than the iris: every position within a small fraction of the
     # brightness range of the lowest one is on the iris; take the centroid of that plateau
     tolerance = NEAR_MINIMUM * (float(np.median(mean[inside])) - lowest)
-    near = (inside & (mean <= lowest + tolerance)).astype(np.uint8)
-    _, labels = cv2.connectedComponents(near)
-    y, x = np.unravel_index(np.argmin(np.where(inside, mean, np.inf)), mean.shape)
+    _, labels = cv2.connectedComponents((inside & (mean <= lowest + tolerance)).astype(np.uint8))
     ys, xs = np.nonzero(labels == labels[y, x])
     return np.array([x0 + xs.mean(), y0 + ys.mean()])
 

@@ -59,7 +59,6 @@ def theta_d_pixels(theta_d_deg: float, K: np.ndarray) -> float:
     return float(np.asarray(K, dtype=np.float64)[0, 0] * np.tan(np.radians(theta_d_deg)))
 
 
-
 def camera_angle_deg(origin_cam: np.ndarray, direction_cam: np.ndarray) -> float:
     """Angle (degrees) between a 3D gaze ray (camera frame, metres) and the line from its origin
     (the eyes) to the camera: 0 when the person looks straight into the robot's camera."""

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hri.errors import InputError
+from hri.landmarks.windows import zoom_windows
 
 N_MESH = 468
 N_WITH_IRIS = 478
@@ -108,10 +109,7 @@ class FaceMeshLandmarker:
         h, w = rgb.shape[:2]
         faces = self._run(rgb, 0, 0, (w, h))
         if not faces and self.zoom_retry:
-            ww, wh = w // 2, h // 2
-            windows = [(x0, y0) for y0 in (0, h // 4, h - wh) for x0 in (0, w // 4, w - ww)]
-            windows.sort(key=lambda c: (c[0] + ww / 2 - w / 2) ** 2 + (c[1] + wh / 2 - h / 2) ** 2)
-            for x0, y0 in windows:
+            for x0, y0, ww, wh in zoom_windows(w, h):
                 faces = self._run(rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h))
                 if faces:
                     break

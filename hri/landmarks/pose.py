@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hri.errors import InputError
+from hri.landmarks.windows import zoom_windows
 from hri.landmarks.types import BodyKeypoints, Keypoint
 
 # BodyKeypoints field -> MediaPipe PoseLandmark index (MediaPipe's LEFT = the person's left).
@@ -166,10 +167,7 @@ class PoseLandmarker:
         if not self.zoom_retry:
             return None, "none"
         h, w = img.shape[:2]
-        ww, wh = w // 2, h // 2
-        windows = [(x0, y0) for y0 in (0, h // 4, h - wh) for x0 in (0, w // 4, w - ww)]
-        windows.sort(key=lambda c: (c[0] + ww / 2 - w / 2) ** 2 + (c[1] + wh / 2 - h / 2) ** 2)
-        for x0, y0 in windows:
+        for x0, y0, ww, wh in zoom_windows(w, h):
             found, mirrored = self._run(np.ascontiguousarray(img[y0:y0 + wh, x0:x0 + ww]))
             if found is not None:
                 return found.shifted(x0, y0), "zoom+mirror" if mirrored else "zoom"
