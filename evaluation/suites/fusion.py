@@ -58,10 +58,10 @@ def _paper_case(case: dict) -> dict:
 # ---- end to end on rendered scenes ------------------------------------------------------------
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
-# image and the objects' centres; objects within THETA_D_DEG of visual angle (50 px at the Kinect's
-# 525 px focal length, about half the spacing of adjacent objects in the gaze layout's image) are
-# gazed at, nearest first.
-THETA_D_DEG = 5.4
+# image and the objects' centres; objects within `hri.gaze.GAZE_CONE_DEG` of visual angle (ours,
+# matched to the gaze error) are gazed at, nearest first. The paper-like threshold, PAPER_THETA_D_DEG
+# (50 px at the Kinect's 525 px focal length), is scored beside it (`e2e_accuracy_paper_theta_d`).
+PAPER_THETA_D_DEG = 5.4
 # Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
 # guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
@@ -332,7 +332,8 @@ def _observe(case: dict, models: dict) -> dict:
     import numpy as np
 
     from hri.fusion import objects_from_detections
-    from hri.gaze import GazeEstimator, camera_angle_deg, gaze_distances, looks_at_camera, refine_iris, theta_d_pixels
+    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, camera_angle_deg, gaze_distances, looks_at_camera, refine_iris,
+                          theta_d_pixels)
     from hri.pointing import object_of_interest
 
     layout = "gaze" if case["cue"] == "gaze" else "pointing"
@@ -351,7 +352,7 @@ def _observe(case: dict, models: dict) -> dict:
     out["detect_ms"] = 1000 * (time.perf_counter() - t)
 
     t = time.perf_counter()
-    out.update(pointed=None, gazed=None, gazed_truth=None, gaze_state=None, pointing_state="no person found")
+    out.update(pointed=None, gazed=None, gazed_paper=None, gazed_truth=None, gaze_state=None, pointing_state="no person found")
     bodies = models["pose"].detect(frame.rgb)
     if bodies:
         gesture = models["pointing"].classify(bodies[0])
@@ -362,7 +363,7 @@ def _observe(case: dict, models: dict) -> dict:
     if case["cue"] == "gaze":
         # the rendered gaze ray projected into the image: what a perfect gaze estimate would find
         truth = person.truth(frame)
-        theta_d = theta_d_pixels(THETA_D_DEG, frame.K)
+        theta_d = theta_d_pixels(GAZE_CONE_DEG, frame.K)
         ends = np.array([truth.gaze_origin_cam, truth.gaze_origin_cam + 0.5 * truth.gaze_dir_cam]) @ frame.K.T
         ends = ends[:, :2] / ends[:, 2:]
         if np.linalg.norm(ends[1] - ends[0]) > 1.0:  # (a look into the camera projects to a point)
@@ -376,6 +377,7 @@ def _observe(case: dict, models: dict) -> dict:
             dist = gaze_distances(gaze.origin_px, gaze.direction_px, {o.id: o.center_px for o in out["objects"]})
             mutual = looks_at_camera(gaze.origin_cam, gaze.direction_cam)  # a look at the robot picks no object
             out["gazed"] = None if mutual else _within(dist, theta_d) or None
+            out["gazed_paper"] = None if mutual else _within(dist, theta_d_pixels(PAPER_THETA_D_DEG, frame.K)) or None
             out["gaze_state"] = (f"camera:{camera_angle_deg(gaze.origin_cam, gaze.direction_cam):.0f}deg "
                                  + " ".join(f"{n}:{dist[n]:.0f}px" for n in sorted(dist, key=dist.get)))
     out["cues_ms"] = 1000 * (time.perf_counter() - t)
@@ -421,8 +423,11 @@ def _e2e_case(case: dict, options: SuiteOptions) -> dict:
     from_text = Fuser().fuse(objects, models["parser"].parse(case["command"]), pointed, gazed)
     # the alternative policy: a gaze that contradicts speech asks instead of winning
     asking = Fuser(gaze_conflict="ask").fuse(objects, parsed, pointed, gazed)
+    # the paper's narrow gaze threshold instead of our cone
+    paper_theta = Fuser().fuse(objects, parsed, pointed, seen["gazed_paper"])
 
     got, got_text, got_ask = _outcome(result), _outcome(from_text), _outcome(asking)
+    got_paper_theta = _outcome(paper_theta)
     return {
         "case_id": case["case_id"], "kind": "e2e", "cue": case["cue"], "target": case["target"], "command": case["command"],
         "voice": case["voice"],
@@ -433,6 +438,7 @@ def _e2e_case(case: dict, options: SuiteOptions) -> dict:
         "truth": case["truth"], "ambiguous": case["truth"] == "feedback", "got": got,
         "correct": got == case["truth"], "got_from_text": got_text, "correct_from_text": got_text == case["truth"],
         "got_gaze_ask": got_ask, "correct_gaze_ask": got_ask == case["truth"],
+        "got_paper_theta_d": got_paper_theta, "correct_paper_theta_d": got_paper_theta == case["truth"],
         "decided_by": None if isinstance(result, Feedback) else result.decided_by,
         "reason": result.reason if isinstance(result, Feedback) else "; ".join(result.conflicts) or None,
         **{k: round(seen[k], 1) for k in ("render_ms", "detect_ms", "cues_ms")},
@@ -479,6 +485,8 @@ class FusionSuite:
                 "e2e_accuracy_gaze_ask": rate(r["correct_gaze_ask"] for r in clear),
                 "ambiguity_detected_rate_gaze_ask": rate(r["got_gaze_ask"] == "feedback" for r in ambiguous),
                 "wrong_guess_rate_gaze_ask": rate(_guessed_wrong(r["got_gaze_ask"], r["truth"]) for r in e2e),
+                "e2e_accuracy_paper_theta_d": rate(r["correct_paper_theta_d"] for r in clear),
+                "wrong_guess_rate_paper_theta_d": rate(_guessed_wrong(r["got_paper_theta_d"], r["truth"]) for r in e2e),
                 "e2e_cases": len(clear),
                 "e2e_ambiguous_cases": len(ambiguous),
                 "e2e_accuracy_by_cue": {cue: rate(r["correct"] for r in clear if r["cue"] == cue)
@@ -497,6 +505,8 @@ class FusionSuite:
         return summary
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
+        from hri.gaze import GAZE_CONE_DEG
+
         lines = [
             "## Fusion (paper Sections 4.4-4.5, Tables 6-8)", "",
             f"Paper scenarios: **{summary['paper_scenarios_passed']}/{summary['paper_scenarios_total']}** pass with the "
@@ -524,7 +534,7 @@ class FusionSuite:
                 f"(voices {', '.join(sorted({r['voice'] for r in e2e}))}), "
                 "transcribed by pocketsphinx, parsed by the shipped parser; objects come from SIFT detection, the "
                 "pointed object from MediaPipe pose + Algorithm 3, the gazed objects from MediaPipe face mesh + "
-                f"Algorithm 4 (every object within {THETA_D_DEG} deg of visual angle of the gaze line projected onto the image, nearest first; "
+                f"Algorithm 4 (every object within {GAZE_CONE_DEG:.0f} deg of visual angle, `hri.gaze.GAZE_CONE_DEG`, of the gaze line projected onto the image, nearest first; "
                 "none when the gaze is a look at the robot, `hri.gaze.looks_at_camera`).", "",
                 f"- accuracy on unambiguous scenes: **{pct(summary['e2e_accuracy'])}** of {summary['e2e_cases']} "
                 f"(with the command text instead of the transcript: {pct(summary['e2e_accuracy_from_text'])}); "
@@ -535,6 +545,8 @@ class FusionSuite:
                 f"- with `Fuser(gaze_conflict=\"ask\")` (a gaze that contradicts speech asks instead of winning): "
                 f"accuracy {pct(summary['e2e_accuracy_gaze_ask'])}, ambiguity answered "
                 f"{pct(summary['ambiguity_detected_rate_gaze_ask'])}, guesses {pct(summary['wrong_guess_rate_gaze_ask'])}",
+                f"- with the paper-like gaze threshold ({PAPER_THETA_D_DEG} deg, 50 px at 525 px focal length) instead of our cone: "
+                f"accuracy {pct(summary['e2e_accuracy_paper_theta_d'])}, guesses {pct(summary['wrong_guess_rate_paper_theta_d'])}",
                 f"- transcripts exactly right: {pct(summary['transcript_exact_rate'])}; all four objects detected: "
                 f"{pct(summary['detection_all_found_rate'])}; pointed object right: {pct(summary['pointing_object_accuracy'])}; "
                 f"gazed object right: {pct(summary['gaze_object_accuracy'])} (from the rendered true gaze ray: "

@@ -2,13 +2,17 @@
 
 A rendered mannequin 0.65-1.0 m from the robot's head camera, the C920 webcam the paper used for
 this module (1920x1080), looks at one of four objects standing in a row in front of and below its
-face (the head turning part of the way, the eyes finishing), or at the robot's camera (no object).
+face (the head turning part of the way, the eyes finishing), at the robot's camera, or away (up
+and to one side, near no object; these two expect no object).
 MediaPipe face mesh reads every frame; the gaze is voted over n = 5 frames (Eq. 17) and scored
 against the mannequin's true eye rays. Variants: Algorithm 4 with the generic face model
 ("paper"), and with a face model calibrated on one frame in which the person looks at the camera
 ("paper_calibrated", "sphere_calibrated"); the iris read against the eye corners with the eyes
 calibrated on that frame and only the head rotation used ("corners_calibrated"), and the same on
-iris centres refined on the image (`hri.gaze.refine_iris`, "corners_refined").
+iris centres refined on the image (`hri.gaze.refine_iris`, "corners_refined"). The gazed object:
+the paper's rule (nearest object within theta_d = 45 px at 525 px focal length of the image gaze
+line, `ooi_accuracy_paper`) and the same rule with our cone `hri.gaze.GAZE_CONE_DEG`
+(`ooi_accuracy`); a look within `MUTUAL_GAZE_DEG` of the camera picks no object in both.
 """
 
 from __future__ import annotations
@@ -27,10 +31,11 @@ LATERAL_M = (-0.3, -0.1, 0.1, 0.3)  # object centres beside the face, + = image 
 AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot) and below the eyes
 N_FRAMES = 5
 HEAD_FRACTION = (0.5, 0.9)  # the head turns this part of the way to the target, the eyes finish
-THETA_D_DEG = 4.9  # 2D: object centre within this visual angle (45 px at a 525 px focal length) of the image gaze line
+THETA_D_DEG = 4.9  # the paper's 2D rule: object centre within this visual angle (45 px at 525 px focal length) of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
 VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined")
-TARGETS = (*OBJECTS, "camera")
+AWAY_M = (0.15, 0.30)  # "away": a point 0.28 m ahead of the eyes, this far to one side and above them (no object near)
+TARGETS = (*OBJECTS, "camera", "away")
 
 _CACHE: dict = {}
 
@@ -75,7 +80,8 @@ def _place(case: dict):
     toward /= np.linalg.norm(toward)
     image_right = np.cross([0.0, 0.0, 1.0], toward)  # horizontal, to the right as the robot sees it
     R = np.column_stack([image_right, [0.0, 0.0, 1.0], toward])  # object x right, y up, z to the robot
-    centres = {}
+    side = 1.0 if case["seed"] % 2 else -1.0
+    centres = {"away": eyes + AHEAD_M * toward + side * AWAY_M[0] * image_right + np.array([0.0, 0.0, AWAY_M[1]])}
     for name, lateral in zip(OBJECTS, LATERAL_M):
         c = eyes + AHEAD_M * toward + lateral * image_right - np.array([0.0, 0.0, BELOW_M])
         T = np.eye(4)
@@ -88,12 +94,13 @@ def _place(case: dict):
 def _run(case: dict) -> dict:
     from sim.face_motion import FaceScript
 
-    from hri.gaze import (GazeEstimator, calibrate_face_model, calibrate_user, camera_angle_deg, gaze_object,
-                          looks_at_camera, refine_iris, theta_d_pixels)
+    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, calibrate_face_model, calibrate_user, camera_angle_deg,
+                          gaze_distances, gaze_object, looks_at_camera, refine_iris, theta_d_pixels)
 
     world, person, motion, centres = _place(case)
     cam = world.T_world_cam()[:3, 3]
     target = cam if case["target"] == "camera" else centres[case["target"]]
+    del centres["away"]
     row = {"case_id": case["case_id"], "target": case["target"], "distance_m": case["distance_m"],
            "head_fraction": case["head_fraction"]}
     mesh = _landmarker()
@@ -116,10 +123,10 @@ def _run(case: dict) -> dict:
     centres_px = {n: c[:2] / c[2] for n, c in centres_px.items()}
     eye_in_head = np.degrees(np.arccos(np.clip(t.gaze_dir_cam @ person.truth(frame).T_cam_head[:3, 0], -1, 1)))
     row.update(detected_frames=len(faces), calibrated=calib is not None, eye_in_head_deg=float(eye_in_head))
-    expected = None if case["target"] == "camera" else case["target"]
+    expected = None if case["target"] in ("camera", "away") else case["target"]
     for variant in VARIANTS:
-        row.update({f"{variant}_error_deg": None, f"{variant}_ooi_2d": None, f"{variant}_ooi_3d": None,
-                    f"{variant}_camera_angle_deg": None})
+        row.update({f"{variant}_error_deg": None, f"{variant}_ooi_2d": None, f"{variant}_ooi_cone": None,
+                    f"{variant}_ooi_3d": None, f"{variant}_nearest": None, f"{variant}_nearest_deg": None, f"{variant}_camera_angle_deg": None})
         if not faces or (variant != "paper" and calib is None):
             continue
         c0, seq = (calib_refined, refined) if variant == "corners_refined" else (calib, faces)
@@ -136,6 +143,11 @@ def _run(case: dict) -> dict:
         mutual = looks_at_camera(g.origin_cam, g.direction_cam)  # a look at the robot gazes at no object
         row[f"{variant}_ooi_2d"] = (None if mutual else gaze_object(g.origin_px, g.direction_px, centres_px,
                                                                     theta_d_pixels(THETA_D_DEG, frame.K))) or "none"
+        row[f"{variant}_ooi_cone"] = (None if mutual else gaze_object(g.origin_px, g.direction_px, centres_px,
+                                                                      theta_d_pixels(GAZE_CONE_DEG, frame.K))) or "none"
+        dist = gaze_distances(g.origin_px, g.direction_px, centres_px)
+        row[f"{variant}_nearest"] = min(dist, key=dist.get)
+        row[f"{variant}_nearest_deg"] = float(np.degrees(np.arctan(min(dist.values()) / frame.K[0, 0])))
         row[f"{variant}_ooi_3d"] = (None if mutual else gaze_object(g.origin_cam, g.direction_cam, centres_cam, THETA_D_M)) or "none"
     row["expected"] = expected or "none"
     return row
@@ -161,12 +173,16 @@ class GazeSuite:
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
         out = {}
         for v in VARIANTS:
-            errs = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None]
+            # the angular error over looks at objects and the camera, as before the looks away were added
+            errs = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] != "away"]
+            away = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] == "away"]
             scored = [r for r in rows if r[f"{v}_ooi_3d"] is not None]
             out[v] = {
                 "angular_error_deg_median": float(np.median(errs)) if errs else None,
                 "angular_error_deg_mean": float(np.mean(errs)) if errs else None,
+                "angular_error_deg_median_away": float(np.median(away)) if away else None,
                 "ooi_accuracy_2d": float(np.mean([r[f"{v}_ooi_2d"] == r["expected"] for r in scored])) if scored else None,
+                "ooi_accuracy_cone": float(np.mean([r[f"{v}_ooi_cone"] == r["expected"] for r in scored])) if scored else None,
                 "ooi_accuracy_3d": float(np.mean([r[f"{v}_ooi_3d"] == r["expected"] for r in scored])) if scored else None,
                 "cases": len(scored),
             }
@@ -174,36 +190,40 @@ class GazeSuite:
         if ranked:
             best = min(ranked, key=lambda v: out[v]["angular_error_deg_median"])
             out.update(method=best, angular_error_deg_median=out[best]["angular_error_deg_median"],
-                       ooi_accuracy=max(out[best]["ooi_accuracy_2d"], out[best]["ooi_accuracy_3d"]))
+                       ooi_accuracy=out[best]["ooi_accuracy_cone"], ooi_accuracy_paper=out[best]["ooi_accuracy_2d"])
         out["cases"] = len(rows)
         out["median_eye_in_head_deg"] = float(np.median([r["eye_in_head_deg"] for r in rows])) if rows else None
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
-        from hri.gaze import MUTUAL_GAZE_DEG
+        from hri.gaze import GAZE_CONE_DEG, MUTUAL_GAZE_DEG
 
         lines = ["## Gaze (`gaze`)", "",
                  f"A mannequin 0.65-1.0 m from the robot's C920 webcam (1920x1080) looks at one of {len(OBJECTS)} objects in a row in front of and below its "
-                 "face, or at the camera; its head turns 50-90 % of the way, its eyes finish (median eye-in-head angle "
+                 "face, at the camera, or away (up and to one side); its head turns 50-90 % of the way, its eyes finish (median eye-in-head angle "
                  f"{summary.get('median_eye_in_head_deg', float('nan')):.1f} deg). Gaze voted over {N_FRAMES} frames (Eq. 17). "
-                 f"OOI: nearest object centre within {THETA_D_DEG} deg of visual angle of the image gaze line (2D, the paper's) or within "
+                 f"OOI: nearest object centre within {THETA_D_DEG} deg of visual angle of the image gaze line (2D, the paper's theta_d), "
+                 f"within {GAZE_CONE_DEG:.0f} deg (2D, our cone, `hri.gaze.GAZE_CONE_DEG`: the headline `gaze.ooi_accuracy`), or within "
                  f"{THETA_D_M} m of the 3D gaze ray; none when the gaze is within {MUTUAL_GAZE_DEG:.0f} deg of the camera "
-                 "(mutual gaze, `hri.gaze.looks_at_camera`; not the paper's), which is what is expected when looking at the camera.", "",
-                 "| variant | median angular error (deg) | mean (deg) | OOI accuracy 2D | OOI accuracy 3D | cases |",
-                 "|---|---|---|---|---|---|"]
+                 "(mutual gaze, `hri.gaze.looks_at_camera`; not the paper's). Looks at the camera and away expect no object. "
+                 "Angular errors are over the looks at objects and the camera; the looks away have their own median.", "",
+                 "| variant | median angular error (deg) | mean (deg) | median, looks away (deg) | OOI paper theta_d | OOI our cone | OOI 3D | cases |",
+                 "|---|---|---|---|---|---|---|---|"]
         for v in VARIANTS:
             s = summary.get(v, {})
             if s.get("angular_error_deg_median") is None:
                 continue
+            away = s.get("angular_error_deg_median_away")
             lines.append(f"| {v} | {s['angular_error_deg_median']:.1f} | {s['angular_error_deg_mean']:.1f} | "
-                         f"{100 * s['ooi_accuracy_2d']:.0f} % | {100 * s['ooi_accuracy_3d']:.0f} % | {s['cases']} |")
-        lines += ["", "| case | expected | " + " | ".join(f"{v} err / 2D / 3D" for v in VARIANTS) + " |",
+                         f"{'-' if away is None else f'{away:.1f}'} | {100 * s['ooi_accuracy_2d']:.0f} % | "
+                         f"{100 * s['ooi_accuracy_cone']:.0f} % | {100 * s['ooi_accuracy_3d']:.0f} % | {s['cases']} |")
+        lines += ["", "| case | expected | " + " | ".join(f"{v} err / paper / cone / 3D" for v in VARIANTS) + " |",
                   "|---|---|" + "---|" * len(VARIANTS)]
         for r in rows:
             cells = []
             for v in VARIANTS:
                 e = r[f"{v}_error_deg"]
-                cells.append("-" if e is None else f"{e:.0f} / {r[f'{v}_ooi_2d']} / {r[f'{v}_ooi_3d']}")
+                cells.append("-" if e is None else f"{e:.0f} / {r[f'{v}_ooi_2d']} / {r[f'{v}_ooi_cone']} / {r[f'{v}_ooi_3d']}")
             lines.append(f"| {r['case_id']} | {r['expected']} | " + " | ".join(cells) + " |")
         return "\n".join(lines) + "\n"
 

@@ -10,6 +10,12 @@ from hri.errors import InputError
 # an object. Chosen on the gaze suite's validation seeds 1 and 2 (corners_refined): looks into the
 # camera came out at 0.6-9.7 deg, looks at objects at 31.6 deg and more.
 MUTUAL_GAZE_DEG = 15.0
+# Our acceptance cone for the nearest-object rule (the paper's theta_d is 45 px, about 5 deg at
+# 525 px focal length): matched to the gaze error (median 11-13 deg on validation) instead of a
+# pointing-like precision. Chosen on validation seeds 1 and 2 of the gaze suite (object 0.97, looks
+# at the camera and away 1.0 from 14 deg up) and of the fusion suite's gaze layout (0.93 from 16
+# deg up), the smallest angle on both plateaus; looks away came out 22 deg and more from every object.
+GAZE_CONE_DEG = 16.0
 
 
 def gaze_distances(origin: np.ndarray, direction: np.ndarray, centers: dict[str, np.ndarray]) -> dict[str, float]:

@@ -26,7 +26,7 @@ def _e2e_row(cue, truth, got, got_text=None):
             "pointed": None, "gaze_state": None, "gazed": None, "gazed_truth": None, "truth": truth, "ambiguous": truth == "feedback",
             "got": got, "correct": got == truth, "got_from_text": got_text or got,
             "correct_from_text": (got_text or got) == truth, "got_gaze_ask": got, "correct_gaze_ask": got == truth,
-            "reason": None, "render_ms": 1.0, "detect_ms": 1.0,
+            "got_paper_theta_d": got, "correct_paper_theta_d": got == truth, "reason": None, "render_ms": 1.0, "detect_ms": 1.0,
             "cues_ms": 1.0, "speech_ms": 1.0, "fuse_ms": 1.0}
 
 
