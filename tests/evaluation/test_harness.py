@@ -254,6 +254,7 @@ def test_compare_reads_every_ms_key_as_a_time():
     for key in ("uoi.facing.knn.ms_per_sample", "fusion.time_ms_median.render_ms", "verbal.parse_ms"):
         assert lower_is_better(key), key
     assert not lower_is_better("uoi.speaking.accuracy") and not lower_is_better("gaze.ooi_accuracy")
+    assert lower_is_better("fusion.wrong_guess_rate") and lower_is_better("uoi.scenarios_failed")
     a = {"u": {"ms_per_sample": 0.1, "accuracy": 0.9}}
     b = {"u": {"ms_per_sample": 0.5, "accuracy": 0.9}}
     assert [c.key for c in compare_summaries(a, b, 5.0) if c.regression] == ["u.ms_per_sample"]
