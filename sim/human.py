@@ -15,7 +15,9 @@ Joints (hinges, radians): `head_yaw` (about z, + turns to the person's left), `h
 straight), `{l,r}_wrist` (flexion), `{l,r}_eye_yaw`, `{l,r}_eye_pitch` (+ looks down),
 `{l,r}_upper_lid` (follows the eye's pitch; set with the eyes), `jaw` (+ opens). The person never
 collides and is posed kinematically (no physics). The eyes (24 mm eyeballs, 11.7 mm irises with a
-dark limbal ring, 3.6 mm pupils) sit between eyelids that leave an almond opening.
+dark limbal ring, 3.6 mm pupils) show through almond openings about 30 x 10 mm with fixed corners
+in a face surface shaped like a person's around the eyes (`sim.face_mask`): an ellipsoid head with
+eyeballs stuck on it read to MediaPipe as domes, its eye corners landing on the lids.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 
 from sim.camera import project  # noqa: E402
 from sim.errors import SceneError  # noqa: E402
+from sim.face_mask import FaceMaskShape, face_mask, surface_x  # noqa: E402
 
 # Mannequin dimensions for a 1.75 m person (metres, person frame); scaled by height_m / 1.75.
 _REF_HEIGHT = 1.75
@@ -40,19 +43,24 @@ HIP_Z, HIP_Y = 0.92, 0.09
 NECK_TOP_Z = 1.50
 UPPER_ARM, FOREARM = 0.29, 0.26
 JAW_MAX_RAD = np.deg2rad(22.0)
-EYE_X, EYE_Z, EYE_RADIUS = 0.078, 0.135, 0.012  # eyeball centre in the head frame, radius (24 mm eyeball)
+EYE_X, EYE_Y, EYE_Z, EYE_RADIUS = 0.088, 0.031, 0.135, 0.012  # eyeball centre in the head frame, radius (24 mm eyeball)
 IRIS_RADIUS = 0.00585  # 11.7 mm iris (with a dark limbal ring to 13.2 mm), 3.6 mm pupil
 PUPIL_X = 0.0122  # the pupil's front surface along the eye's optical axis from the eyeball centre
-# Eyelid caps (lid, part, colour (None = skin), sphere radius, cut-plane normal, offset) in the eye
-# frame (x forward, z up): the upper lid covers the top of the iris, a dark lid line shows below its
-# edge. The upper lid turns about the eye's pitch axis by UPPER_LID_FOLLOW of the eye's pitch (real
-# upper lids follow the gaze up and down), never with the eye's yaw; the lower lid stays put.
+# Upper-lid caps (part, colour (None = skin), sphere radius, cut-plane normal, offset) in the eye
+# frame (x forward, z up), under the face surface: the lid covers the top of the iris, a dark lid
+# line shows below its edge. It turns about the eye's pitch axis by UPPER_LID_FOLLOW of the eye's
+# pitch (real upper lids follow the gaze up and down), never with the eye's yaw; the lower lid is
+# the face surface's (fixed).
 _LID_CAPS = (
-    ("upper", "upper_lid", None, 0.0127, (-0.45, 0.0, 0.893), -0.0016),
-    ("upper", "lid_line", (0.06, 0.04, 0.03, 1.0), 0.0125, (-0.45, 0.0, 0.893), -0.0024),
-    ("lower", "lower_lid", None, 0.0127, (-0.30, 0.0, -0.954), 0.0028),
+    ("upper_lid", None, 0.0127, (-0.45, 0.0, 0.893), -0.0016),
+    ("lid_line", (0.06, 0.04, 0.03, 1.0), 0.0125, (-0.45, 0.0, 0.893), -0.0024),
 )
 UPPER_LID_FOLLOW = 0.6
+# The moving upper lid spans this far either side of the eye's centre; beyond, toward the corners,
+# the opening's fixed margin bounds the eye (lids are anchored at the corners, so the corners stay
+# put and show the white of the eye when the gaze drops).
+UPPER_LID_HALF_WIDTH = 0.0105
+CANTHUS_SIZE = (0.0077, 0.016, 0.0085)  # semi-axes of the white filling the opening's corners
 BENT_ELBOW_DEG = 75.0
 
 ARM_PRESETS = ("not_pointing", "extended_outward", "extended_across", "bent_outward", "bent_across", "straight")
@@ -64,7 +72,7 @@ FACE_POINTS = (
     "nose_tip", "chin", "left_eye_outer", "right_eye_outer", "left_mouth_corner", "right_mouth_corner",
 )
 # Extra 3D points reported in the ground truth (no MediaPipe counterpart needed).
-EXTRA_POINTS = ("neck", "head_centre", "left_eye", "right_eye", "left_index_tip", "right_index_tip")
+EXTRA_POINTS = ("neck", "head_centre", "left_eye", "right_eye", "left_eye_inner", "right_eye_inner", "left_index_tip", "right_index_tip")
 
 
 @dataclass
@@ -148,7 +156,7 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
     hair, shoes = list(person.hair_rgba), list(person.shoes_rgba)
     white, iris, pupil = [0.93, 0.92, 0.89, 1], [0.36, 0.22, 0.10, 1], [0.02, 0.02, 0.02, 1]
     limbus = [0.10, 0.06, 0.03, 1]
-    lips, dark, brow = [0.65, 0.25, 0.25, 1], [0.15, 0.02, 0.03, 1], [0.12, 0.08, 0.05, 1]
+    lips, dark, brow_rgba = [0.65, 0.25, 0.25, 1], [0.15, 0.02, 0.03, 1], [0.12, 0.08, 0.05, 1]
     teeth = [0.95, 0.95, 0.9, 1]
 
     def v(*xyz: float) -> list[float]:
@@ -170,11 +178,15 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
             g.pos = v(*(pos or (0, 0, 0)))
         return g
 
-    def add_cap(body, part, rgba, radius, normal, offset, centre=(0.0, 0.0, 0.0)):
-        """A mesh geom: the spherical cap {|p| <= radius, p . normal >= offset} about `centre` (body frame)."""
+    def add_cap(body, part, rgba, radius, normal, offset, half_width=None):
+        """A mesh geom: the spherical cap {|p| <= radius, p . normal >= offset} (body frame), cut to
+        |p_y| <= half_width when given."""
         mesh = spec.add_mesh()
         mesh.name = f"{n}/{part}"
-        mesh.uservert = ((_cap_vertices(radius, normal, offset) + centre) * s).ravel().tolist()
+        pts = _cap_vertices(radius, normal, offset)
+        if half_width is not None:
+            pts[:, 1] = np.clip(pts[:, 1], -half_width, half_width)
+        mesh.uservert = (np.unique(np.round(pts, 9), axis=0) * s).ravel().tolist()
         geom(body, part, mujoco.mjtGeom.mjGEOM_MESH, rgba, size=(0, 0, 0)).meshname = mesh.name
 
     def site(body, part, pos):
@@ -238,13 +250,27 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
     geom(head, "nose", C, skin, size=(0.011,), fromto=(0.091, 0, 0.128, 0.108, 0, 0.098))
     site(head, "nose_tip", (0.119, 0, 0.098))
     site(head, "head_centre", (0, 0, 0.12))
+    # The face around the eyes: lids draped over the eyeballs, level with brow and nose bridge,
+    # with an almond opening per eye (`sim.face_mask`).
+    mask = FaceMaskShape(cranium_centre=(0.0, 0.0, 0.12), cranium_axes=(0.095, 0.08, 0.105),
+                         eye=(EYE_X, EYE_Y, EYE_Z), eye_radius=EYE_RADIUS)
+    verts, tris = face_mask(mask)
+    face_mesh = spec.add_mesh()
+    face_mesh.name = f"{n}/face"
+    face_mesh.uservert = (verts * s).ravel().tolist()
+    face_mesh.userface = tris.ravel().tolist()
+    face_mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_SHELL
+    geom(head, "face", mujoco.mjtGeom.mjGEOM_MESH, skin, size=(0, 0, 0)).meshname = face_mesh.name
     for side, y in (("left", 1.0), ("right", -1.0)):
         geom(head, f"{side}_ear", E, skin, size=(0.013, 0.009, 0.028), pos=(0.008, y * 0.081, 0.122))
-        geom(head, f"{side}_brow", C, brow, size=(0.0042,),
-             fromto=(0.089, y * 0.017, 0.158, 0.082, y * 0.049, 0.161))
-        site(head, f"{side}_eye_outer", (0.084, y * 0.045, 0.135))
+        along = np.linspace(0.0, 1.0, 9)
+        brow_x = float(surface_x(mask, y * (0.017 + 0.032 * along), 0.158 + 0.003 * along).max()) - 0.0015
+        geom(head, f"{side}_brow", C, brow_rgba, size=(0.0042,), fromto=(brow_x, y * 0.017, 0.158, brow_x, y * 0.049, 0.161))
+        for corner, dy in (("outer", mask.outer_corner), ("inner", -mask.inner_corner)):
+            cy, cz = EYE_Y + dy, EYE_Z + mask.corner_rise * dy
+            site(head, f"{side}_eye_{corner}", (float(surface_x(mask, cy, cz)), y * cy, cz))
         site(head, f"{side}_mouth_corner", (0.086, y * 0.024, 0.066))
-        eye = body(head, f"{side}_eye", (EYE_X, y * 0.031, EYE_Z))
+        eye = body(head, f"{side}_eye", (EYE_X, y * EYE_Y, EYE_Z))
         hinge(eye, f"{side[0]}_eye_yaw", (0, 0, 1), -0.8, 0.8)
         hinge(eye, f"{side[0]}_eye_pitch", (0, 1, 0), -0.8, 0.8)
         geom(eye, f"{side}_sclera", S, white, size=(EYE_RADIUS, 0, 0))
@@ -252,14 +278,16 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
         for part, rgba, radius, half_width in (("limbus", limbus, 0.01210, 0.0066),
                                                ("iris", iris, 0.01215, IRIS_RADIUS), ("pupil", pupil, PUPIL_X, 0.0018)):
             add_cap(eye, f"{side}_{part}", rgba, radius, (1.0, 0.0, 0.0), np.sqrt(radius**2 - half_width**2))
-        site(head, f"{side}_eye", (EYE_X, y * 0.031, EYE_Z))
-        # Eyelids around the eyeball leave an almond opening in which the iris slides.
-        upper = body(head, f"{side}_upper_lid", (EYE_X, y * 0.031, EYE_Z))
+        # White of the eye in the opening's corners, past the eyeball's outline (fixed in the head):
+        # flat enough to stay behind the eyeball within 10.5 mm of its centre (the iris, up to 30
+        # deg of eye rotation), reaching in front of the head's surface at the corners.
+        geom(head, f"{side}_canthus", E, white, size=CANTHUS_SIZE, pos=(EYE_X, y * EYE_Y, EYE_Z))
+        site(head, f"{side}_eye", (EYE_X, y * EYE_Y, EYE_Z))
+        # The upper lid, under the face surface, follows the eye's pitch inside the opening.
+        upper = body(head, f"{side}_upper_lid", (EYE_X, y * EYE_Y, EYE_Z))
         hinge(upper, f"{side[0]}_upper_lid", (0, 1, 0), -0.8, 0.8)
-        for lid, part, rgba, radius, normal, offset in _LID_CAPS:
-            on_head = lid == "lower"
-            add_cap(head if on_head else upper, f"{side}_{part}", skin if rgba is None else rgba, radius, normal, offset,
-                    centre=(EYE_X, y * 0.031, EYE_Z) if on_head else (0.0, 0.0, 0.0))
+        for part, rgba, radius, normal, offset in _LID_CAPS:
+            add_cap(upper, f"{side}_{part}", skin if rgba is None else rgba, radius, normal, offset, UPPER_LID_HALF_WIDTH)
     jaw = body(head, "jaw", (0.0, 0, 0.075))
     hinge(jaw, "jaw", (0, 1, 0), 0.0, float(JAW_MAX_RAD))
     geom(jaw, "jaw", E, skin, size=(0.064, 0.063, 0.042), pos=(0.028, 0, -0.030))

@@ -305,10 +305,10 @@ def _pose_person(person, world, frame0, case: dict) -> None:
 
 
 def _gaze_calibration(world, person, frame0, case: dict, models: dict) -> dict | None:
-    """The user's own face model and eyes (`hri.gaze.calibrate_user`, on refined irises) from one
+    """The user's own face model and eyes (`hri.gaze.calibrate_user`, on refined irises and eye corners) from one
     frame in which they face and look at the robot, as at the start of an interaction:
     GazeEstimator keyword arguments, or None when face mesh finds no face."""
-    from hri.gaze import calibrate_user, refine_iris
+    from hri.gaze import calibrate_user, refine_eyes
 
     person.set_head(0.0, 0.0)
     person.look_at(frame0.T_world_cam[:3, 3])
@@ -316,7 +316,7 @@ def _gaze_calibration(world, person, frame0, case: dict, models: dict) -> dict |
     faces = models["face"].detect(rgb)
     if not faces:
         return None
-    model, eyes = calibrate_user(refine_iris(faces[0], rgb), frame0.K)
+    model, eyes = calibrate_user(refine_eyes(faces[0], rgb), frame0.K)
     return {"method": "corners", "face_model": model, "eye_calibration": eyes}
 
 
@@ -332,7 +332,7 @@ def _observe(case: dict, models: dict) -> dict:
     import numpy as np
 
     from hri.fusion import objects_from_detections
-    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, camera_angle_deg, gaze_distances, looks_at_camera, refine_iris,
+    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, camera_angle_deg, gaze_distances, looks_at_camera, refine_eyes,
                           theta_d_pixels)
     from hri.pointing import object_of_interest
 
@@ -373,7 +373,7 @@ def _observe(case: dict, models: dict) -> dict:
         out["gaze_state"] = "no face found"
         if faces:
             estimator = GazeEstimator(frame.K, **calibration) if calibration else GazeEstimator(frame.K)
-            gaze = estimator.estimate(refine_iris(faces[0], frame.rgb))
+            gaze = estimator.estimate(refine_eyes(faces[0], frame.rgb))
             dist = gaze_distances(gaze.origin_px, gaze.direction_px, {o.id: o.center_px for o in out["objects"]})
             mutual = looks_at_camera(gaze.origin_cam, gaze.direction_cam)  # a look at the robot picks no object
             out["gazed"] = None if mutual else _within(dist, theta_d) or None

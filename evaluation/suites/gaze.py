@@ -9,7 +9,7 @@ against the mannequin's true eye rays. Variants: Algorithm 4 with the generic fa
 ("paper"), and with a face model calibrated on one frame in which the person looks at the camera
 ("paper_calibrated", "sphere_calibrated"); the iris read against the eye corners with the eyes
 calibrated on that frame and only the head rotation used ("corners_calibrated"), and the same on
-iris centres refined on the image (`hri.gaze.refine_iris`, "corners_refined"). The gazed object:
+iris centres and eye corners refined on the image (`hri.gaze.refine_eyes`, "corners_refined"). The gazed object:
 the paper's rule (nearest object within theta_d = 45 px at 525 px focal length of the image gaze
 line, `ooi_accuracy_paper`) and the same rule with our cone `hri.gaze.GAZE_CONE_DEG`
 (`ooi_accuracy`); a look within `MUTUAL_GAZE_DEG` of the camera picks no object in both.
@@ -95,7 +95,7 @@ def _run(case: dict) -> dict:
     from sim.face_motion import FaceScript
 
     from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, calibrate_face_model, calibrate_user, camera_angle_deg,
-                          gaze_distances, gaze_object, looks_at_camera, refine_iris, theta_d_pixels)
+                          gaze_distances, gaze_object, looks_at_camera, refine_eyes, theta_d_pixels)
 
     world, person, motion, centres = _place(case)
     cam = world.T_world_cam()[:3, 3]
@@ -106,7 +106,7 @@ def _run(case: dict) -> dict:
     mesh = _landmarker()
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
     calib = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
-    calib_refined = None if calib is None else refine_iris(calib, frame.rgb)
+    calib_refined = None if calib is None else refine_eyes(calib, frame.rgb)
     head_point = cam + case["head_fraction"] * (target - cam)
     faces, refined, truths = [], [], []
     for frame, truth in motion.play({"user": FaceScript(look="point", point=head_point, gaze=target,
@@ -114,7 +114,7 @@ def _run(case: dict) -> dict:
         face = match_face(mesh.detect(frame.rgb), truth["user"].head_center_px)
         if face is not None:
             faces.append(face)
-            refined.append(refine_iris(face, frame.rgb))
+            refined.append(refine_eyes(face, frame.rgb))
         truths.append(truth["user"])
     t = truths[-1]
     T_cam_world = np.linalg.inv(frame.T_world_cam)
@@ -132,8 +132,10 @@ def _run(case: dict) -> dict:
         c0, seq = (calib_refined, refined) if variant == "corners_refined" else (calib, faces)
         if variant == "paper":
             model = {}
-        elif variant.startswith("corners"):
+        elif variant == "corners_refined":
             model = dict(zip(("face_model", "eye_calibration"), calibrate_user(c0, frame.K)))
+        elif variant == "corners_calibrated":  # MediaPipe's corners lie on the lids: the plain sphere model
+            model = dict(zip(("face_model", "eye_calibration"), calibrate_user(c0, frame.K, pupil_protrusion=0.0)))
         else:
             model = {"face_model": calibrate_face_model(c0, frame.K)}
         g = GazeEstimator(frame.K, method=variant.split("_")[0], n_frames=N_FRAMES, **model).estimate_sequence(seq)

@@ -27,6 +27,12 @@ from hri.landmarks.face import (
 
 EYE_WIDTH_M = 0.030  # corner to corner of a typical eye opening
 EYE_RADIUS_M = 0.012  # a typical 24 mm eyeball
+# How far the pupil lies in front of the eye corners' midpoint (toward the camera, when looking at
+# it): the eyeball centre sits eye_radius - this behind the corners. Anatomically the cornea stands
+# well in front of the corners. Chosen on the gaze suite's validation seeds 1 and 2 with the corners
+# found on the image (`hri.gaze.refine_eyes`), median error over the looks at objects and the camera:
+# 21.5 / 22.8 deg at 3 mm, 7.7 / 6.7 at 7 mm, 6.3 / 4.6 at 8 mm, 7.2 / 5.2 at 9 mm.
+PUPIL_PROTRUSION_M = 0.008
 # Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
 EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))
 
@@ -72,13 +78,14 @@ def eye_geometry(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, e
 
 
 def calibrate_eyes(face, K: np.ndarray, R_cam_face: np.ndarray, eye_width: float = EYE_WIDTH_M,
-                   eye_radius: float = EYE_RADIUS_M, mesh_depth: bool = False) -> EyeCalibration:
+                   eye_radius: float = EYE_RADIUS_M, mesh_depth: bool = False,
+                   pupil_protrusion: float = PUPIL_PROTRUSION_M) -> EyeCalibration:
     """Eyeball-centre offsets from one frame in which the person looks at the camera.
 
     face: `FaceLandmarks` of that frame; R_cam_face: its head rotation. Each pupil lies at its
-    measured offset from the corner midpoint, on the corners' depth (mesh_depth=False, the plain
-    sphere model) or shifted by MediaPipe's relative z of iris vs corners (mesh_depth=True); the
-    eyeball centre is `eye_radius` behind the pupil along the camera ray.
+    measured offset from the corner midpoint, `pupil_protrusion` in front of the corners' depth
+    (mesh_depth=False) or shifted from it by MediaPipe's relative z of iris vs corners
+    (mesh_depth=True); the eyeball centre is `eye_radius` behind the pupil along the camera ray.
     """
     pts = np.asarray(face.points_px, dtype=np.float64)
     K = np.asarray(K, dtype=np.float64)
@@ -88,6 +95,8 @@ def calibrate_eyes(face, K: np.ndarray, R_cam_face: np.ndarray, eye_width: float
         pupil = offsets[e]
         if mesh_depth:  # MediaPipe z is in pixels like x; nearer the camera = smaller
             pupil = pupil + (pts[iris, 2] - 0.5 * (pts[a, 2] + pts[b, 2])) / K[0, 0] * depth[e] * rays[e]
+        if not mesh_depth:
+            pupil = pupil - pupil_protrusion * rays[e]
         centers[e] = R_cam_face.T @ (pupil + eye_radius * rays[e])
     return EyeCalibration(centers_face=centers, eye_width=eye_width, eye_radius=eye_radius)
 
@@ -113,7 +122,7 @@ def corner_gaze(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, ca
     return out
 
 
-def calibrate_user(face, K: np.ndarray):
+def calibrate_user(face, K: np.ndarray, pupil_protrusion: float = PUPIL_PROTRUSION_M):
     """The user's own face model (`hri.gaze.calibrate_face_model`) and eyes (`calibrate_eyes`) from
     one frame in which they face and look at the camera: (FaceModel, EyeCalibration), the
     `face_model` and `eye_calibration` of a "corners" GazeEstimator."""
@@ -122,4 +131,4 @@ def calibrate_user(face, K: np.ndarray):
 
     model = calibrate_face_model(face, K)
     T = solve_head_pose(model.points, np.asarray(face.points_px)[list(model.landmarks), :2], K)
-    return model, calibrate_eyes(face, K, T[:3, :3])
+    return model, calibrate_eyes(face, K, T[:3, :3], pupil_protrusion=pupil_protrusion)

@@ -1,11 +1,11 @@
-"""Iris centres refined on the image: the darkest iris-sized disc inside each eye opening.
+"""Iris centres refined on the image: the darkest pupil-sized disc inside each eye opening.
 
 MediaPipe's iris landmarks lag behind the true iris when the eye turns (they stay near the eye's
-middle). The iris is the darkest disc of its size between the lids, so each centre is moved to the
-minimum of the image's mean brightness over a disc of `disc_scale` times MediaPipe's iris radius,
-searched inside that eye's lid contour (16 MediaPipe landmarks) widened by the disc radius; the
-centre is the centroid of the plateau of near-minimal positions (a disc smaller than the iris fits
-anywhere inside it). Works on any RGB image; nothing here knows about the simulation.
+middle). The pupil is the darkest disc of its size between the lids, so each centre is moved to the
+minimum of the image's mean brightness over a disc of `disc_scale` times MediaPipe's iris radius
+(a pupil is about 0.3 of the iris), searched inside that eye's lid contour (16 MediaPipe landmarks)
+widened by the disc radius; the centre is the centroid of the plateau of near-minimal
+positions. Works on any RGB image; nothing here knows about the simulation.
 """
 
 from __future__ import annotations
@@ -21,7 +21,9 @@ from hri.landmarks.face import LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER, FaceLandmark
 # Lid contours (MediaPipe face-mesh indices, in order around the opening) of the person's left and right eye.
 LEFT_EYE_CONTOUR = (263, 249, 390, 373, 374, 380, 381, 382, 362, 398, 384, 385, 386, 387, 388, 466)
 RIGHT_EYE_CONTOUR = (33, 7, 163, 144, 145, 153, 154, 155, 133, 173, 157, 158, 159, 160, 161, 246)
-DISC_SCALE = 0.8  # disc radius / MediaPipe iris radius: the lids cover the iris's rim
+# disc radius / MediaPipe iris radius. On the gaze suite's validation seed 1, median error to the
+# true pupil: 0.9 px at 0.3, 2.9 px at 0.8 (an iris-sized disc, which the lids cut).
+DISC_SCALE = 0.3
 NEAR_MINIMUM = 0.05  # plateau: within this fraction of (median - minimum) of the darkest disc
 
 

@@ -8,14 +8,15 @@ from hri.errors import InputError
 
 # A gaze within this angle of the eyes-to-camera line is a look at the robot (mutual gaze), not at
 # an object. Chosen on the gaze suite's validation seeds 1 and 2 (corners_refined): looks into the
-# camera came out at 0.6-9.7 deg, looks at objects at 31.6 deg and more.
+# camera came out at 0.6-9.7 deg (2.2 deg at most with the eye corners refined on the image), looks
+# at objects at 31.6 deg and more.
 MUTUAL_GAZE_DEG = 15.0
 # Our acceptance cone for the nearest-object rule (the paper's theta_d is 45 px, about 5 deg at
-# 525 px focal length): matched to the gaze error (median 11-13 deg on validation) instead of a
-# pointing-like precision. Chosen on validation seeds 1 and 2 of the gaze suite (object 0.97, looks
-# at the camera and away 1.0 from 14 deg up) and of the fusion suite's gaze layout (0.93 from 16
-# deg up), the smallest angle on both plateaus; looks away came out 22 deg and more from every object.
-GAZE_CONE_DEG = 16.0
+# 525 px focal length), matched to the gaze error (median 4.6-6.3 deg on validation, with a tail past
+# 20 deg) instead of a pointing-like precision. Chosen on validation seeds 1 and 2: the smallest angle
+# on the gaze suite's plateau (objects, looks at the camera and away: 0.73 / 0.79 at 4.9 deg, 0.92 /
+# 0.90 at 16, 0.94 / 0.92 at 18 and 20) and inside the fusion gaze layout's (0.93 / 0.93 from 10 to 22).
+GAZE_CONE_DEG = 18.0
 
 
 def gaze_distances(origin: np.ndarray, direction: np.ndarray, centers: dict[str, np.ndarray]) -> dict[str, float]:

@@ -3,6 +3,7 @@ import pytest
 
 from hri.errors import InputError
 from hri.gaze import GazeEstimator, calibrate_eyes, calibrate_face_model, corner_gaze, solve_head_pose
+from hri.gaze.corners import PUPIL_PROTRUSION_M
 from hri.gaze.model import GENERIC_FACE
 from hri.landmarks.face import LEFT_EYE_INNER, LEFT_EYE_OUTER, RIGHT_EYE_INNER, RIGHT_EYE_OUTER
 from tests.uoi.synth import K, face_model_points, gaze_direction_model, head_pose, landmarks
@@ -16,13 +17,14 @@ def _angle_deg(a, b):
 
 
 def _face(T, gaze_model):
-    """Model points with eye corners level with the pupils of eyes looking straight, irises along `gaze_model` (2, 3)."""
+    """Model points with eye corners PUPIL_PROTRUSION_M behind the pupils of eyes looking straight,
+    irises along `gaze_model` (2, 3)."""
     pts = face_model_points()
     for (outer, inner), c, g in zip(((LEFT_EYE_OUTER, LEFT_EYE_INNER), (RIGHT_EYE_OUTER, RIGHT_EYE_INNER)),
                                     GENERIC_FACE.eye_centers, gaze_model):
         side = np.sign(c[0])
-        pts[outer] = c + (side * WIDTH / 2, 0.0, -R_EYE)
-        pts[inner] = c + (-side * WIDTH / 2, 0.0, -R_EYE)
+        pts[outer] = c + (side * WIDTH / 2, 0.0, -R_EYE + PUPIL_PROTRUSION_M)
+        pts[inner] = c + (-side * WIDTH / 2, 0.0, -R_EYE + PUPIL_PROTRUSION_M)
     for idx, c, g in zip(GENERIC_FACE.iris, GENERIC_FACE.eye_centers, gaze_model):
         pts[idx] = c + R_EYE * g / np.linalg.norm(g)
     return landmarks(T, pts), pts
@@ -73,7 +75,8 @@ def test_calibration_frame_reads_as_looking_at_the_camera_and_mesh_depth_moves_t
     face, calib = _calibration(T0)
     for d, to_cam in zip(corner_gaze(face.points_px, K, T0[:3, :3], calib), _at_camera(T0) @ T0[:3, :3].T):
         assert _angle_deg(d, to_cam) < 0.5
-    np.testing.assert_allclose(calib.centers_face[:, 2], R_EYE, atol=3e-4)  # centre r behind the corner line
+    # the centre: r behind the pupil, the pupil PUPIL_PROTRUSION_M in front of the corner line
+    np.testing.assert_allclose(calib.centers_face[:, 2], R_EYE - PUPIL_PROTRUSION_M, atol=3e-4)
     face.points_px[list(GENERIC_FACE.iris), 2] -= 10.0  # the mesh says the irises stick out toward the camera
     deep = calibrate_eyes(face, K, T0[:3, :3], eye_width=WIDTH, eye_radius=R_EYE, mesh_depth=True)
     assert np.all(deep.centers_face[:, 2] < calib.centers_face[:, 2] - 1e-3)

@@ -172,7 +172,8 @@ def test_lids_cover_the_top_of_the_iris_and_the_pupil_shows(scene, eye_yaw, eye_
         s = person.scale
         assert _first_geom_hit(world, c + R @ np.array([PUPIL_X, 0, 0]) * s) == f"user/{side}_pupil"
         iris_top = c + R @ np.array([0.0115, 0, 0.0054]) * s  # 0.5 mm inside the iris's upper rim
-        assert _first_geom_hit(world, iris_top) in (f"user/{side}_upper_lid", f"user/{side}_lid_line")
+        # the upper lid, its lash line, or the face surface above the opening
+        assert _first_geom_hit(world, iris_top) in (f"user/{side}_upper_lid", f"user/{side}_lid_line", "user/face")
         temporal = 1.0 if side == "left" else -1.0  # the iris rim toward the ear (+y = the person's left)
         iris_side = c + R @ np.array([0.0115, temporal * 0.0045, 0]) * s
         assert _first_geom_hit(world, iris_side) == f"user/{side}_iris"  # shows in the opening

@@ -1,0 +1,113 @@
+"""Eye corners refined on the image: the ends of the eye opening (white of the eye and iris).
+
+MediaPipe's eye corners drift on turned eyes and on faces unlike its training data, and the
+"corners" gaze method reads the iris against them. The opening between the lids is what is
+not skin: the white of the eye (bright, nearly grey), the iris (strongly coloured) and the pupil
+and lash line (dark). From each refined iris centre the opening is followed outward to both ends
+along the eye's axis (MediaPipe's corner-to-corner direction); its ends are the corners. Works on
+any RGB image.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import cv2
+import numpy as np
+
+from hri.errors import InputError
+from hri.gaze.corners import EYES
+from hri.landmarks.face import FaceLandmarks
+
+# Pixel classes (brightness = max of RGB, chroma = (max - min) / max), set on the rendered mannequin
+# and the synthetic test eyes; a real camera's white balance and lighting may need others.
+WHITE_CHROMA = 0.16  # chroma below this, with brightness above WHITE_VALUE: the white of the eye
+WHITE_VALUE = 110
+DARK_VALUE = 70  # brightness (max of RGB) below this: pupil, limbus, lash line
+IRIS_CHROMA, IRIS_VALUE = 0.55, 150  # strongly coloured and not bright: the iris (skin's chroma is about 0.4)
+MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths is not the eye
+
+
+def opening_mask(rgb: np.ndarray) -> np.ndarray:
+    """(H, W) bool: pixels that look like the eye opening (white of the eye, iris, or dark), RGB uint8 in."""
+    c = rgb.astype(np.float32)
+    mx, mn = c.max(axis=2), c.min(axis=2)
+    chroma = (mx - mn) / np.maximum(mx, 1.0)
+    return ((chroma < WHITE_CHROMA) & (mx > WHITE_VALUE)) | (mx < DARK_VALUE) | ((chroma > IRIS_CHROMA) & (mx < IRIS_VALUE))
+
+
+def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float) -> np.ndarray | None:
+    """(2, 2) pixel corners (the -axis end, the +axis end) of the eye opening holding `iris_px`;
+    None where it cannot be followed.
+
+    The opening is followed from the iris outward along the unit `axis` (2,) in half-pixel steps:
+    at each step the run of opening pixels across the axis that overlaps the previous run is kept;
+    the corner is where no run is left, at the last run's middle. A run that widens past
+    `MAX_RUN` eye widths has left the eye (a shadow or the background): that end is not found.
+    """
+    n = np.array([-axis[1], axis[0]])
+    half = 0.45 * width_px
+    s = np.arange(-half, half + 0.25, 0.5)
+    t_max = 1.3 * width_px
+    # the mask of the region the walk can reach (its corner x0, y0 in the image)
+    reach = t_max + half + 2.0
+    x0, y0 = (max(int(np.floor(c - reach)), 0) for c in iris_px)
+    x1, y1 = min(int(np.ceil(iris_px[0] + reach)) + 1, rgb.shape[1]), min(int(np.ceil(iris_px[1] + reach)) + 1, rgb.shape[0])
+    if x1 - x0 < 3 or y1 - y0 < 3:
+        return None
+    mask = opening_mask(rgb[y0:y1, x0:x1]).astype(np.float32)
+    ends = []
+    for sign in (-1.0, 1.0):
+        t = np.arange(0.0, t_max, 0.5) * sign
+        pts = iris_px[None, None, :] - (x0, y0) + t[:, None, None] * axis + s[None, :, None] * n  # (T, S, 2), in the mask
+        m = cv2.remap(mask, pts[..., 0].astype(np.float32), pts[..., 1].astype(np.float32), cv2.INTER_LINEAR,
+                      borderValue=0.0) > 0.5
+        lo, hi = np.searchsorted(s, -2.0), np.searchsorted(s, 2.0)  # start: the iris, +-2 px across
+        end = None
+        for i in range(len(t)):
+            row = m[i]
+            run = np.flatnonzero(row[lo:hi + 1])
+            if run.size == 0:
+                end = (i - 1, 0.5 * (s[lo] + s[hi])) if i > 0 else None
+                break
+            # grow the overlapping run to its full extent across
+            j0, j1 = lo + run[0], lo + run[-1]
+            while j0 > 0 and row[j0 - 1]:
+                j0 -= 1
+            while j1 < len(s) - 1 and row[j1 + 1]:
+                j1 += 1
+            if s[j1] - s[j0] > MAX_RUN * width_px:
+                break
+            lo, hi = j0, j1
+        if end is None:
+            return None
+        i, mid = end
+        ends.append(iris_px + t[i] * axis + mid * n)
+    return np.array(ends)
+
+
+def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
+    """A copy of `face` whose four eye corners sit at the ends of each eye opening in `rgb`
+    (H, W, 3) uint8; a corner stays MediaPipe's where no opening is found around the iris.
+    Refine the iris first (`hri.gaze.refine_iris`): the opening is searched from it."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
+        raise InputError(f"refine_corners needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+    pts = np.array(face.points_px, dtype=np.float64)
+    for a, b, iris in EYES:
+        axis = pts[b, :2] - pts[a, :2]
+        width = float(np.linalg.norm(axis))
+        if width < 2.0:
+            continue
+        ends = opening_corners(rgb, pts[iris, :2], axis / width, width)
+        if ends is not None:
+            pts[a, :2], pts[b, :2] = ends
+    return dataclasses.replace(face, points_px=pts)
+
+
+def refine_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
+    """`face` with its iris centres (`hri.gaze.refine_iris`) and then its eye corners
+    (`refine_corners`) refined on `rgb`, the image the landmarks came from."""
+    from hri.gaze.iris import refine_iris
+
+    return refine_corners(refine_iris(face, rgb), rgb)
