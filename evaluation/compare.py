@@ -16,7 +16,7 @@ from hri.errors import InputError
 META_SECTIONS = ("run", "gates")
 # Timing keys: a "ms" word (render_ms, ms_per_sample, time_ms_median) or "time".
 _TIMING = re.compile(r"((^|[._])ms([._]|$)|_ms|time)")
-_LOWER_IS_BETTER = re.compile(r"(err|error|time|(^|[._])ms([._]|$)|_ms|_s$|epsilon|mssd|mspd|wer|cer|loss|latency|miss|false|wrong|fail)")
+_LOWER_IS_BETTER = re.compile(r"(err|error|time|(^|[._])ms([._]|$)|_ms|_s$|epsilon|mssd|mspd|wer|cer|loss|latency|miss|false|wrong|fail|retry|ambiguous)")
 
 
 @dataclass(frozen=True)

@@ -255,6 +255,8 @@ def test_compare_reads_every_ms_key_as_a_time():
         assert lower_is_better(key), key
     assert not lower_is_better("uoi.speaking.accuracy") and not lower_is_better("gaze.ooi_accuracy")
     assert lower_is_better("fusion.wrong_guess_rate") and lower_is_better("uoi.scenarios_failed")
+    assert lower_is_better("pointing.mediapipe.1.22.retry_rate") and lower_is_better("pointing.ooi_ambiguous_rate")
+    assert not lower_is_better("fusion.ambiguity_detected_rate")
     a = {"u": {"ms_per_sample": 0.1, "accuracy": 0.9}}
     b = {"u": {"ms_per_sample": 0.5, "accuracy": 0.9}}
     assert [c.key for c in compare_summaries(a, b, 5.0) if c.regression] == ["u.ms_per_sample"]
