@@ -31,7 +31,8 @@ class FaceMaskShape:
     eye_radius: float
     y_extent: float = 0.070
     z_range: tuple[float, float] = (0.090, 0.190)
-    step: float = 0.0006
+    step: float = 0.0006  # grid spacing around the openings
+    coarse_step: float = 0.0015  # grid spacing elsewhere (smooth shading needs no more)
     fade: float = 0.45  # the plateau fades into the cranium over this outer fraction of the mask's ellipse
     plateau_curvature: float = 1.0 / 0.07  # 1 / radius of the plateau's horizontal curve
     lid_gap: float = 0.0008  # the lids' shell over the eyeball
@@ -102,19 +103,33 @@ def surface_x(shape: FaceMaskShape, y, z) -> np.ndarray:
     return crn + np.clip(x - crn, 0.0, None) * w
 
 
+def _axis(lo: float, hi: float, fine: list[tuple[float, float]], step: float, coarse: float) -> np.ndarray:
+    """Grid coordinates from lo to hi: `step` apart inside the `fine` intervals, `coarse` elsewhere."""
+    edges = sorted({lo, hi, *(min(max(v, lo), hi) for iv in fine for v in iv)})
+    out = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        inside = any(f0 <= 0.5 * (a + b) <= f1 for f0, f1 in fine)
+        n = max(1, int(np.ceil((b - a) / (step if inside else coarse) - 1e-9)))
+        out.append(np.linspace(a, b, n + 1)[:-1])
+    return np.append(np.concatenate(out), hi)
+
+
 def face_mask(shape: FaceMaskShape) -> tuple[np.ndarray, np.ndarray]:
     """(vertices (V, 3), triangles (T, 3) int) of the face surface, head frame, metres.
 
     Grid vertices inside a fissure within one step of its margin are moved onto the margin (so
     the opening's edge is smooth); triangles with any vertex deeper inside are left out.
     """
-    ys = np.arange(-shape.y_extent, shape.y_extent + 0.5 * shape.step, shape.step)
-    zs = np.arange(shape.z_range[0], shape.z_range[1] + 0.5 * shape.step, shape.step)
+    ex, ey, ez = shape.eye
+    near_y = (ey - shape.inner_corner - 0.003, ey + shape.outer_corner + 0.003)
+    near_z = (ez - shape.lower_margin - 0.003, ez + shape.upper_margin + shape.corner_rise * shape.outer_corner + 0.003)
+    y_half = _axis(0.0, shape.y_extent, [near_y], shape.step, shape.coarse_step)
+    ys = np.concatenate([-y_half[:0:-1], y_half])
+    zs = _axis(shape.z_range[0], shape.z_range[1], [near_z], shape.step, shape.coarse_step)
     Y, Z = np.meshgrid(ys, zs)
     keep = np.ones(Y.shape, bool)
-    ez = shape.eye[2]
     for side in (1.0, -1.0):
-        u = side * (Y - side * shape.eye[1])
+        u = side * (Y - side * ey)
         upper, lower = fissure_margins(shape, u)
         inside = (Z - ez < upper) & (Z - ez > lower)
         to_upper = upper - (Z - ez)
