@@ -13,15 +13,16 @@ class SpeakingDetector:
 
     theta_s: per-frame threshold on `lip_distance` (summed inner-lip gaps along the head's vertical
         axis, in units of the face's RMS radius); a frame votes 1 (speaking) when its distance is
-        >= theta_s. The paper used ~0.009 on its own scaling; the default 0.25 is the best value on
-        the calibration half of the rendered speaking dataset (`hri uoi-data`, the `uoi` suite) for n = 15.
+        >= theta_s. The paper used ~0.009 on its own scaling; the default 0.15 is the first best value
+        (n = 15) on a separate validation render of 100 sequences (`build_speaking_dataset(100, 30,
+        4242)` in `evaluation.suites.uoi`; 96.2 %, 95.2 % at 0.2 and 0.25, 90.9 % at 0.1).
     n_frames: length n of the decision vector (15 frames = 0.5 s at 30 fps).
     alpha, base: Eq. 9. threshold: 0.5 in the paper.
     A lip closure (b, p, m) in a few frames lowers the vote only by those frames' weights, so it does
     not flip a speaking decision.
     """
 
-    def __init__(self, theta_s: float = 0.25, n_frames: int = 15, alpha: float = 0.1, base: float = 2.0, threshold: float = 0.5):
+    def __init__(self, theta_s: float = 0.15, n_frames: int = 15, alpha: float = 0.1, base: float = 2.0, threshold: float = 0.5):
         if theta_s <= 0:
             raise InputError(f"theta_s must be > 0, got {theta_s}")
         if n_frames < 1:
@@ -55,12 +56,12 @@ class LipMotionDetector:
 
     Not the paper's rule: an alternative beside it that ignores a constant bias in the mouth
     opening (a face-landmark model that reads a turned, silent mouth as slightly open) and still
-    bridges lip closures. theta_m: range threshold (units of `lip_distance`); the default 1.1 is the
-    best value on the calibration half of the rendered speaking dataset for n = 15.
+    bridges lip closures. theta_m: range threshold (units of `lip_distance`); the default 1.0 is the
+    first best value (n = 15) on the separate validation render of `SpeakingDetector` (94.4 %).
     Same interface as `SpeakingDetector`.
     """
 
-    def __init__(self, theta_m: float = 1.1, n_frames: int = 15):
+    def __init__(self, theta_m: float = 1.0, n_frames: int = 15):
         if theta_m <= 0:
             raise InputError(f"theta_m must be > 0, got {theta_m}")
         if n_frames < 2:
