@@ -3,7 +3,7 @@
 An ellipsoid head with eyeballs stuck on it shows each eye as a dome, which MediaPipe's face mesh
 reads as the eye (its lid contour and corners land on the dome, not on the opening). Real faces
 are flatter across the eyes: the lids drape over the eyeballs, level with the brow ridge and the
-nose bridge, and the eye shows through an almond fissure about 27 x 10 mm with fixed corners.
+nose bridge, and the eye shows through an almond fissure about 28 x 10 mm with fixed corners.
 `face_mask` builds that surface in the head frame (metres; x forward out of the face, y toward
 the person's left, z up): x = F(y, z) over the front of the head, equal to the cranium ellipsoid
 at its border so the two meet without a step, raised to a gently curved plateau over the eye

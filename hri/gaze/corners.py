@@ -95,7 +95,7 @@ def calibrate_eyes(face, K: np.ndarray, R_cam_face: np.ndarray, eye_width: float
         pupil = offsets[e]
         if mesh_depth:  # MediaPipe z is in pixels like x; nearer the camera = smaller
             pupil = pupil + (pts[iris, 2] - 0.5 * (pts[a, 2] + pts[b, 2])) / K[0, 0] * depth[e] * rays[e]
-        if not mesh_depth:
+        else:
             pupil = pupil - pupil_protrusion * rays[e]
         centers[e] = R_cam_face.T @ (pupil + eye_radius * rays[e])
     return EyeCalibration(centers_face=centers, eye_width=eye_width, eye_radius=eye_radius)
