@@ -183,10 +183,7 @@ def add_person(spec: mujoco.MjSpec, person: PersonConfig) -> None:
         |p_y| <= half_width when given."""
         mesh = spec.add_mesh()
         mesh.name = f"{n}/{part}"
-        pts = _cap_vertices(radius, normal, offset)
-        if half_width is not None:
-            pts[:, 1] = np.clip(pts[:, 1], -half_width, half_width)
-        mesh.uservert = (np.unique(np.round(pts, 9), axis=0) * s).ravel().tolist()
+        mesh.uservert = (_cap_vertices(radius, normal, offset, half_width) * s).ravel().tolist()
         geom(body, part, mujoco.mjtGeom.mjGEOM_MESH, rgba, size=(0, 0, 0)).meshname = mesh.name
 
     def site(body, part, pos):
@@ -603,8 +600,9 @@ class Person:
         )
 
 
-def _cap_vertices(radius: float, normal, offset: float, n: int = 24) -> np.ndarray:
-    """(M, 3) points of the spherical cap {|p| <= radius, p . normal >= offset} (its convex hull)."""
+def _cap_vertices(radius: float, normal, offset: float, half_width: float | None = None, n: int = 24) -> np.ndarray:
+    """(M, 3) points of the spherical cap {|p| <= radius, p . normal >= offset} (its convex hull),
+    cut to |p_y| <= half_width when given."""
     u = np.asarray(normal, float) / np.linalg.norm(normal)
     a = np.cross(u, [0.0, 1.0, 0.0] if abs(u[1]) < 0.9 else [1.0, 0.0, 0.0])
     a /= np.linalg.norm(a)
@@ -613,6 +611,8 @@ def _cap_vertices(radius: float, normal, offset: float, n: int = 24) -> np.ndarr
     th, ph = np.meshgrid(np.linspace(0.0, top, n // 2), np.linspace(0.0, 2 * np.pi, n, endpoint=False))
     th, ph = th.ravel(), ph.ravel()
     pts = radius * (np.cos(th)[:, None] * u + np.sin(th)[:, None] * (np.cos(ph)[:, None] * a + np.sin(ph)[:, None] * b))
+    if half_width is not None:
+        pts[:, 1] = np.clip(pts[:, 1], -half_width, half_width)
     return np.unique(np.round(pts, 9), axis=0)
 
 

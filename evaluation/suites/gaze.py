@@ -69,7 +69,8 @@ def _world():
 
 
 def _place(case: dict):
-    """Put the person and the four objects; returns world, person, motion, object centres (world)."""
+    """Put the person and the four objects; returns world, person, motion, object centres (world)
+    and the point a look "away" goes to (world)."""
     world, person, motion = _world()
     person.place(case["distance_m"] + FACE_OFFSET_M, case["bearing_deg"], 0.0)
     person.set_head(0.0, 0.0)
@@ -81,14 +82,15 @@ def _place(case: dict):
     image_right = np.cross([0.0, 0.0, 1.0], toward)  # horizontal, to the right as the robot sees it
     R = np.column_stack([image_right, [0.0, 0.0, 1.0], toward])  # object x right, y up, z to the robot
     side = 1.0 if case["seed"] % 2 else -1.0
-    centres = {"away": eyes + AHEAD_M * toward + side * AWAY_M[0] * image_right + np.array([0.0, 0.0, AWAY_M[1]])}
+    away = eyes + AHEAD_M * toward + side * AWAY_M[0] * image_right + np.array([0.0, 0.0, AWAY_M[1]])
+    centres = {}
     for name, lateral in zip(OBJECTS, LATERAL_M):
         c = eyes + AHEAD_M * toward + lateral * image_right - np.array([0.0, 0.0, BELOW_M])
         T = np.eye(4)
         T[:3, :3], T[:3, 3] = R, c
         world.set_object_pose(name, T)
         centres[name] = c
-    return world, person, motion, centres
+    return world, person, motion, centres, away
 
 
 def _run(case: dict) -> dict:
@@ -97,10 +99,9 @@ def _run(case: dict) -> dict:
     from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, calibrate_face_model, calibrate_user, camera_angle_deg,
                           gaze_distances, gaze_object, looks_at_camera, refine_eyes, theta_d_pixels)
 
-    world, person, motion, centres = _place(case)
+    world, person, motion, centres, away = _place(case)
     cam = world.T_world_cam()[:3, 3]
-    target = cam if case["target"] == "camera" else centres[case["target"]]
-    del centres["away"]
+    target = {**centres, "camera": cam, "away": away}[case["target"]]
     row = {"case_id": case["case_id"], "target": case["target"], "distance_m": case["distance_m"],
            "head_fraction": case["head_fraction"]}
     mesh = _landmarker()

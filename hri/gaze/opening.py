@@ -17,6 +17,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.gaze.corners import EYES
+from hri.gaze.iris import refine_iris
 from hri.landmarks.face import FaceLandmarks
 
 # Pixel classes (brightness = max of RGB, chroma = (max - min) / max), set on the rendered mannequin
@@ -108,6 +109,4 @@ def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
 def refine_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     """`face` with its iris centres (`hri.gaze.refine_iris`) and then its eye corners
     (`refine_corners`) refined on `rgb`, the image the landmarks came from."""
-    from hri.gaze.iris import refine_iris
-
     return refine_corners(refine_iris(face, rgb), rgb)
