@@ -31,8 +31,16 @@ EYE_RADIUS_M = 0.012  # a typical 24 mm eyeball
 # it): the eyeball centre sits eye_radius - this behind the corners. Anatomically the cornea stands
 # well in front of the corners. Chosen on the gaze suite's validation seeds 1 and 2 with the corners
 # found on the image (`hri.gaze.refine_eyes`), median error over the looks at objects and the camera:
-# 21.5 / 22.8 deg at 3 mm, 7.7 / 6.7 at 7 mm, 6.3 / 4.6 at 8 mm, 7.2 / 5.2 at 9 mm.
+# 7.5 / 6.3 deg at 6 mm, 5.5 / 3.6 at 7 mm, 3.3 / 3.3 at 8 mm, 5.1 / 4.6 at 9 mm, 6.9 / 5.6 at 10 mm.
+# The error is sensitive to it (about 2 deg per mm): a person's own value would do better.
 PUPIL_PROTRUSION_M = 0.008
+# An eye read further than this from the head's forward axis is not believed while the other eye
+# is within it: such reads are the far eye at the face's silhouette or a pupil the lid hides. The
+# mannequin's true eye-in-head angle has a median of 20-23 deg and a 95th percentile of 35-37 deg
+# in the gaze suite. Chosen on its validation seeds 1 and 2 (median error of corners_refined with
+# `hri.gaze.refine_eyes`): 4.1 / 4.2 deg with no limit, 3.7 / 3.1 at 40, 3.3 / 3.3 at 35,
+# 4.5 / 3.8 at 30, 4.4 / 3.9 at 25.
+MAX_EYE_IN_HEAD_DEG = 35.0
 # Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
 EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))
 
@@ -120,6 +128,14 @@ def corner_gaze(points_px: np.ndarray, K: np.ndarray, R_cam_face: np.ndarray, ca
             n = 1.0
         out[e] = b - np.sqrt(1.0 - n * n) * ray
     return out
+
+
+def plausible_eyes(gaze_cam: np.ndarray, R_cam_face: np.ndarray, limit_deg: float = MAX_EYE_IN_HEAD_DEG) -> np.ndarray:
+    """(2,) bool: which of the (person's left, right) eyes' gaze (2, 3) (camera frame, unit) lies
+    within `limit_deg` of the head's forward axis (-z of the face-model frame); both when neither does."""
+    forward = -R_cam_face[:, 2]
+    ok = gaze_cam @ forward >= np.cos(np.radians(limit_deg))
+    return ok if ok.any() else np.ones(2, dtype=bool)
 
 
 def calibrate_user(face, K: np.ndarray, pupil_protrusion: float = PUPIL_PROTRUSION_M):

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from hri.errors import InputError
-from hri.gaze.corners import EyeCalibration, corner_gaze
+from hri.gaze.corners import EyeCalibration, corner_gaze, plausible_eyes
 from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
 from hri.gaze.model import GENERIC_FACE, FaceModel
 from hri.landmarks.face import FaceLandmarks
@@ -129,14 +129,15 @@ class GazeEstimator:
         return g, T[:3, :3] @ m.eye_centers.mean(axis=0) + T[:3, 3], direction_cam
 
     def _gaze_corners(self, face: FaceLandmarks, T: np.ndarray, P: np.ndarray):
-        """Iris against the eye corners ("corners"): gaze points (2, 2) px, origin and direction in the camera frame."""
+        """Iris against the eye corners ("corners"): gaze points (2, 2) px, origin and direction in the
+        camera frame. The direction is the mean of the eyes `plausible_eyes` keeps."""
         m = self.face_model
         gaze = corner_gaze(face.points_px, self.K, T[:3, :3], self.eye_calibration)  # (2, 3) camera frame
         centres = m.eye_centers @ T[:3, :3].T + T[:3, 3]
         r = m.eye_radius
         p_i = project(centres + r * gaze, np.eye(4), self.K)
         g = P + project(centres + r * self.gaze_distance * gaze, np.eye(4), self.K) - p_i
-        return g, centres.mean(axis=0), _unit(gaze.mean(axis=0))
+        return g, centres.mean(axis=0), _unit(gaze[plausible_eyes(gaze, T[:3, :3])].mean(axis=0))
 
     def estimate_sequence(self, faces: list[FaceLandmarks]) -> GazeResult:
         """The newest frame's gaze with directions replaced by the Eq. 17 vote over the last n frames.

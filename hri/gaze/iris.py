@@ -1,11 +1,13 @@
-"""Iris centres refined on the image: the darkest pupil-sized disc inside each eye opening.
+"""Iris centres refined on the image: the pupil inside each eye opening.
 
 MediaPipe's iris landmarks lag behind the true iris when the eye turns (they stay near the eye's
-middle). The pupil is the darkest disc of its size between the lids, so each centre is moved to the
-minimum of the image's mean brightness over a disc of `disc_scale` times MediaPipe's iris radius
-(a pupil is about 0.3 of the iris), searched inside that eye's lid contour (16 MediaPipe landmarks)
-widened by the disc radius; the centre is the centroid of the plateau of near-minimal
-positions. Works on any RGB image; nothing here knows about the simulation.
+middle). Each centre is moved to the pupil: the black blob that iris colour encloses on the left
+and the right of every row it covers (`pupil_blob`). The lash line and the limbus are as dark but
+run on past the iris, so they are not enclosed. Where no such blob is found (a pupil the lid
+hides, or one that merges with the lash line), the centre is the darkest pupil-sized disc
+(`darkest_disc`, `disc_scale` times MediaPipe's iris radius; a pupil is about 0.3 of the iris).
+Both are searched inside that eye's lid contour (16 MediaPipe landmarks), widened. Works on any
+RGB image; nothing here knows about the simulation.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
+from hri.gaze.eye_pixels import iris_coloured, value_chroma
 from hri.landmarks.face import LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER, FaceLandmarks
 
 # Lid contours (MediaPipe face-mesh indices, in order around the opening) of the person's left and right eye.
@@ -25,6 +28,12 @@ RIGHT_EYE_CONTOUR = (33, 7, 163, 144, 145, 153, 154, 155, 133, 173, 157, 158, 15
 # true pupil: 0.9 px at 0.3, 2.9 px at 0.8 (an iris-sized disc, which the lids cut).
 DISC_SCALE = 0.3
 NEAR_MINIMUM = 0.05  # plateau: within this fraction of (median - minimum) of the darkest disc
+# The pupil blob: pixels darker than the region's darkest + this fraction of (iris - darkest)
+# brightness, searched within the lid contour widened by PUPIL_REACH iris radii. On the gaze
+# suite's validation seeds 1 and 2, eyes with a pupil error above 4 px: 12.7 / 14.2 % with the
+# darkest disc alone, 6.2 / 5.2 % at 0.3, 5.4 / 4.2 % at 0.45.
+BLACK_FRACTION = 0.45
+PUPIL_REACH = 0.5
 
 
 def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> np.ndarray:
@@ -54,9 +63,46 @@ def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> 
     return np.array([x0 + xs.mean(), y0 + ys.mean()])
 
 
+def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float) -> np.ndarray | None:
+    """(2,) pixel centroid of the pupil: the largest black blob near `near_px` (2,) enclosed on each
+    of its rows, left and right, by iris-coloured pixels, inside the polygon `contour_px` (N, 2)
+    widened by `reach_px`; None when there is none. rgb: (H, W, 3) uint8."""
+    h, w = rgb.shape[:2]
+    grow = int(np.ceil(reach_px))
+    x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - grow - 2, 0)
+    x1, y1 = np.minimum(np.ceil(contour_px.max(axis=0)).astype(int) + grow + 3, (w, h))
+    if x1 - x0 < 3 or y1 - y0 < 3:
+        return None
+    roi = rgb[y0:y1, x0:x1]
+    region = np.zeros(roi.shape[:2], np.uint8)
+    cv2.fillPoly(region, [np.round(contour_px - (x0, y0)).astype(np.int32)], 1)
+    region = cv2.dilate(region, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow + 1, 2 * grow + 1))) > 0
+    value, _ = value_chroma(roi)
+    iris = iris_coloured(roi) & region
+    if iris.sum() < 5:
+        return None
+    darkest = float(np.percentile(value[region], 1))
+    black = value < darkest + BLACK_FRACTION * (float(np.median(value[iris])) - darkest)
+    iris &= ~black
+    # the nearest pixel that is not black, left and right of every pixel in its row
+    cols = np.arange(roi.shape[1])
+    left = np.maximum.accumulate(np.where(black, -1, cols), axis=1)
+    right = np.minimum.accumulate(np.where(black, roi.shape[1], cols)[:, ::-1], axis=1)[:, ::-1]
+    rows = np.arange(roi.shape[0])[:, None]
+    enclosed = (black & region & (left >= 0) & (right < roi.shape[1])
+                & iris[rows, np.clip(left, 0, None)] & iris[rows, np.clip(right, None, roi.shape[1] - 1)])
+    n, labels, stats, centroids = cv2.connectedComponentsWithStats(enclosed.astype(np.uint8), connectivity=8)
+    if n < 2:
+        return None
+    near = np.asarray(near_px, dtype=np.float64) - (x0, y0)
+    best = max(range(1, n), key=lambda i: stats[i, cv2.CC_STAT_AREA] - 0.5 * np.linalg.norm(centroids[i] - near))
+    return centroids[best] + (x0, y0)
+
+
 def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE) -> FaceLandmarks:
-    """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the darkest iris-sized
-    disc of each eye opening in `rgb` (H, W, 3) uint8, the image the landmarks came from."""
+    """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the pupil of each eye
+    opening in `rgb` (H, W, 3) uint8, the image the landmarks came from: `pupil_blob`, else the
+    darkest pupil-sized disc."""
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
         raise InputError(f"refine_iris needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
@@ -66,5 +112,8 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
     pts = np.array(face.points_px, dtype=np.float64)
     for centre, contour in ((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)):
         radius = np.linalg.norm(pts[centre + 1 : centre + 5, :2] - pts[centre, :2], axis=1).mean()
-        pts[centre, :2] = darkest_disc(gray, pts[list(contour), :2], disc_scale * radius)
+        lids = pts[list(contour), :2]
+        disc = darkest_disc(gray, lids, disc_scale * radius)
+        blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius)
+        pts[centre, :2] = disc if blob is None else blob
     return dataclasses.replace(face, points_px=pts)

@@ -17,24 +17,11 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.gaze.corners import EYES
+from hri.gaze.eye_pixels import opening_mask
 from hri.gaze.iris import refine_iris
 from hri.landmarks.face import FaceLandmarks
 
-# Pixel classes (brightness = max of RGB, chroma = (max - min) / max), set on the rendered mannequin
-# and the synthetic test eyes; a real camera's white balance and lighting may need others.
-WHITE_CHROMA = 0.16  # chroma below this, with brightness above WHITE_VALUE: the white of the eye
-WHITE_VALUE = 110
-DARK_VALUE = 70  # brightness (max of RGB) below this: pupil, limbus, lash line
-IRIS_CHROMA, IRIS_VALUE = 0.55, 150  # strongly coloured and not bright: the iris (skin's chroma is about 0.4)
 MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths is not the eye
-
-
-def opening_mask(rgb: np.ndarray) -> np.ndarray:
-    """(H, W) bool: pixels that look like the eye opening (white of the eye, iris, or dark), RGB uint8 in."""
-    c = rgb.astype(np.float32)
-    mx, mn = c.max(axis=2), c.min(axis=2)
-    chroma = (mx - mn) / np.maximum(mx, 1.0)
-    return ((chroma < WHITE_CHROMA) & (mx > WHITE_VALUE)) | (mx < DARK_VALUE) | ((chroma > IRIS_CHROMA) & (mx < IRIS_VALUE))
 
 
 def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float) -> np.ndarray | None:

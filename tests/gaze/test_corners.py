@@ -99,3 +99,20 @@ def test_corners_method_end_to_end_with_a_calibrated_face_model():
 def test_corners_method_needs_an_eye_calibration():
     with pytest.raises(InputError, match="eye_calibration"):
         GazeEstimator(K, method="corners")
+
+
+def test_an_eye_read_too_far_from_the_head_axis_is_dropped_while_the_other_is_within():
+    from scipy.spatial.transform import Rotation
+
+    from hri.gaze import MAX_EYE_IN_HEAD_DEG, plausible_eyes
+
+    R = Rotation.from_euler("y", 20, degrees=True).as_matrix()  # the head turned; forward is -z of the face frame
+    forward = -R[:, 2]
+
+    def turned(deg):
+        return Rotation.from_euler("x", deg, degrees=True).apply(forward)
+
+    near, far = MAX_EYE_IN_HEAD_DEG - 5, MAX_EYE_IN_HEAD_DEG + 5
+    assert plausible_eyes(np.array([turned(near), turned(far)]), R).tolist() == [True, False]
+    assert plausible_eyes(np.array([turned(far), turned(-near)]), R).tolist() == [False, True]
+    assert plausible_eyes(np.array([turned(far), turned(-far)]), R).tolist() == [True, True]  # neither: both kept

@@ -1,4 +1,4 @@
-"""Iris refinement: the darkest iris-sized disc inside the lid contour."""
+"""Iris refinement: the pupil blob enclosed by iris colour, else the darkest pupil-sized disc, inside the lid contour."""
 
 import cv2
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 from hri.errors import InputError
 from hri.gaze import refine_iris
-from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, darkest_disc
+from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, darkest_disc, pupil_blob
 from hri.landmarks.face import LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_IRIS_CENTER, FaceLandmarks
 
 
@@ -51,6 +51,41 @@ def test_darkest_disc_is_sub_pixel():
     img[(xx - 30.5) ** 2 + (yy - 28.0) ** 2 <= 36] = 20.0
     contour = np.array([[15, 15], [45, 15], [45, 45], [15, 45]], float)
     assert darkest_disc(img, contour, 6.0) == pytest.approx([30.5, 28.0], abs=0.3)
+
+
+def _lashed_eye(pupil, lash_value=0):
+    """One eye: a white almond opening, a lash line along its top (thicker than the pupil and at
+    least as dark) and a brown iris with a black limbus and a smaller, dimmer black pupil at `pupil`."""
+    img = _eye_image([(300.0, 100.0)])  # the other eye, plain
+    cv2.ellipse(img, (100, 100), (40, 16), 0, 0, 360, (235, 235, 235), -1)
+    cv2.ellipse(img, (100, 100), (40, 16), 0, 180, 360, (lash_value,) * 3, 7)  # the upper half of the outline
+    cv2.circle(img, (104, 99), 13, (16, 10, 5), -1)  # limbus
+    cv2.circle(img, (104, 99), 11, (120, 60, 20), -1)  # iris
+    yy, xx = np.mgrid[:200, :400]
+    img[(xx - pupil[0]) ** 2 + (yy - pupil[1]) ** 2 <= 3.2**2] = 10
+    return img
+
+
+def test_pupil_blob_finds_the_pupil_beside_a_darker_lash_line():
+    pupil = (105.0, 101.0)
+    img = _lashed_eye(pupil)
+    t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    lids = np.c_[100 + 40 * np.cos(t), 100 + 16 * np.sin(t)]
+    gray = cv2.cvtColor(img, cv2.COLOR_RGB2GRAY)
+    disc = darkest_disc(gray, lids, 3.0)
+    assert np.linalg.norm(disc - pupil) > 5.0  # the darkest disc alone lands on the lash line
+    assert pupil_blob(img, lids, disc, 5.0) == pytest.approx(pupil, abs=0.3)
+    face = _face([(100.0, 100.0), (300.0, 100.0)], radius=10)
+    out = refine_iris(face, img)
+    assert out.points_px[RIGHT_IRIS_CENTER, :2] == pytest.approx(pupil, abs=0.3)
+
+
+def test_no_pupil_blob_without_an_iris():
+    """A grey dark disc (no iris colour around it) is no pupil blob; refine_iris keeps the darkest disc."""
+    img = _eye_image([(118.0, 104.0), (283.0, 97.0)])
+    t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    lids = np.c_[100 + 40 * np.cos(t), 100 + 16 * np.sin(t)]
+    assert pupil_blob(img, lids, np.array([118.0, 104.0]), 5.0) is None
 
 
 def test_bad_images_are_reported():

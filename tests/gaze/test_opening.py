@@ -6,7 +6,8 @@ import pytest
 
 from hri.errors import InputError
 from hri.gaze import refine_corners
-from hri.gaze.opening import opening_corners, opening_mask
+from hri.gaze.eye_pixels import opening_mask
+from hri.gaze.opening import opening_corners
 from hri.landmarks.face import (LEFT_EYE_INNER, LEFT_EYE_OUTER, LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_EYE_INNER,
                                 RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER, FaceLandmarks)
 
