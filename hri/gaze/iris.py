@@ -30,8 +30,10 @@ DISC_SCALE = 0.3
 NEAR_MINIMUM = 0.05  # plateau: within this fraction of (median - minimum) of the darkest disc
 # The pupil blob: pixels darker than the region's darkest + this fraction of (iris - darkest)
 # brightness, searched within the lid contour widened by PUPIL_REACH iris radii. On the gaze
-# suite's validation seeds 1 and 2, eyes with a pupil error above 4 px: 12.7 / 14.2 % with the
-# darkest disc alone, 6.2 / 5.2 % at 0.3, 5.4 / 4.2 % at 0.45.
+# suite's validation seeds 1 and 2 (480 eyes each), median error to the true pupil and eyes off
+# by more than 4 px: 0.98 / 0.82 px and 12.7 / 14.2 % with the darkest disc alone; with the blob,
+# 0.73 / 0.68 px and 7.1 / 5.2 % at 0.3, 5.2 / 4.0 % at 0.45 and at 0.6. Gaze error, median:
+# 3.3 / 4.0 deg at 0.3, 3.3 / 3.3 at 0.45, 3.4 / 3.3 at 0.6.
 BLACK_FRACTION = 0.45
 PUPIL_REACH = 0.5
 
@@ -64,9 +66,10 @@ def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> 
 
 
 def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float) -> np.ndarray | None:
-    """(2,) pixel centroid of the pupil: the largest black blob near `near_px` (2,) enclosed on each
-    of its rows, left and right, by iris-coloured pixels, inside the polygon `contour_px` (N, 2)
-    widened by `reach_px`; None when there is none. rgb: (H, W, 3) uint8."""
+    """(2,) pixel centroid of the pupil, or None when there is none: of the black blobs enclosed on
+    each of their rows, left and right, by iris-coloured pixels, inside the polygon `contour_px`
+    (N, 2) widened by `reach_px`, the one whose area (px) less half its distance (px) to
+    `near_px` (2,) is largest. rgb: (H, W, 3) uint8."""
     h, w = rgb.shape[:2]
     grow = int(np.ceil(reach_px))
     x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - grow - 2, 0)
