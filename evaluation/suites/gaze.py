@@ -1,6 +1,7 @@
 """Suite `gaze`: gaze direction and the gazed object (Section 4.5, Algorithm 4, Eqs. 14-17).
 
-A rendered mannequin 0.65-1.0 m from the robot's head camera, the C920 webcam the paper used for
+A rendered mannequin 0.65-1.0 m from the robot's head camera (the headline band; a second band at
+1.0-1.2 m, face mesh's reach, is scored beside it as `far`), the C920 webcam the paper used for
 this module (1920x1080), looks at one of four objects standing in a row in front of and below its
 face (the head turning part of the way, the eyes finishing), at the robot's camera, or away (up
 and to one side, near no object; these two expect no object).
@@ -30,6 +31,8 @@ OBJECTS = ("coffee", "chelsea", "coins", "rocket")  # left to right as the robot
 LATERAL_M = (-0.3, -0.1, 0.1, 0.3)  # object centres beside the face, + = image right
 AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot) and below the eyes
 N_FRAMES = 5
+DISTANCE_M = (0.65, 1.0)  # the headline band: the person this far from the camera
+FAR_DISTANCE_M = (1.0, 1.2)  # scored beside, not in the headline: out to face mesh's reach
 HEAD_FRACTION = (0.5, 0.9)  # the head turns this part of the way to the target, the eyes finish
 THETA_D_DEG = 4.9  # the paper's 2D rule: object centre within this visual angle (45 px at 525 px focal length) of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
@@ -102,7 +105,7 @@ def _run(case: dict) -> dict:
     world, person, motion, centres, away = _place(case)
     cam = world.T_world_cam()[:3, 3]
     target = {**centres, "camera": cam, "away": away}[case["target"]]
-    row = {"case_id": case["case_id"], "target": case["target"], "distance_m": case["distance_m"],
+    row = {"case_id": case["case_id"], "target": case["target"], "band": case["band"], "distance_m": case["distance_m"],
            "head_fraction": case["head_fraction"]}
     mesh = _landmarker()
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
@@ -160,49 +163,63 @@ class GazeSuite:
     name = "gaze"
 
     def cases(self, options: SuiteOptions) -> list[dict]:
-        rng = np.random.default_rng(4000 + options.seed)
+        """Per target, 8 cases in the headline band and 8 in the far band (1 and none in a quick run)."""
+        bands = [("near", DISTANCE_M, 4000)] + ([] if options.quick else [("far", FAR_DISTANCE_M, 5000)])
         per_target = 1 if options.quick else 8
         cases = []
-        for target in TARGETS:
-            for k in range(per_target):
-                cases.append({"case_id": f"{target}:{k:02d}", "target": target, "seed": int(rng.integers(2**31)),
-                              "distance_m": float(rng.uniform(0.65, 1.0)), "bearing_deg": float(rng.uniform(-6, 6)),
-                              "head_fraction": float(rng.uniform(*HEAD_FRACTION))})
+        for band, (near, far), stream in bands:
+            rng = np.random.default_rng(stream + options.seed)
+            prefix = "" if band == "near" else f"{band}/"
+            for target in TARGETS:
+                for k in range(per_target):
+                    cases.append({"case_id": f"{prefix}{target}:{k:02d}", "target": target, "band": band,
+                                  "seed": int(rng.integers(2**31)), "distance_m": float(rng.uniform(near, far)),
+                                  "bearing_deg": float(rng.uniform(-6, 6)), "head_fraction": float(rng.uniform(*HEAD_FRACTION))})
         return cases
 
     def run_case(self, case: dict, options: SuiteOptions) -> dict:
         return _run(case)
 
+    @staticmethod
+    def _score(rows: list[dict], v: str) -> dict:
+        """Variant v's errors and gazed-object accuracies over rows."""
+        # the angular error over looks at objects and the camera, as before the looks away were added
+        errs = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] != "away"]
+        away = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] == "away"]
+        scored = [r for r in rows if r[f"{v}_ooi_3d"] is not None]
+        return {
+            "angular_error_deg_median": float(np.median(errs)) if errs else None,
+            "angular_error_deg_mean": float(np.mean(errs)) if errs else None,
+            "angular_error_deg_median_away": float(np.median(away)) if away else None,
+            "ooi_accuracy_2d": float(np.mean([r[f"{v}_ooi_2d"] == r["expected"] for r in scored])) if scored else None,
+            "ooi_accuracy_cone": float(np.mean([r[f"{v}_ooi_cone"] == r["expected"] for r in scored])) if scored else None,
+            "ooi_accuracy_3d": float(np.mean([r[f"{v}_ooi_3d"] == r["expected"] for r in scored])) if scored else None,
+            "cases": len(scored),
+        }
+
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
-        out = {}
-        for v in VARIANTS:
-            # the angular error over looks at objects and the camera, as before the looks away were added
-            errs = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] != "away"]
-            away = [r[f"{v}_error_deg"] for r in rows if r[f"{v}_error_deg"] is not None and r["target"] == "away"]
-            scored = [r for r in rows if r[f"{v}_ooi_3d"] is not None]
-            out[v] = {
-                "angular_error_deg_median": float(np.median(errs)) if errs else None,
-                "angular_error_deg_mean": float(np.mean(errs)) if errs else None,
-                "angular_error_deg_median_away": float(np.median(away)) if away else None,
-                "ooi_accuracy_2d": float(np.mean([r[f"{v}_ooi_2d"] == r["expected"] for r in scored])) if scored else None,
-                "ooi_accuracy_cone": float(np.mean([r[f"{v}_ooi_cone"] == r["expected"] for r in scored])) if scored else None,
-                "ooi_accuracy_3d": float(np.mean([r[f"{v}_ooi_3d"] == r["expected"] for r in scored])) if scored else None,
-                "cases": len(scored),
-            }
+        near = [r for r in rows if r.get("band", "near") == "near"]
+        far = [r for r in rows if r.get("band", "near") == "far"]
+        out = {v: self._score(near, v) for v in VARIANTS}
         ranked = [v for v in VARIANTS if out[v]["angular_error_deg_median"] is not None]
         if ranked:
             best = min(ranked, key=lambda v: out[v]["angular_error_deg_median"])
             out.update(method=best, angular_error_deg_median=out[best]["angular_error_deg_median"],
                        ooi_accuracy=out[best]["ooi_accuracy_cone"], ooi_accuracy_paper=out[best]["ooi_accuracy_2d"])
-        out["cases"] = len(rows)
-        out["median_eye_in_head_deg"] = float(np.median([r["eye_in_head_deg"] for r in rows])) if rows else None
+            if far:
+                f = self._score(far, best)
+                out["far"] = {"method": best, "angular_error_deg_median": f["angular_error_deg_median"],
+                              "ooi_accuracy": f["ooi_accuracy_cone"], "ooi_accuracy_paper": f["ooi_accuracy_2d"],
+                              "cases": f["cases"]}
+        out["cases"] = len(near)
+        out["median_eye_in_head_deg"] = float(np.median([r["eye_in_head_deg"] for r in near])) if near else None
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
         from hri.gaze import GAZE_CONE_DEG, MUTUAL_GAZE_DEG
 
         lines = ["## Gaze (`gaze`)", "",
-                 f"A mannequin 0.65-1.0 m from the robot's C920 webcam (1920x1080) looks at one of {len(OBJECTS)} objects in a row in front of and below its "
+                 f"A mannequin {DISTANCE_M[0]}-{DISTANCE_M[1]} m from the robot's C920 webcam (1920x1080) looks at one of {len(OBJECTS)} objects in a row in front of and below its "
                  "face, at the camera, or away (up and to one side); its head turns 50-90 % of the way, its eyes finish (median eye-in-head angle "
                  f"{summary.get('median_eye_in_head_deg', float('nan')):.1f} deg). Gaze voted over {N_FRAMES} frames (Eq. 17). "
                  f"OOI: nearest object centre within {THETA_D_DEG} deg of visual angle of the image gaze line (2D, the paper's theta_d), "
@@ -220,6 +237,11 @@ class GazeSuite:
             lines.append(f"| {v} | {s['angular_error_deg_median']:.1f} | {s['angular_error_deg_mean']:.1f} | "
                          f"{'-' if away is None else f'{away:.1f}'} | {100 * s['ooi_accuracy_2d']:.0f} % | "
                          f"{100 * s['ooi_accuracy_cone']:.0f} % | {100 * s['ooi_accuracy_3d']:.0f} % | {s['cases']} |")
+        far = summary.get("far")
+        if far and far["angular_error_deg_median"] is not None:
+            lines += ["", f"Far band, {FAR_DISTANCE_M[0]}-{FAR_DISTANCE_M[1]} m from the camera (not in the rows above), {far['method']}: "
+                      f"median angular error {far['angular_error_deg_median']:.1f} deg, gazed object {100 * far['ooi_accuracy']:.0f} % "
+                      f"with our cone ({100 * far['ooi_accuracy_paper']:.0f} % with the paper's theta_d), {far['cases']} cases."]
         lines += ["", "| case | expected | " + " | ".join(f"{v} err / paper / cone / 3D" for v in VARIANTS) + " |",
                   "|---|---|" + "---|" * len(VARIANTS)]
         for r in rows:

@@ -51,7 +51,8 @@ class GazeEstimator:
     affine (Algorithm 4, lines 11-13); "sphere" back-projects each pupil pixel through the head pose
     onto the model's eyeball sphere, which keeps the pupil's depth; "corners" reads each iris against
     its eye corners (`hri.gaze.corners`, needs `eye_calibration`) and uses only the head ROTATION,
-    the gaze starting between the model's eyeball centres. gaze_distance: d of Eq. 15
+    the gaze starting between the model's eyeball centres; an eye read implausibly far from the
+    head's axis is left out while the other is not (`hri.gaze.plausible_eyes`). gaze_distance: d of Eq. 15
     (model units are metres; any value > 1 works, it only lengthens the line).
     n_frames, alpha, base: the Eq. 17 weighted vote of `estimate_sequence`.
     """
