@@ -167,13 +167,13 @@ class GazeSuite:
         bands = [("near", DISTANCE_M, 4000)] + ([] if options.quick else [("far", FAR_DISTANCE_M, 5000)])
         per_target = 1 if options.quick else 8
         cases = []
-        for band, (near, far), stream in bands:
+        for band, (lo, hi), stream in bands:
             rng = np.random.default_rng(stream + options.seed)
             prefix = "" if band == "near" else f"{band}/"
             for target in TARGETS:
                 for k in range(per_target):
                     cases.append({"case_id": f"{prefix}{target}:{k:02d}", "target": target, "band": band,
-                                  "seed": int(rng.integers(2**31)), "distance_m": float(rng.uniform(near, far)),
+                                  "seed": int(rng.integers(2**31)), "distance_m": float(rng.uniform(lo, hi)),
                                   "bearing_deg": float(rng.uniform(-6, 6)), "head_fraction": float(rng.uniform(*HEAD_FRACTION))})
         return cases
 
