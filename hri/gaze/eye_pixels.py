@@ -22,13 +22,12 @@ def value_chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return mx, (mx - mn) / np.maximum(mx, 1.0)
 
 
-def iris_coloured(rgb: np.ndarray) -> np.ndarray:
-    """(H, W) bool: strongly coloured pixels that are not bright (an iris), RGB uint8 in."""
-    value, chroma = value_chroma(rgb)
+def iris_coloured(value: np.ndarray, chroma: np.ndarray) -> np.ndarray:
+    """(H, W) bool: strongly coloured pixels that are not bright (an iris), from `value_chroma`."""
     return (chroma > IRIS_CHROMA) & (value < IRIS_VALUE)
 
 
 def opening_mask(rgb: np.ndarray) -> np.ndarray:
     """(H, W) bool: pixels that look like the eye opening (white of the eye, iris, or dark), RGB uint8 in."""
     value, chroma = value_chroma(rgb)
-    return ((chroma < WHITE_CHROMA) & (value > WHITE_VALUE)) | (value < DARK_VALUE) | iris_coloured(rgb)
+    return ((chroma < WHITE_CHROMA) & (value > WHITE_VALUE)) | (value < DARK_VALUE) | iris_coloured(value, chroma)

@@ -80,8 +80,8 @@ def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, rea
     region = np.zeros(roi.shape[:2], np.uint8)
     cv2.fillPoly(region, [np.round(contour_px - (x0, y0)).astype(np.int32)], 1)
     region = cv2.dilate(region, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow + 1, 2 * grow + 1))) > 0
-    value, _ = value_chroma(roi)
-    iris = iris_coloured(roi) & region
+    value, chroma = value_chroma(roi)
+    iris = iris_coloured(value, chroma) & region
     if iris.sum() < 5:
         return None
     darkest = float(np.percentile(value[region], 1))
