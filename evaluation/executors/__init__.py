@@ -53,13 +53,14 @@ def check_executor(name: str, address: str | None) -> None:
         raise InputError("--address is only for --executor ray")
 
 
-def make_executor(name: str, jobs: int, address: str | None = None) -> Executor:
-    """The executor called ``name`` ("local" or "ray") with ``jobs`` workers."""
+def make_executor(name: str, jobs: int, address: str | None = None, threads: int | None = None) -> Executor:
+    """The executor called ``name`` ("local" or "ray") with ``jobs`` workers of ``threads``
+    OpenCV threads each (None: the executor's default, its share of the CPUs)."""
     check_executor(name, address)
     if name == "local":
         from evaluation.executors.local import LocalExecutor
 
-        return LocalExecutor(jobs)
+        return LocalExecutor(jobs, threads)
     from evaluation.executors.ray import RayExecutor
 
-    return RayExecutor(jobs, address)
+    return RayExecutor(jobs, address, threads)

@@ -2,11 +2,15 @@
 Ray at 1 and 2 workers; cases per second, Ray's overhead per case against the local executor,
 scaling efficiency, and the projected wall time of the full headline sweep on N nodes.
 
-    python -m evaluation.executors.benchmark [--angles 0,40] [--descriptor sift ...] [--address auto]
+    python -m evaluation.executors.benchmark [--angles 0,20,40,60] [--objects 2] [--threads 1]
+                                             [--descriptor sift ...] [--address auto]
 
-Wall time counts from the executor's creation (Ray: ray.init, which is not per case, is shown
-apart) to its last group, so worker start-up and suite set-up are included. Run on an idle machine
-for figures to quote; the load average is printed beside them.
+Every worker of every run has the same number of OpenCV threads (``--threads``, default 1: one
+core per worker), so the runs differ only in executor and worker count; a last line runs the
+local executor with one worker on all the cores for reference. Wall time counts from the
+executor's creation (Ray: ray.init, which is not per case, is shown apart) to its last group, so
+worker start-up and suite set-up are included; "start-up" is the time before the first group
+began. Run on an idle machine for figures to quote; the load average is printed beside them.
 """
 
 from __future__ import annotations
@@ -26,23 +30,28 @@ from evaluation.suites.rotation import DESCRIPTORS
 HEADLINE_CASES = len(DESCRIPTORS) * 13 * 18 * 3
 
 
-def measure(executor: str, jobs: int, options: SuiteOptions, address: str | None) -> dict:
-    """Run every rotation case once on ``executor``; its timings and the rows (for the answers check)."""
+def measure(executor: str, jobs: int, threads: int | None, options: SuiteOptions, address: str | None) -> dict:
+    """Run every rotation case once on ``executor`` (``jobs`` workers of ``threads`` OpenCV threads);
+    its timings and the rows (for the answers check)."""
     ref = runner.suite_ref("rotation")
     groups = runner._groups(load_suite(ref).cases(options))
     t0 = time.perf_counter()
-    ex = make_executor(executor, jobs, address)
+    ex = make_executor(executor, jobs, address, threads)
     t1 = time.perf_counter()
-    rows, busy = {}, 0.0
+    rows, busy, startup = {}, 0.0, None
     try:
         for _, result in ex.run("rotation", ref, groups, options):
+            if startup is None:
+                startup = time.perf_counter() - t1 - result.wall_s
             rows.update(result.rows)
             busy += result.wall_s
     finally:
         ex.close()
     wall = time.perf_counter() - t1
-    return {"executor": executor, "jobs": jobs, "init_s": t1 - t0, "wall_s": wall, "cases": len(rows),
-            "cps": len(rows) / wall, "busy_per_case_s": busy / len(rows), "rows": rows}
+    return {"executor": executor, "jobs": jobs, "threads": threads or os.cpu_count(), "init_s": t1 - t0,
+            "wall_s": wall, "startup_s": startup, "cases": len(rows), "cps": len(rows) / wall,
+            "steady_cps": len(rows) / (wall - startup),
+            "busy_per_case_s": busy / len(rows), "rows": rows}
 
 
 def _differences(a: dict, b: dict) -> list[str]:
@@ -52,41 +61,46 @@ def _differences(a: dict, b: dict) -> list[str]:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--angles", default="0,40", help="yaw/pitch angles (deg) of the reduced grid")
+    p.add_argument("--angles", default="0,20,40,60", help="yaw/pitch angles (deg) of the reduced grid")
     p.add_argument("--descriptor", action="append", help="descriptor (repeatable); default: all six")
-    p.add_argument("--objects", type=int, default=1)
+    p.add_argument("--objects", type=int, default=2)
+    p.add_argument("--threads", type=int, default=1, help="OpenCV threads of every worker")
     p.add_argument("--address", default=None, help="Ray cluster for the Ray runs; default: a local one")
     args = p.parse_args()
     options = SuiteOptions(seed=0, descriptors=tuple(args.descriptor or DESCRIPTORS),
                            extra={"objects": args.objects, "angles": [int(a) for a in args.angles.split(",")]})
     load0 = os.getloadavg()
-    runs = [measure(e, j, options, args.address if e == "ray" else None)
+    runs = [measure(e, j, args.threads, options, args.address if e == "ray" else None)
             for e, j in (("local", 1), ("ray", 1), ("local", 2), ("ray", 2))]
+    runs.append(measure("local", 1, None, options, None))  # reference: one worker on all the cores
     load1 = os.getloadavg()
     print(f"rotation, {runs[0]['cases']} cases ({', '.join(options.descriptors)}; angles {args.angles}; "
           f"{args.objects} object(s)); {os.cpu_count()} CPUs; load average (1 min) {load0[0]:.1f} before, "
           f"{load1[0]:.1f} after\n")
-    print("| executor | workers | cases/s | wall (s) | worker busy per case (s) | ray.init (s) |")
-    print("| --- | --- | --- | --- | --- | --- |")
+    print("| executor | workers | threads each | cases/s | after start-up | wall (s) | start-up (s) | "
+          "worker busy per case (s) | ray.init (s) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in runs:
-        print(f"| {r['executor']} | {r['jobs']} | {r['cps']:.3f} | {r['wall_s']:.1f} | {r['busy_per_case_s']:.3f} | "
-              f"{r['init_s']:.1f} |")
-    by = {(r["executor"], r["jobs"]): r for r in runs}
+        print(f"| {r['executor']} | {r['jobs']} | {r['threads']} | {r['cps']:.3f} | {r['steady_cps']:.3f} | "
+              f"{r['wall_s']:.1f} | {r['startup_s']:.1f} | {r['busy_per_case_s']:.3f} | {r['init_s']:.1f} |")
+    by = {(r["executor"], r["jobs"]): r for r in runs[:4]}
     print()
     for j in (1, 2):
         loc, ray = by["local", j], by["ray", j]
-        over = ray["wall_s"] / ray["cases"] - loc["wall_s"] / loc["cases"]
-        print(f"- Ray overhead per case at {j} worker(s): {over:+.3f} s "
-              f"({100 * over / (loc['wall_s'] / loc['cases']):+.1f} % of the local executor's time per case)")
+        for key, what in (("cps", "start-up included"), ("steady_cps", "after start-up")):
+            over = 1 / ray[key] - 1 / loc[key]
+            print(f"- Ray overhead per case at {j} worker(s), {what}: {over:+.3f} s "
+                  f"({100 * over * loc[key]:+.1f} % of the local executor's time per case)")
     for e in ("local", "ray"):
-        print(f"- scaling efficiency at 2 workers, {e}: {by[e, 2]['cps'] / (2 * by[e, 1]['cps']):.2f}")
+        print(f"- scaling efficiency at 2 workers, {e}: {by[e, 2]['cps'] / (2 * by[e, 1]['cps']):.2f} start-up "
+              f"included, {by[e, 2]['steady_cps'] / (2 * by[e, 1]['steady_cps']):.2f} after start-up")
     for r in runs[1:]:
         diff = _differences(runs[0]["rows"], r["rows"])
-        print(f"- rows (timings aside) of {r['executor']} x {r['jobs']} against local x 1: {len(diff)} values differ "
+        print(f"- rows (timings aside) of {r['executor']} x {r['jobs']} ({r['threads']} threads) against local x 1: {len(diff)} values differ "
               f"{diff[:4]}")
-    cps = by["ray", 2]["cps"]
+    cps = by["ray", 2]["steady_cps"]
     print(f"- full headline sweep: {HEADLINE_CASES} cases; projected at {cps:.3f} cases/s per node of this size "
-          "(Ray, 2 workers), assuming nodes add linearly:")
+          "(Ray, 2 workers, after start-up), assuming nodes add linearly:")
     for n in (1, 8, 64):
         print(f"  - {n} node(s): {HEADLINE_CASES / (cps * n) / 3600:.2f} h")
 

@@ -38,18 +38,29 @@ def _pool_run(ref: str, cases: list[dict], options: SuiteOptions) -> GroupResult
 class LocalExecutor:
     """``jobs`` = 1: every group in this process, in order. ``jobs`` > 1: a spawn process pool
     (MuJoCo EGL contexts are created inside workers) with at most two groups per worker in
-    flight, so a kill loses little."""
+    flight, so a kill loses little. ``threads``: OpenCV threads per worker; None: each pool
+    worker gets its share of the CPUs (cpu_count // jobs), and ``jobs`` = 1 keeps this process's
+    setting (set again at `close`)."""
 
-    def __init__(self, jobs: int):
+    def __init__(self, jobs: int, threads: int | None = None):
         if jobs < 1:
             raise InputError(f"--jobs {jobs}: must be at least 1")
+        if threads is not None and threads < 1:
+            raise InputError(f"threads per worker {threads}: must be at least 1")
         self.jobs = jobs
+        self.threads = threads
         self._state = WorkerState() if jobs == 1 else None
         self._pool: ProcessPoolExecutor | None = None
+        self._own_threads = None  # this process's OpenCV threads before a jobs=1 run changed them
+        if jobs == 1 and threads is not None:
+            import cv2
+
+            self._own_threads = cv2.getNumThreads()
+            cv2.setNumThreads(threads)
 
     def _get_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            threads = max(1, (os.cpu_count() or 1) // self.jobs)
+            threads = self.threads or max(1, (os.cpu_count() or 1) // self.jobs)
             self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=multiprocessing.get_context("spawn"),
                                              initializer=_pool_init, initargs=(threads, os.getpid()))
         return self._pool
@@ -96,6 +107,11 @@ class LocalExecutor:
     def close(self) -> None:
         if self._state is not None:
             self._state.close()
+        if self._own_threads is not None:
+            import cv2
+
+            cv2.setNumThreads(self._own_threads)
+            self._own_threads = None
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None

@@ -1,7 +1,7 @@
 """`--executor ray`: a suite's groups on Ray actors, from a local cluster to many machines.
 
-Use `RayExecutor(jobs, address)` through `evaluation.executors.make_executor`. ``jobs`` actors
-(one CPU each) each hold a `WorkerState`, so a suite's context (worlds, renderers, graphs) is set
+Use `RayExecutor(jobs, address, threads)` through `evaluation.executors.make_executor`. ``jobs``
+actors (``threads`` CPUs and OpenCV threads each, default 1) each hold a `WorkerState`, so a suite's context (worlds, renderers, graphs) is set
 up once per actor and kept across the groups it runs; each actor has at most two groups in
 flight. The code and its bundled data (scene textures, hri/*/data) reach every node through
 Ray's runtime environment (``working_dir`` = this source tree), so no shared file system is
@@ -44,8 +44,8 @@ class _Actor:
     """One Ray worker: its WorkerState (one suite context) across groups; named in rows as
     "<node ip>:<node id[:8]>:<pid>" (two nodes on one host differ by node id)."""
 
-    def __init__(self):
-        self._state = init_worker_process(1)  # one CPU per actor
+    def __init__(self, threads: int):
+        self._state = init_worker_process(threads)  # as many threads as the CPUs the actor holds
         node = ray.get_runtime_context().get_node_id()
         self._name = f"{ray.util.get_node_ip_address()}:{node[:8]}:{os.getpid()}"
 
@@ -99,14 +99,18 @@ def _check_reachable(address: str) -> None:
 
 class RayExecutor:
     """``jobs`` Ray actors on the cluster at ``address`` ("auto", HOST:PORT, ray://HOST:PORT), or on
-    a local cluster of ``jobs`` CPUs started here (and shut down by `close`) when it is None. A
-    process already connected (``ray.init`` by its caller) keeps that connection and its runtime
+    a local cluster of ``jobs`` x ``threads`` CPUs started here (and shut down by `close`) when it
+    is None. Each actor reserves ``threads`` CPUs (default 1) and runs OpenCV on that many threads.
+    A process already connected (``ray.init`` by its caller) keeps that connection and its runtime
     environment, and `close` leaves it connected."""
 
-    def __init__(self, jobs: int, address: str | None = None):
+    def __init__(self, jobs: int, address: str | None = None, threads: int | None = None):
         if jobs < 1:
             raise InputError(f"--jobs {jobs}: must be at least 1")
+        if threads is not None and threads < 1:
+            raise InputError(f"threads per worker {threads}: must be at least 1")
         self.jobs = jobs
+        self.threads = threads or 1
         self._started = False
         if not ray.is_initialized():
             runtime_env = {"working_dir": str(SOURCE_ROOT), "excludes": EXCLUDES,
@@ -114,13 +118,13 @@ class RayExecutor:
             if address is not None:
                 _check_reachable(address)
             try:
-                ray.init(address=address or "local", num_cpus=jobs if address is None else None, runtime_env=runtime_env,
+                ray.init(address=address or "local", num_cpus=jobs * self.threads if address is None else None, runtime_env=runtime_env,
                          include_dashboard=False, logging_level="warning", log_to_driver=False)
             except ConnectionError as err:
                 raise InputError(f"--address {address}: {err}") from None
             self._started = True
-        self._remote = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(_Actor)
-        self._actors: list = [self._remote.remote() for _ in range(jobs)]
+        self._remote = ray.remote(num_cpus=self.threads, max_restarts=0, max_task_retries=0)(_Actor)
+        self._actors: list = [self._remote.remote(self.threads) for _ in range(jobs)]
         self._ready: dict[int, tuple[str, str]] = {}  # actor index -> (name, source root)
         self._pings = {a.ready.remote(): i for i, a in enumerate(self._actors)}
         self.worker_roots: list[str] = []  # source roots the actors reported (tests check the runtime env)
@@ -132,7 +136,7 @@ class RayExecutor:
         except Exception:  # already gone
             pass
         self._ready.pop(i, None)
-        self._actors[i] = self._remote.remote()
+        self._actors[i] = self._remote.remote(self.threads)
         self._pings[self._actors[i].ready.remote()] = i
 
     def run(self, suite: str, ref: str, groups: list[list[dict]], options: SuiteOptions

@@ -56,6 +56,10 @@ class TinySuite:
         value = float(np.random.default_rng(case["seed"]).normal())
         row = {"case_id": case["case_id"], "value": value, "pid": os.getpid(), "setup_pid": ctx.setup_pid,
                "work_ms": (time.perf_counter() - t0) * 1000}
+        if ctx.options.extra.get("report_threads"):  # the worker's OpenCV threads (executor tests)
+            import cv2
+
+            row["cv_threads"] = cv2.getNumThreads()
         if "population_group" in case:
             row.update(population_group=case["population_group"], ok=bool(np.mean(case_appearance(case).skin_rgba[:3]) > 0.5))
         return row
