@@ -7,7 +7,7 @@ scaling efficiency, and the projected wall time of the full headline sweep on N 
 
 Every worker of every run has the same number of OpenCV threads (``--threads``, default 1: one
 core per worker), so the runs differ only in executor and worker count; a last line runs the
-local executor with one worker on all the cores for reference. Wall time counts from the
+local executor with one worker running OpenCV on all the cores for reference. Wall time counts from the
 executor's creation (Ray: ray.init, which is not per case, is shown apart) to its last group, so
 worker start-up and suite set-up are included; "start-up" is the time before the first group
 began. Run on an idle machine for figures to quote; the load average is printed beside them.
@@ -67,6 +67,7 @@ def main() -> None:
     p.add_argument("--threads", type=int, default=1, help="OpenCV threads of every worker")
     p.add_argument("--address", default=None, help="Ray cluster for the Ray runs; default: a local one")
     args = p.parse_args()
+    os.environ.setdefault("LP_NUM_THREADS", str(args.threads))  # the in-process runs render like the workers
     options = SuiteOptions(seed=0, descriptors=tuple(args.descriptor or DESCRIPTORS),
                            extra={"objects": args.objects, "angles": [int(a) for a in args.angles.split(",")]})
     load0 = os.getloadavg()

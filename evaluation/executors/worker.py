@@ -73,10 +73,13 @@ class WorkerState:
 
 
 def init_worker_process(threads: int) -> WorkerState:
-    """Set-up of a worker process: headless rendering, OpenCV threads bounded so that workers do
-    not oversubscribe the cores; returns its WorkerState (torn down at exit)."""
+    """Set-up of a worker process: headless rendering, OpenCV threads and the software
+    rasteriser's threads (Mesa llvmpipe, ``LP_NUM_THREADS``: same pixels at any count) bounded to
+    ``threads`` so that workers do not oversubscribe the cores; returns its WorkerState (torn down
+    at exit). Call it before the process creates any GL context."""
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+    os.environ.setdefault("LP_NUM_THREADS", str(threads))
     import cv2
 
     cv2.setNumThreads(threads)
