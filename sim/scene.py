@@ -30,6 +30,8 @@ class CameraConfig:
     up as close to world +z as possible. ``None`` overrides keep the profile's value.
     ``antialias_samples``: 0 renders RGB in the exact pass (hard edges); 2, 4 or 8 renders RGB in
     a separate multisampled pass (edges blend like a real camera's), depth and masks stay exact.
+    ``auto_exposure``: meter and set the exposure gain like the real camera (None: the profile's
+    default, `sim.camera.AUTO_EXPOSURE`; on for kinect_v1 and c920, off for ideal).
     """
 
     profile: str = "kinect_v1"
@@ -44,10 +46,13 @@ class CameraConfig:
     depth_noise: bool | None = None
     disparity_quantisation: bool | None = None
     antialias_samples: int = 0
+    auto_exposure: bool | None = None
 
     def __post_init__(self):
         if isinstance(self.antialias_samples, bool) or self.antialias_samples not in ANTIALIAS_SAMPLES:
             raise SceneError(f"camera.antialias_samples: must be one of {ANTIALIAS_SAMPLES}, got {self.antialias_samples!r}")
+        if self.auto_exposure is not None and not isinstance(self.auto_exposure, bool):
+            raise SceneError(f"camera.auto_exposure: must be true, false or None, got {self.auto_exposure!r}")
         if self.profile not in PROFILES:
             raise SceneError(f"camera.profile: unknown camera profile {self.profile!r}; known: {', '.join(PROFILES)}")
         if self.mount not in ("head", "free"):
@@ -326,7 +331,7 @@ class _Section:
 
 
 CAMERA_KEYS = ("profile", "mount", "tilt_deg", "position_m", "look_at_m", "width_px", "height_px", "fovy_deg",
-               "rgb_noise_sigma", "depth_noise", "disparity_quantisation", "antialias_samples")
+               "rgb_noise_sigma", "depth_noise", "disparity_quantisation", "antialias_samples", "auto_exposure")
 LIGHT_KEYS = ("position_m", "direction", "diffuse", "ambient", "specular", "directional", "cast_shadow")
 TABLE_KEYS = ("enabled", "distance_m", "height_m", "width_m", "depth_m", "rgba")
 BACKDROP_KEYS = ("enabled", "distance_m", "width_m", "height_m", "bottom_m", "texture", "rgba")
@@ -390,6 +395,7 @@ def _camera(sec: _Section) -> CameraConfig:
         depth_noise=sec.boolean("depth_noise"),
         disparity_quantisation=sec.boolean("disparity_quantisation"),
         antialias_samples=sec.get("antialias_samples", 0),
+        auto_exposure=sec.boolean("auto_exposure"),
     )
     if config.fovy_deg is not None and config.fovy_deg >= 180:
         raise SceneError(f"{sec.key('fovy_deg')}: must be below 180, got {config.fovy_deg}")

@@ -15,7 +15,8 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 
 from sim.appearance import Lighting  # noqa: E402
 from sim.builders import planar_object, robot, room  # noqa: E402
-from sim.camera import T_world_cvcam, intrinsics, pose_matrix, project, transform  # noqa: E402
+from sim.camera import (AUTO_EXPOSURE, AutoExposure, T_world_cvcam, intrinsics, pose_matrix, project,  # noqa: E402
+                        settle_gain, transform)
 from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame, ObjectTruth  # noqa: E402
 from sim.human import Person, add_person  # noqa: E402
@@ -34,6 +35,16 @@ def sensor_of(scene: Scene) -> SensorProfile:
     return resolve_profile(c.profile, width_px=c.width_px, height_px=c.height_px, fovy_deg=c.fovy_deg,
                            rgb_noise_sigma=c.rgb_noise_sigma, depth_noise=c.depth_noise,
                            disparity_quantisation=c.disparity_quantisation)
+
+
+def exposure_of(scene: Scene) -> AutoExposure | None:
+    """The scene camera's auto-exposure (its profile's, `sim.camera.AUTO_EXPOSURE`, unless the
+    scene's ``camera.auto_exposure`` turns it on or off); None: the fixed nominal exposure."""
+    c = scene.camera
+    default = AUTO_EXPOSURE.get(c.profile)
+    if c.auto_exposure is None:
+        return default
+    return (default or AutoExposure()) if c.auto_exposure else None
 
 
 def turn(yaw_deg: float, pitch_deg: float) -> np.ndarray:
@@ -85,7 +96,17 @@ class World:
     Parameters: ``scene``; ``extra_builders``: callables ``(spec) -> None`` applied to the MjSpec
     before compiling (e.g. people). Members: ``model``, ``data``, ``K`` (3x3), ``sensor``,
     ``lighting`` (the current `Lighting`, None = the scene's own lights; change with `set_lighting`),
-    ``people`` (name -> `sim.human.Person` of each of the scene's people, placed).
+    ``people`` (name -> `sim.human.Person` of each of the scene's people, placed),
+    ``exposure`` (the camera's `AutoExposure`, None: fixed), ``exposure_gain`` (the gain of the
+    last RGB render, 1.0 = nominal).
+
+    Auto-exposure is physical: the gain scales every light's diffuse, ambient and specular, the
+    headlight and the glowing materials before rendering, so highlights clip where they would.
+    It is metered once per lighting (`set_lighting`, or `meter_exposure` after any other change
+    to the room's looks) on the world's initial state (every person placed as built, arms
+    down), like a real camera settling over its first frames; the per-case pose does not move it,
+    so a case's frame does not depend on the cases before it. RGB noise grows as sqrt(gain)
+    (photon shot noise at a metered output level); depth and segmentation are unaffected.
     """
 
     def __init__(self, scene: Scene, extra_builders: Iterable[Callable[[mujoco.MjSpec], None]] = ()):
@@ -103,6 +124,10 @@ class World:
             raise SceneError(f"{scene.path or 'scene'}: too many geoms ({self.model.ngeom}) for segmentation")
         self.data = mujoco.MjData(self.model)
         self.lighting: Lighting | None = None
+        self.exposure = exposure_of(scene)
+        self.exposure_gain = 1.0
+        self._radiance: dict[str, np.ndarray] | None = None  # the unscaled (gain 1) light levels
+        self._metered = False
         self.set_lighting(scene.lighting)
         self.K = intrinsics(self.sensor.width_px, self.sensor.height_px, self.sensor.fovy_deg)
         self._cam_id = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, robot.CAMERA_NAME)
@@ -137,13 +162,73 @@ class World:
             self.model.vis.quality.offsamples = scene.camera.antialias_samples
             self._rgb_renderer = mujoco.Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
             self.model.vis.quality.offsamples = 0
+        # the metering state: data as built (scene people placed), extra-builder people placed below
+        self._initial = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
 
     def set_lighting(self, lighting: Lighting | None) -> None:
         """Light the scene with the `lighting` rig, or with the scene's own lights (None); no rebuild."""
         if lighting is not None and not isinstance(lighting, Lighting):
             raise SceneError(f"World.set_lighting: expected a Lighting or None, got {lighting!r}")
+        if self._radiance is not None:
+            self._scale_radiance(1.0)
         room.apply_lighting(self.model, lighting)
         self.lighting = lighting
+        self._radiance = self._radiance_levels()
+        self.exposure_gain = 1.0
+        self._metered = False
+
+    # -- exposure ---------------------------------------------------------------------------
+
+    def _radiance_levels(self) -> dict[str, np.ndarray]:
+        m, h = self.model, self.model.vis.headlight
+        return {"light_diffuse": m.light_diffuse.copy(), "light_ambient": m.light_ambient.copy(),
+                "light_specular": m.light_specular.copy(), "mat_emission": m.mat_emission.copy(),
+                "head_ambient": np.array(h.ambient), "head_diffuse": np.array(h.diffuse),
+                "head_specular": np.array(h.specular)}
+
+    def _scale_radiance(self, gain: float) -> None:
+        """Every light level and emission at ``gain`` x its unscaled value (scene radiance)."""
+        base, m, h = self._radiance, self.model, self.model.vis.headlight
+        for name in ("light_diffuse", "light_ambient", "light_specular", "mat_emission"):
+            getattr(m, name)[:] = base[name] * gain
+        h.ambient, h.diffuse, h.specular = base["head_ambient"] * gain, base["head_diffuse"] * gain, base["head_specular"] * gain
+        self.exposure_gain = gain
+
+    def meter_exposure(self) -> float:
+        """Settle the auto-exposure gain (`sim.camera.settle_gain`) on the world's initial state
+        with the current lighting and return it (1.0 without auto-exposure); `render` calls it
+        after a lighting change. The posed state is restored afterwards."""
+        self._metered = True
+        if self.exposure is None:
+            self._scale_radiance(1.0)
+            return 1.0
+        from sim.human import Person
+
+        posed = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
+        self.data.qpos[:], self.data.mocap_pos[:], self.data.mocap_quat[:] = self._initial
+        for i in range(self.model.nnumeric):
+            name = self.model.numeric(i).name
+            if name.endswith("/placement"):
+                Person(self, name[: -len("/placement")])  # placed as built, arms down
+        try:
+            gain = settle_gain(self._render_rgb_at, self.exposure)
+            self._scale_radiance(gain)
+        finally:
+            self.data.qpos[:], self.data.mocap_pos[:], self.data.mocap_quat[:] = posed
+            self._forward()
+        return gain
+
+    def _render_rgb_at(self, gain: float) -> np.ndarray:
+        self._scale_radiance(gain)
+        return self._render_rgb()
+
+    def _render_rgb(self) -> np.ndarray:
+        self._forward()
+        colour = self._rgb_renderer or self._renderer
+        colour.update_scene(self.data, camera=self._cam_id)
+        colour.disable_depth_rendering()
+        colour.disable_segmentation_rendering()
+        return colour.render()
 
     # -- posing -----------------------------------------------------------------------------
 
@@ -220,24 +305,21 @@ class World:
 
         ``noise``: apply the sensor profile's seeded depth and RGB noise (same seed, same frame);
         False gives the noise-free frame, whose depth is NaN only where nothing was hit. With the
-        camera's ``antialias_samples``, RGB comes from the multisampled pass.
+        camera's ``antialias_samples``, RGB comes from the multisampled pass; with auto-exposure,
+        at the gain metered for the current lighting (`meter_exposure`).
         """
-        self._forward()
-        r = self._renderer
-        r.update_scene(self.data, camera=self._cam_id)
+        if not self._metered:
+            self.meter_exposure()
+        rgb = self._render_rgb()
         if self._rgb_renderer is not None:
-            self._rgb_renderer.update_scene(self.data, camera=self._cam_id)
-        colour = self._rgb_renderer or r
-        colour.disable_depth_rendering()
-        colour.disable_segmentation_rendering()
-        rgb = colour.render()
+            self._renderer.update_scene(self.data, camera=self._cam_id)
         geom, depth = self._segmentation_and_depth()
 
         depth[geom == 0] = np.nan
         if noise:
             rng = np.random.default_rng(seed)
             depth = apply_depth_noise(depth, self.K, self.sensor, rng)
-            rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma, rng)
+            rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
         if not self.sensor.has_depth:
             depth = np.full_like(depth, np.nan)
         owner, face = self._geom_object[geom], self._geom_face[geom]

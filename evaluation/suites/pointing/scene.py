@@ -9,7 +9,9 @@ from __future__ import annotations
 from evaluation.context import Context
 from evaluation.scenes_shared import population_world
 
-CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0)
+# the webcam the paper points at: RGB noise and auto-exposure as a real one (sim.camera.AUTO_EXPOSURE)
+CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0,
+              auto_exposure=True)
 TABLE5_LOOK_AT = (5.0, 0.0, 1.25)
 OOI_LOOK_AT = (5.0, 0.0, 0.9)
 OOI_TABLE_M, OOI_PERSON_M = 1.6, 3.0
