@@ -21,7 +21,9 @@ TEXTURES = SCENES_DIR / "textures"
 def plane_scene(profile: str) -> Scene:
     """A large flat board (1.6 x 1.2 m) in front of a free camera, nothing else near it."""
     board = PlanarObjectConfig("board", 1.6, 1.2, 0.01, TEXTURES / "coffee.png", {}, CameraRelativePose(1.0))
-    camera = CameraConfig(profile=profile, mount="free", position_m=(0.0, 0.0, 1.5), look_at_m=(1.0, 0.0, 1.5))
+    # at the fixed nominal exposure: the sensor model's own noise (auto-exposure: test_exposure.py)
+    camera = CameraConfig(profile=profile, mount="free", position_m=(0.0, 0.0, 1.5), look_at_m=(1.0, 0.0, 1.5),
+                          auto_exposure=False)
     return Scene(objects=[board], camera=camera, table=TableConfig(enabled=False), robot=RobotConfig(enabled=False))
 
 

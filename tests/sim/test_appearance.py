@@ -15,8 +15,9 @@ from sim.world import World
 
 
 def face_scene(look: PersonAppearance | None = None, lighting: Lighting | None = None) -> Scene:
-    """The gaze suite's stage: a person 1 m from a C920 in front of a backdrop."""
-    return Scene(camera=CameraConfig(profile="c920", tilt_deg=15.0), table=TableConfig(enabled=False),
+    """The gaze suite's stage: a person 1 m from a C920 in front of a backdrop, at the fixed nominal
+    exposure (auto-exposure would re-meter every change and move every pixel; tests/sim/test_exposure.py)."""
+    return Scene(camera=CameraConfig(profile="c920", tilt_deg=15.0, auto_exposure=False), table=TableConfig(enabled=False),
                  backdrop=BackdropConfig(enabled=True, distance_m=2.6, bottom_m=0.0, height_m=2.6),
                  people=[PersonConfig("user", distance_m=1.0, appearance=look or PersonAppearance())],
                  lighting=lighting)
