@@ -17,6 +17,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import BODY_LANDMARKERS
+from hri.landmarks.contrast import local_contrast
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.windows import zoom_windows
 from hri.landmarks.types import BodyKeypoints, Keypoint
@@ -41,6 +42,8 @@ N_LANDMARKS = 33
 ARM_INDEX = (13, 14, 15, 16)
 # PoseLandmarker's default mirror_check, chosen on the pointing suite's seeds 3-5 (see the class).
 MIRROR_CHECK_VISIBILITY = 0.6
+# PoseLandmarker's default local contrast normalisation (CLAHE clip limit, None = off): see the class.
+POSE_CONTRAST: float | None = None
 # MediaPipe landmark index -> its left/right counterpart (the same index on the body's midline).
 MIRROR_INDEX: tuple[int, ...] = (
     (0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9) + tuple(i + 1 if i % 2 else i - 1 for i in range(11, N_LANDMARKS)))
@@ -96,15 +99,20 @@ class PoseLandmarker:
     0.6 was chosen on the pointing suite's seeds 3-5, not on the reported seeds 0-2: the best there
     among settings that mirror fewer than half of the frames).
     zoom_retry: when the whole image gives nobody, search half-size windows (see `search`).
+    contrast: CLAHE clip limit of the local contrast normalisation applied to every image before
+    MediaPipe (`hri.landmarks.contrast.local_contrast`); None = the image as given.
     """
 
     def __init__(self, min_detection_confidence: float = 0.5, crop_margin: float = 0.25,
                  mirror_retry: bool = True, zoom_retry: bool = True,
-                 mirror_check: float = MIRROR_CHECK_VISIBILITY):
+                 mirror_check: float = MIRROR_CHECK_VISIBILITY, contrast: float | None = POSE_CONTRAST):
         if not 0.0 <= min_detection_confidence <= 1.0:
             raise InputError(f"PoseLandmarker: min_detection_confidence={min_detection_confidence} must be in [0, 1]")
         if not 0.0 <= mirror_check <= 1.0:
             raise InputError(f"PoseLandmarker: mirror_check={mirror_check} must be in [0, 1]")
+        if contrast is not None and not contrast > 0:
+            raise InputError(f"PoseLandmarker: contrast={contrast} must be > 0 or None")
+        self.contrast = contrast
         self.mirror_check = mirror_check
         self.min_detection_confidence = min_detection_confidence
         self.crop_margin = crop_margin
@@ -190,6 +198,8 @@ class PoseLandmarker:
         arm landmark less visible than `mirror_check`, once more on the mirrored image (`_mirrored`),
         keeping the result with the more visible least visible arm landmark (`arm_confidence`).
         Returns (landmarks or None, whether the mirrored image gave them)."""
+        if self.contrast is not None:
+            img = local_contrast(img, self.contrast)
         with native_quiet():
             res = self._pose.process(img)
         found = _landmarks(res, img.shape[1], img.shape[0]) if res.pose_landmarks is not None else None
