@@ -42,7 +42,13 @@ N_LANDMARKS = 33
 ARM_INDEX = (13, 14, 15, 16)
 # PoseLandmarker's default mirror_check, chosen on the pointing suite's seeds 3-5 (see the class).
 MIRROR_CHECK_VISIBILITY = 0.6
-# PoseLandmarker's default local contrast normalisation (CLAHE clip limit, None = off): see the class.
+# PoseLandmarker's default local contrast normalisation (CLAHE clip limit, None = off). Measured on
+# two groups of development colours and lightings (skin VI in the warm dim light, skin I with blue
+# irises in the backlit window; pointing suite, seed 1, ~96 Table 5 cases per distance and group):
+# clip 2 moved skin VI's accuracy at 1.22 / 2.44 / 3.66 / 4.88 m from 0.979 / 0.875 / 0.938 / 0.958
+# to 0.948 / 0.927 / 0.958 / 1.0 and the backlit group's from 0.990 / 0.958 / 1.0 / 0.990 to
+# 1.0 / 0.979 / 1.0 / 0.990: not better at every distance, and not checked on the whole
+# development population, so off by default.
 POSE_CONTRAST: float | None = None
 # MediaPipe landmark index -> its left/right counterpart (the same index on the body's midline).
 MIRROR_INDEX: tuple[int, ...] = (
