@@ -40,6 +40,10 @@ LEFT_IRIS_CENTER = 473  # iris points 473-477: the person's left eye
 # 6/12 -> 12/12 for skin I with blue irises in the backlit window, 0/12 -> 4/12 for skin VI in the
 # warm dim light; the nearer face was found in every frame either way. CLAHE before the mesh
 # (`hri.landmarks.contrast`, clip 2) instead found the far face in 5/12 and 0/12 of the last two.
+# The whole uoi suite on the development population (seed 1, spread): Figure 23 scenes right in
+# every group at 0.3 (skin_I's scene (a) failed at 0.5); but faces in full profile (90 deg, the
+# person looking at the other one) are now found too and the facing model, whose dataset turns
+# heads 20-65 deg, called two of them facing (light_dim_warm, skin_II_green_dim: facing 0.667).
 MIN_DETECTION_CONFIDENCE = 0.3
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.
