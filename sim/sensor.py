@@ -122,12 +122,15 @@ def lateral_sigma_px(theta: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=8)
 def _ray_grids(h: int, w: int, fx: float, fy: float, cx: float, cy: float):
-    """Per camera: a = (u - cx) / fx (1, w-2), b = (v - cy) / fy (h-2, 1) of the interior pixels,
-    and 1 / |r| (h-2, w-2) of their rays r = (a, b, 1), float32."""
+    """Per camera, over the interior pixels (h-2, w-2), float32: a = (u - cx) / fx, b = (v - cy) / fy
+    and 1 / |r| of their rays r = (a, b, 1), full size (OpenCV's element-wise ops do not broadcast)."""
     a = ((np.arange(1, w - 1, dtype=np.float64) - cx) / fx)[None, :]
     b = ((np.arange(1, h - 1, dtype=np.float64) - cy) / fy)[:, None]
     inv_r = 1.0 / np.sqrt(a * a + b * b + 1.0)
-    return a.astype(np.float32), b.astype(np.float32), inv_r.astype(np.float32)
+    grids = [np.ascontiguousarray(np.broadcast_to(g, inv_r.shape), np.float32) for g in (a, b, inv_r)]
+    for g in grids:
+        g.flags.writeable = False
+    return tuple(grids)
 
 
 # The noise model's functions of the incidence angle are tabulated over cos(theta) at 65536
@@ -138,6 +141,13 @@ COS_STEPS = 65535
 _THETA = np.arccos(np.linspace(0.0, 1.0, COS_STEPS + 1))
 _AXIAL_ANGLE_TERM = axial_angle_term(_THETA).astype(np.float32)
 _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
+
+# Implementation notes (issue 19), all keeping the float32 results bit for bit: element-wise
+# array-array operations, sqrt, absdiff, comparisons and range tests go through OpenCV (about half
+# numpy's time on 640x480 float32, numpy being slowest on the strided interior views); scalar
+# multiplications stay in numpy (cv2.multiply by a scalar rounds through float64); table look-ups
+# use np.take(mode="clip") (no per-index bounds check: ~0.6x the default "raise"; every index is
+# in range by construction).
 
 
 def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -156,23 +166,18 @@ def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     a, b, inv_r = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
     z = depth.astype(np.float32, copy=False)
     zc = z[1:-1, 1:-1] * np.float32(2.0 / K[0, 0])
-    zu = np.subtract(z[1:-1, 2:], z[1:-1, :-2])
-    zv = np.subtract(z[2:, 1:-1], z[:-2, 1:-1])
-    nz = a * zu
-    nz += b * zv
-    nz += zc
-    norm2 = np.square(zu, out=zu)
-    norm2 += np.square(zv, out=zv)
-    norm2 += np.square(nz, out=nz)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        np.sqrt(norm2, out=norm2)
-        cos = np.divide(zc, norm2, out=zc)
-    cos *= inv_r
+    zu = cv2.subtract(z[1:-1, 2:], z[1:-1, :-2])
+    zv = cv2.subtract(z[2:, 1:-1], z[:-2, 1:-1])
+    nz = cv2.add(cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)), zc)
+    norm = cv2.add(cv2.add(cv2.multiply(zu, zu, dst=zu), cv2.multiply(zv, zv, dst=zv), dst=zu),
+                   cv2.multiply(nz, nz, dst=nz), dst=zu)
+    cos = cv2.patchNaNs(cv2.divide(zc, cv2.sqrt(norm, dst=norm), dst=zc), 0.0)  # no reading: index 0
+    cv2.multiply(cos, inv_r, dst=cos)
     cos *= np.float32(COS_STEPS)
     cos += np.float32(0.5)
-    np.minimum(cos, np.float32(COS_STEPS + 0.5), out=cos)
+    cv2.min(cos, COS_STEPS + 0.5, dst=cos)
     out = np.zeros((h, w), np.uint16)
-    out[1:-1, 1:-1] = cv2.patchNaNs(cos, 0.0)  # float -> uint16 truncates: rint
+    out[1:-1, 1:-1] = cos  # float -> uint16 truncates: rint
     return out
 
 
@@ -182,7 +187,14 @@ def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gene
     and v when that pixel lies across the discontinuity, so edges jitter while smooth surfaces
     stay on themselves (their scatter is the axial term). Pixels more than 4 px from any
     discontinuity are left alone. A discontinuity: |z - z'| > 0.01 + 0.02 z' m between
-    neighbours, or a reading next to none."""
+    neighbours, or a reading next to none. Returns new arrays; the inputs are not changed."""
+    depth, cos_index = depth.copy(), cos_index.copy()
+    jitter_in_place(depth, cos_index, rng)
+    return depth, cos_index
+
+
+def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> None:
+    """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16."""
     import cv2
 
     h, w = depth.shape
@@ -191,19 +203,19 @@ def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gene
     threshold = z * np.float32(0.02)
     threshold += np.float32(0.01)
     jump = np.zeros((h, w), np.uint8)
-    ju = np.abs(np.subtract(z[:, 1:], z[:, :-1])) > threshold[:, 1:]
-    jv = np.abs(np.subtract(z[1:], z[:-1])) > threshold[1:]
+    ju = cv2.compare(cv2.absdiff(z[:, 1:], z[:, :-1]), threshold[:, 1:], cv2.CMP_GT)
+    jv = cv2.compare(cv2.absdiff(z[1:], z[:-1]), threshold[1:], cv2.CMP_GT)
     jump[:, 1:] |= ju
     jump[:, :-1] |= ju
     jump[1:] |= jv
     jump[:-1] |= jv
     near = cv2.findNonZero(cv2.dilate(jump, np.ones((9, 9), np.uint8)))  # (N, 1, 2) x, y in row-major order
     if near is None:
-        return depth.copy(), cos_index.copy()
+        return
     us, vs = near[:, 0, 0].astype(np.int64), near[:, 0, 1].astype(np.int64)
     flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
     at = vs * w + us
-    sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at))
+    sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at), mode="clip")
     du = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int64)
     dv = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int64)
     source_at = np.clip(vs + dv, 0, h - 1) * w + np.clip(us + du, 0, w - 1)
@@ -214,16 +226,18 @@ def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gene
     with np.errstate(invalid="ignore"):
         same_surface = (np.abs(source - (own + gu * du + gv * dv)) <= 0.01 + 0.02 * own) | ((du == 0) & (dv == 0))
     take = ~same_surface
-    depth, cos_index = depth.copy(), cos_index.copy()
-    depth.reshape(-1)[at[take]] = source[take]
-    cos_index.reshape(-1)[at[take]] = np.take(flat_cos, source_at[take])
-    return depth, cos_index
+    moved, moved_from = at[take], source_at[take]
+    moved_cos = np.take(flat_cos, moved_from)  # every read before the first write
+    flat_depth[moved] = source[take]
+    flat_cos[moved] = moved_cos
 
 
 def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """``depth`` plus N(0, sigma_z^2) per pixel (`axial_sigma` at the incidence ``cos_index`` of
     `incidence_index`), in place; float32. One N(0, 1) sample is drawn for every pixel (the random
     stream does not depend on the scene) but only pixels with a reading are computed."""
+    import cv2
+
     normal = uniform_uint16(rng, depth.size)
     finite = np.isfinite(depth)
     sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
@@ -234,19 +248,18 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
         z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
     # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module docstring)
     with np.errstate(invalid="ignore", divide="ignore"):
-        sigma = np.sqrt(z)
-        np.divide(np.float32(0.0001), sigma, out=sigma)
-        sigma *= np.take(_AXIAL_ANGLE_TERM, angle)
-        quad = z - np.float32(0.4)
-        np.square(quad, out=quad)
+        sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))  # OpenCV gives a 1-D array back as a column
+        cv2.multiply(sigma, np.take(_AXIAL_ANGLE_TERM, angle, mode="clip"), dst=sigma)
+        quad = cv2.subtract(z, 0.4)
+        cv2.multiply(quad, quad, dst=quad)
         quad *= np.float32(0.0019)
-        sigma += quad
+        cv2.add(sigma, quad, dst=sigma)
         sigma += np.float32(0.0012)
-        sigma *= np.take(_NORMAL_TABLE, normal)
+        cv2.multiply(sigma, np.take(_NORMAL_TABLE, normal, mode="clip"), dst=sigma)
     if sparse:
-        depth.reshape(-1)[valid] += sigma
+        depth.reshape(-1)[valid] += sigma.reshape(-1)
     else:
-        depth += sigma
+        cv2.add(depth, sigma, dst=depth)
     return depth
 
 
@@ -260,24 +273,28 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
     grazing_limit = profile.max_incidence_deg < 90.0
     if not (profile.depth_noise or grazing_limit or profile.disparity_quantisation) and math.isinf(profile.max_depth_m):
         return np.where(depth >= profile.min_depth_m, depth, np.float32(np.nan)).astype(np.float32)
-    depth = depth.astype(np.float32, copy=False)
+    import cv2
+
+    depth = depth.astype(np.float32)  # the output; the caller's image is not changed
     cos_index = incidence_index(depth, K)
     if profile.depth_noise:
-        depth, cos_index = lateral_jitter(depth, cos_index, rng)
-        depth = axial_noise(depth, cos_index, rng)
-    else:
-        depth = depth.copy()
+        jitter_in_place(depth, cos_index, rng)
+        axial_noise(depth, cos_index, rng)
     if profile.disparity_quantisation:
         fb = K[0, 0] * profile.baseline_m
         with np.errstate(divide="ignore", invalid="ignore"):
             disparity = np.round(fb / depth / profile.disparity_step_px) * profile.disparity_step_px
             depth = (fb / disparity).astype(np.float32)
-    with np.errstate(invalid="ignore"):
-        invalid = ~((depth >= profile.min_depth_m) & (depth <= profile.max_depth_m))
+    # min <= depth <= max (in float32, as numpy compares float32 with a Python float; NaN fails)
+    valid = cv2.inRange(depth, profile.min_depth_m, profile.max_depth_m)
     if grazing_limit:
-        invalid |= cos_index < round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg)))
-    depth[invalid] = np.nan
-    return depth
+        cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg)))
+        cv2.bitwise_and(valid, cv2.compare(cos_index, cos_limit, cv2.CMP_GE), dst=valid)
+    return cv2.multiply(depth, cv2.LUT(valid, _KEEP_OR_NAN), dst=depth)  # x 1 or x NaN
+
+
+# cv2.LUT table of a 0/255 mask: 255 -> 1 (keep the reading), 0 -> NaN (none)
+_KEEP_OR_NAN = np.where(np.arange(256) == 255, 1.0, np.nan).astype(np.float32)
 
 
 _RGB_STEPS: dict[float, np.ndarray] = {}
@@ -293,7 +310,7 @@ def apply_rgb_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> 
     if steps is None:  # rint(sigma N(0, 1)) per table entry, as int8 while it fits (sigma < 29)
         steps = np.rint(sigma * _NORMAL_TABLE).astype(np.int16)
         steps = _RGB_STEPS.setdefault(sigma, steps.astype(np.int8) if np.abs(steps).max() <= 127 else steps)
-    noise = np.take(steps, uniform_uint16(rng, rgb.size)).reshape(rgb.shape)
+    noise = np.take(steps, uniform_uint16(rng, rgb.size), mode="clip").reshape(rgb.shape)
     return cv2.add(rgb, noise, dtype=cv2.CV_8U)  # saturating: clipped to 0-255
 
 
