@@ -27,6 +27,7 @@ import numpy as np
 from scipy.special import ndtri
 
 from sim.camera import fovy_from_focal
+from sim.errors import SceneError
 
 
 @dataclass(frozen=True)
@@ -301,17 +302,33 @@ _RGB_STEPS: dict[float, np.ndarray] = {}
 
 
 def apply_rgb_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
-    """RGB (H, W, 3) uint8 plus rint(N(0, sigma^2)) intensity noise, clipped to 0-255."""
-    import cv2
+    """RGB (H, W, 3) uint8 plus rint(N(0, sigma^2)) intensity noise, clipped to 0-255 (``rgb``
+    itself when ``sigma`` <= 0): `add_rgb_noise` of `rgb_noise`, which a caller can also use
+    apart, to draw the noise before the image exists."""
+    noise = rgb_noise(rgb.shape, sigma, rng)
+    return rgb if noise is None else add_rgb_noise(rgb, noise)
 
+
+def rgb_noise(shape: tuple[int, ...], sigma: float, rng: np.random.Generator) -> np.ndarray | None:
+    """rint(N(0, sigma^2)) per element of ``shape`` (e.g. (H, W, 3)), int8 (int16 from sigma 29
+    on), drawn from ``rng``; None when ``sigma`` <= 0 (no noise, nothing drawn)."""
     if sigma <= 0:
-        return rgb
+        return None
     steps = _RGB_STEPS.get(sigma)
     if steps is None:  # rint(sigma N(0, 1)) per table entry, as int8 while it fits (sigma < 29)
         steps = np.rint(sigma * _NORMAL_TABLE).astype(np.int16)
         steps = _RGB_STEPS.setdefault(sigma, steps.astype(np.int8) if np.abs(steps).max() <= 127 else steps)
-    noise = np.take(steps, uniform_uint16(rng, rgb.size), mode="clip").reshape(rgb.shape)
-    return cv2.add(rgb, noise, dtype=cv2.CV_8U)  # saturating: clipped to 0-255
+    return np.take(steps, uniform_uint16(rng, int(np.prod(shape))), mode="clip").reshape(shape)
+
+
+def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """``rgb`` (H, W, 3) uint8 plus ``noise`` of `rgb_noise` (the same shape), saturating at 0 and
+    255, into ``out`` (uint8, the same shape; may be ``rgb`` itself) or a new image."""
+    import cv2
+
+    if noise.shape != rgb.shape:
+        raise SceneError(f"add_rgb_noise: noise of shape {noise.shape} for an image of shape {rgb.shape}")
+    return cv2.add(rgb, noise, dst=out, dtype=cv2.CV_8U)
 
 
 def resolve_profile(name: str, **overrides) -> SensorProfile:

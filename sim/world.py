@@ -20,7 +20,8 @@ from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame, ObjectTruth  # noqa: E402
 from sim.human import Person, add_person  # noqa: E402
 from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
-from sim.sensor import SensorProfile, apply_depth_noise, apply_rgb_noise, resolve_profile  # noqa: E402
+from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile  # noqa: E402
+from sim.sensor import rgb_noise as sensor_rgb_noise  # noqa: E402
 
 # T_cam_obj of an object squarely facing the camera, upright (COMMON conventions).
 FACING_CAMERA = np.diag([1.0, -1.0, -1.0])
@@ -225,22 +226,23 @@ class World:
         self._forward()
         r = self._renderer
         r.update_scene(self.data, camera=self._cam_id)
-        if self._rgb_renderer is not None:
-            self._rgb_renderer.update_scene(self.data, camera=self._cam_id)
         colour = self._rgb_renderer or r
-        colour.disable_depth_rendering()
-        colour.disable_segmentation_rendering()
-        rgb = colour.render()
+        if colour is not r:
+            colour.update_scene(self.data, camera=self._cam_id)
+        # The segmentation pass first, then the colour pass is only started: the GL driver (llvmpipe
+        # here) rasterises it in its own threads while this one adds the depth noise, draws the RGB
+        # noise and builds the masks (issue 19: ~0.8x the noisy frame time).
         geom, depth = self._segmentation_and_depth()
-
+        self._start_colour_pass(colour)
         depth[geom == 0] = np.nan
+        rgb_noise = None
         if noise:
             rng = np.random.default_rng(seed)
             depth = apply_depth_noise(depth, self.K, self.sensor, rng)
-            rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma, rng)
+            rgb_noise = sensor_rgb_noise((colour.height, colour.width, 3), self.sensor.rgb_noise_sigma, rng)
         if not self.sensor.has_depth:
             depth = np.full_like(depth, np.nan)
-        owner, face = self._geom_object[geom], self._geom_face[geom]
+        owner, face = np.take(self._geom_object, geom, mode="clip"), np.take(self._geom_face, geom, mode="clip")
         T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
         T_cam_world = np.linalg.inv(T_world_cam)
         masks, face_masks, truths = {}, {}, {}
@@ -248,8 +250,29 @@ class World:
             masks[obj.name] = owner == i + 1
             face_masks[obj.name] = face == i + 1
             truths[obj.name] = self._truth(obj, T_cam_world, int(face_masks[obj.name].sum()))
+        rgb = self._finish_colour_pass(colour, rgb_noise)
         return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
                      profile=self.sensor.name, seed=seed, face_masks=face_masks)
+
+    def _start_colour_pass(self, colour: mujoco.Renderer) -> None:
+        """Submit the colour pass of ``colour`` (the exact or the anti-aliasing renderer, its scene
+        updated) and flush it to the GL driver without waiting; `_finish_colour_pass` reads it."""
+        from OpenGL import GL
+
+        colour._gl_context.make_current()
+        mujoco.mjr_render(colour._rect, colour.scene, colour._mjr_context)
+        GL.glFlush()
+
+    def _finish_colour_pass(self, colour: mujoco.Renderer, noise: np.ndarray | None) -> np.ndarray:
+        """(H, W, 3) uint8 RGB of the pass `_start_colour_pass` submitted, top row first, plus ``noise``
+        (`sim.sensor.rgb_noise`, None: none). Same pixels as ``colour.render()``."""
+        import cv2
+
+        bottom_up = np.empty((colour.height, colour.width, 3), np.uint8)
+        colour._gl_context.make_current()
+        mujoco.mjr_readPixels(bottom_up, None, colour._rect, colour._mjr_context)
+        rgb = cv2.flip(bottom_up, 0)  # EGL images are bottom-up
+        return rgb if noise is None else add_rgb_noise(rgb, noise, out=rgb)
 
     def geom_ids(self) -> np.ndarray:
         """(H, W) int32 MuJoCo geom id + 1 seen at each pixel of the current state (0: nothing),
@@ -292,7 +315,7 @@ class World:
         for g in r.scene.geoms[: r.scene.ngeom]:
             if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
                 lut[g.segid + 1] = g.objid + 1
-        return lut[segid], depth
+        return np.take(lut, segid, mode="clip"), depth
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
         T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)

@@ -1,0 +1,176 @@
+"""The noise functions of sim.sensor on their own, and World.render applying exactly them."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from sim import sensor
+from sim.builders import robot
+from sim.errors import SceneError
+from sim.world import World
+from tests.sim.conftest import plane_scene
+
+KINECT = sensor.PROFILES["kinect_v1"]
+
+
+def plane_depth(world: World, distance: float, yaw: float = 0.0) -> np.ndarray:
+    world.place_in_front_of_camera("board", distance, yaw_deg=yaw)
+    return world.render(noise=False).depth
+
+
+def test_a_noisy_frame_is_the_clean_frame_through_the_noise_functions(kinect_plane_world):
+    """Depth noise first, then RGB noise, on one generator seeded with the frame's seed."""
+    world = kinect_plane_world
+    world.place_in_front_of_camera("board", 1.4, yaw_deg=25.0)
+    clean, noisy = world.render(noise=False), world.render(seed=6)
+    rng = np.random.default_rng(6)
+    depth = sensor.apply_depth_noise(clean.depth, world.K, world.sensor, rng)
+    rgb = sensor.apply_rgb_noise(clean.rgb, world.sensor.rgb_noise_sigma, rng)
+    np.testing.assert_array_equal(noisy.depth, depth)
+    np.testing.assert_array_equal(noisy.rgb, rgb)
+    assert not np.array_equal(noisy.rgb, clean.rgb)
+
+
+def test_the_colour_pass_matches_mujocos_renderer(kinect_plane_world):
+    """World.render starts the colour pass, works, then reads it: the pixels of Renderer.render()."""
+    world = kinect_plane_world
+    world.place_in_front_of_camera("board", 1.1, yaw_deg=-30.0)
+    frame = world.render(noise=False)
+    renderer = mujoco.Renderer(world.model, world.sensor.height_px, world.sensor.width_px)
+    try:
+        renderer.update_scene(world.data, camera=robot.CAMERA_NAME)
+        expected = renderer.render()
+    finally:
+        renderer.close()
+    np.testing.assert_array_equal(frame.rgb, expected)
+
+
+@pytest.mark.parametrize("seed", [0, 9])
+def test_depth_noise_is_deterministic_and_leaves_its_input(kinect_plane_world, seed):
+    clean = plane_depth(kinect_plane_world, 1.3, 40.0)
+    before = clean.copy()
+    a = sensor.apply_depth_noise(clean, kinect_plane_world.K, KINECT, np.random.default_rng(seed))
+    b = sensor.apply_depth_noise(clean, kinect_plane_world.K, KINECT, np.random.default_rng(seed))
+    c = sensor.apply_depth_noise(clean, kinect_plane_world.K, KINECT, np.random.default_rng(seed + 1))
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c, equal_nan=True)
+    np.testing.assert_array_equal(clean, before)
+    assert a.dtype == np.float32 and a.shape == clean.shape
+
+
+@pytest.mark.parametrize("columns", [(100, 164), (0, 384)])  # 10 %: one pass over all pixels; 60 %: the sparse path
+def test_missing_readings_stay_missing(kinect_plane_world, columns):
+    clean = plane_depth(kinect_plane_world, 1.2)
+    holes = np.zeros(clean.shape, bool)
+    holes[:, columns[0]:columns[1]] = True
+    holes[200:260, 450:470] = True
+    holes[::37, ::41] = True
+    clean[holes] = np.nan
+    noisy = sensor.apply_depth_noise(clean, kinect_plane_world.K, KINECT, np.random.default_rng(0))
+    # lateral jitter may move a reading up to a few px into a hole (edges jitter both ways), never
+    # deeper than 4 px from a discontinuity
+    deep = ndimage.binary_erosion(holes, np.ones((3, 3), bool), iterations=5)
+    assert deep.sum() > 0.7 * holes[:, columns[0]:columns[1]].sum() and np.isnan(noisy[deep]).all()
+    assert np.isfinite(noisy[holes]).mean() < 0.2
+    # pixels 6 px or more from any hole, on the board (in range, facing the camera) keep a reading
+    far = ~ndimage.binary_dilation(holes, np.ones((13, 13), bool))
+    board = ndimage.binary_erosion(kinect_plane_world.render(noise=False).face_masks["board"], iterations=6)
+    assert (far & board).sum() > 10_000 and np.isfinite(noisy[far & board]).all()
+
+
+def test_axial_noise_skips_missing_pixels_without_changing_the_others(kinect_plane_world):
+    """Most of the image missing (the sparse path) or none: a pixel with a reading gets the same
+    noise, the stream drawing one sample per pixel either way."""
+    clean = plane_depth(kinect_plane_world, 2.0)
+    cos_index = sensor.incidence_index(clean, kinect_plane_world.K)
+    holed = clean.copy()
+    holed[:, 100:600] = np.nan  # 78 % missing
+    full_rng, holed_rng = np.random.default_rng(5), np.random.default_rng(5)
+    full = sensor.axial_noise(clean.copy(), cos_index, full_rng)
+    sparse = sensor.axial_noise(holed.copy(), cos_index, holed_rng)
+    assert np.isnan(sparse[:, 100:600]).all()
+    np.testing.assert_array_equal(sparse[:, :100], full[:, :100])
+    np.testing.assert_array_equal(sparse[:, 600:], full[:, 600:])
+    assert full_rng.bit_generator.state == holed_rng.bit_generator.state
+
+
+def test_axial_noise_has_the_model_sigma(kinect_plane_world):
+    """On a flat, squarely facing plane: residuals N(0, sigma_z^2) with sigma_z of `axial_sigma`."""
+    clean = plane_depth(kinect_plane_world, 2.5)
+    cos_index = sensor.incidence_index(clean, kinect_plane_world.K)
+    region = np.zeros(clean.shape, bool)
+    region[140:340, 220:420] = True
+    residual = (sensor.axial_noise(clean.copy(), cos_index, np.random.default_rng(2)) - clean)[region]
+    theta = np.arccos(cos_index[region] / sensor.COS_STEPS)
+    sigma = sensor.axial_sigma(clean[region].astype(float), theta)
+    z_scores = residual / sigma
+    assert np.std(z_scores) == pytest.approx(1.0, abs=0.01)  # 40 000 samples: sd of the sd 0.004
+    assert abs(np.mean(z_scores)) < 0.02
+    assert np.mean(np.abs(z_scores) > 2) == pytest.approx(0.0455, abs=0.005)  # Gaussian tails
+
+
+def test_working_range_bounds_are_inclusive(kinect_plane_world):
+    """Without noise, the range test alone: readings at the bounds stay, beyond them go."""
+    profile = dataclasses.replace(KINECT, depth_noise=False, max_incidence_deg=90.0)
+    depth = np.full((60, 80), 2.0, np.float32)
+    depth[10, 10], depth[10, 20] = profile.min_depth_m, profile.max_depth_m
+    depth[20, 10], depth[20, 20] = np.nextafter(np.float32(0.5), 0), np.nextafter(np.float32(4.0), 9)
+    depth[30, 30] = np.inf
+    out = sensor.apply_depth_noise(depth, kinect_plane_world.K, profile, np.random.default_rng(0))
+    assert out[10, 10] == np.float32(0.5) and out[10, 20] == np.float32(4.0) and out[40, 40] == np.float32(2.0)
+    assert np.isnan([out[20, 10], out[20, 20], out[30, 30]]).all()
+    assert np.isfinite(out).sum() == out.size - 3
+
+
+def test_grazing_limit_alone_removes_steep_readings(kinect_plane_world):
+    profile = dataclasses.replace(KINECT, depth_noise=False)
+    clean = plane_depth(kinect_plane_world, 1.5, 86.0)  # steeper than 80 deg nearly everywhere
+    out = sensor.apply_depth_noise(clean, kinect_plane_world.K, profile, np.random.default_rng(0))
+    board = kinect_plane_world.render(noise=False).face_masks["board"]
+    assert np.isnan(out[board]).mean() > 0.9
+    kept = np.isfinite(out)
+    np.testing.assert_array_equal(out[kept], clean[kept])  # no noise: a reading kept is unchanged
+
+
+def test_rgb_noise_apart_is_apply_rgb_noise():
+    rgb = np.random.default_rng(1).integers(0, 256, (48, 64, 3)).astype(np.uint8)
+    a, b = np.random.default_rng(4), np.random.default_rng(4)
+    noise = sensor.rgb_noise(rgb.shape, 2.0, a)
+    assert noise.dtype == np.int8 and noise.shape == rgb.shape
+    out = rgb.copy()
+    assert sensor.add_rgb_noise(out, noise, out=out) is out
+    np.testing.assert_array_equal(out, sensor.apply_rgb_noise(rgb, 2.0, b))
+    np.testing.assert_array_equal(out, np.clip(rgb.astype(int) + noise, 0, 255))
+    assert a.bit_generator.state == b.bit_generator.state
+
+
+def test_no_rgb_noise_draws_nothing():
+    rng = np.random.default_rng(2)
+    state = rng.bit_generator.state
+    assert sensor.rgb_noise((4, 4, 3), 0.0, rng) is None
+    rgb = np.zeros((4, 4, 3), np.uint8)
+    assert sensor.apply_rgb_noise(rgb, 0.0, rng) is rgb
+    assert rng.bit_generator.state == state
+
+
+def test_rgb_noise_of_another_shape_is_refused():
+    noise = sensor.rgb_noise((4, 5, 3), 2.0, np.random.default_rng(0))
+    with pytest.raises(SceneError, match=r"noise of shape \(4, 5, 3\) for an image of shape \(5, 4, 3\)"):
+        sensor.add_rgb_noise(np.zeros((5, 4, 3), np.uint8), noise)
+
+
+def test_a_world_without_depth_still_draws_its_rgb_noise():
+    world = World(plane_scene("c920"))
+    try:
+        clean, noisy = world.render(noise=False), world.render(seed=3)
+    finally:
+        world.close()
+    rng = np.random.default_rng(3)
+    sensor.apply_depth_noise(np.full(clean.rgb.shape[:2], np.nan, np.float32), world.K, world.sensor, rng)
+    np.testing.assert_array_equal(noisy.rgb, sensor.apply_rgb_noise(clean.rgb, 2.0, rng))
+    assert np.isnan(noisy.depth).all()
