@@ -232,8 +232,9 @@ class World:
         # The segmentation pass first, then the colour pass is only started: the GL driver (llvmpipe
         # here) rasterises it in its own threads while this one adds the depth noise, draws the RGB
         # noise and builds the masks (issue 19: ~0.8x the noisy frame time).
-        geom, depth = self._segmentation_and_depth()
+        segmentation = self._segmentation_pass()
         self._start_colour_pass(colour)
+        geom, depth = self._ids_and_depth(*segmentation)
         depth[geom == 0] = np.nan
         rgb_noise = None
         if noise:
@@ -283,12 +284,16 @@ class World:
 
     def _segmentation_and_depth(self) -> tuple[np.ndarray, np.ndarray]:
         """(H, W) int32 geom id + 1 (0: nothing or not a geom) and (H, W) float32 depth (m) of the
-        current scene, from ONE segmentation pass.
+        current scene, from ONE segmentation pass (`_segmentation_pass`, `_ids_and_depth`)."""
+        return self._ids_and_depth(*self._segmentation_pass())
+
+    def _segmentation_pass(self) -> tuple[np.ndarray, np.ndarray]:
+        """Render the segmentation pass of the current scene: its id colours (H, W, 3) uint8 and
+        its reversed-Z depth buffer (H, W) float32, bottom row first, for `_ids_and_depth`.
 
         mujoco.Renderer's depth mode and segmentation mode render the identical pass (segment and
         id-colour flags on) and read one buffer each; here the pass is rendered once through the
-        same renderer's context and both buffers are read, with the renderer's own conversions:
-        reversed-Z depth to metres along the optical axis (in float32, within 1e-6 relative of its float64) and the id colours to geom ids.
+        same renderer's context and both buffers are read.
         """
         r = self._renderer
         h, w = r.height, r.width
@@ -302,15 +307,26 @@ class World:
             mujoco.mjr_readPixels(colours, buffer, r._rect, r._mjr_context)
         finally:
             np.copyto(r.scene.flags, flags)
+        return colours, buffer
+
+    def _ids_and_depth(self, colours: np.ndarray, buffer: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`_segmentation_and_depth` from the buffers of `_segmentation_pass`, with mujoco.Renderer's
+        own conversions: reversed-Z depth to metres along the optical axis (in float32, within 1e-6
+        relative of its float64) and the id colours to geom ids (of the scene's current geoms)."""
+        import cv2
+
+        r = self._renderer
+        h, w = buffer.shape
         extent = self.model.stat.extent
         far, near = np.float32(self.model.vis.map.zfar * extent), np.float32(self.model.vis.map.znear * extent)
         c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
         d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
-        depth = buffer[::-1] + c  # EGL images are bottom-up
+        depth = cv2.flip(buffer, 0)  # EGL images are bottom-up
+        depth += c
         np.divide(d, depth, out=depth)
-        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0
-        segid = colours[::-1, :, 0].astype(np.uint16)
-        segid |= colours[::-1, :, 1].astype(np.uint16) << 8
+        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0:
+        # segid is the little-endian uint16 of each pixel's (r, g) bytes
+        segid = np.ndarray((h, w), np.dtype("<u2"), colours, strides=(3 * w, 3))[::-1]
         lut = np.zeros(65536, np.int32)
         for g in r.scene.geoms[: r.scene.ngeom]:
             if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
