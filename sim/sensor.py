@@ -244,6 +244,8 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
     sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
     if sparse:
         valid = np.flatnonzero(finite)
+        if len(valid) == 0:
+            return depth
         z, angle, normal = depth.reshape(-1)[valid], cos_index.reshape(-1)[valid], normal[valid]
     else:
         z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
@@ -276,6 +278,8 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
         return np.where(depth >= profile.min_depth_m, depth, np.float32(np.nan)).astype(np.float32)
     import cv2
 
+    if depth.ndim != 2 or min(depth.shape) < 3:
+        raise SceneError(f"apply_depth_noise: a depth image (H, W) of at least 3 x 3 pixels, got shape {depth.shape}")
     depth = depth.astype(np.float32)  # the output; the caller's image is not changed
     cos_index = incidence_index(depth, K)
     if profile.depth_noise:

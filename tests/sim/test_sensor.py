@@ -83,6 +83,22 @@ def test_missing_readings_stay_missing(kinect_plane_world, columns):
     assert (far & board).sum() > 10_000 and np.isfinite(noisy[far & board]).all()
 
 
+def test_an_image_without_readings_stays_without_and_draws_as_many_samples(kinect_plane_world):
+    clean = plane_depth(kinect_plane_world, 1.0)
+    empty = np.full_like(clean, np.nan)
+    a, b = np.random.default_rng(1), np.random.default_rng(1)
+    assert np.isnan(sensor.apply_depth_noise(empty, kinect_plane_world.K, KINECT, a)).all()
+    # no reading, no edge: nothing jitters, and the axial noise draws its one sample per pixel
+    sensor.axial_noise(clean.copy(), sensor.incidence_index(clean, kinect_plane_world.K), b)
+    assert a.bit_generator.state == b.bit_generator.state
+
+
+@pytest.mark.parametrize("shape", [(2, 5), (480, 640, 1)])
+def test_depth_noise_refuses_what_is_not_a_depth_image(kinect_plane_world, shape):
+    with pytest.raises(SceneError, match=r"at least 3 x 3 pixels, got shape"):
+        sensor.apply_depth_noise(np.ones(shape, np.float32), kinect_plane_world.K, KINECT, np.random.default_rng(0))
+
+
 def test_axial_noise_skips_missing_pixels_without_changing_the_others(kinect_plane_world):
     """Most of the image missing (the sparse path) or none: a pixel with a reading gets the same
     noise, the stream drawing one sample per pixel either way."""
