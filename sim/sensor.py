@@ -149,20 +149,6 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # multiplications stay in numpy (cv2.multiply by a scalar rounds through float64); table look-ups
 # use np.take(mode="clip") (no per-index bounds check: ~0.6x the default "raise"; every index is
 # in range by construction).
-#
-# Whole-image passes go in bands of BAND_PIXELS (whole rows): a band's temporaries (~160 KB per
-# float32 array) stay in the core's cache instead of streaming 1.2 MB arrays through memory at
-# every operation, which is what a frame costs once rendering (or other processes) have evicted
-# everything. Chosen on the single_object frame, `incidence_index` alone, thread CPU, unbanded
-# and banded calls interleaved (load average ~12): unbanded 7.8 ms; bands of 16, 32, 64 and 120
-# rows of 640 px: 4.6, 3.4, 3.2 and 4.6 ms.
-BAND_PIXELS = 64 * 640
-
-
-def _bands(rows: int, width: int) -> list[tuple[int, int]]:
-    """[start, stop) row ranges covering ``rows`` rows of ``width`` px, about BAND_PIXELS each."""
-    step = max(1, BAND_PIXELS // max(width, 1))
-    return [(r, min(r + step, rows)) for r in range(0, rows, step)]
 
 
 def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -180,21 +166,19 @@ def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     h, w = depth.shape
     a, b, inv_r = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
     z = depth.astype(np.float32, copy=False)
-    scale = np.float32(2.0 / K[0, 0])
+    zc = z[1:-1, 1:-1] * np.float32(2.0 / K[0, 0])
+    zu = cv2.subtract(z[1:-1, 2:], z[1:-1, :-2])
+    zv = cv2.subtract(z[2:, 1:-1], z[:-2, 1:-1])
+    nz = cv2.add(cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)), zc)
+    norm = cv2.add(cv2.add(cv2.multiply(zu, zu, dst=zu), cv2.multiply(zv, zv, dst=zv), dst=zu),
+                   cv2.multiply(nz, nz, dst=nz), dst=zu)
+    cos = cv2.patchNaNs(cv2.divide(zc, cv2.sqrt(norm, dst=norm), dst=zc), 0.0)  # no reading: index 0
+    cv2.multiply(cos, inv_r, dst=cos)
+    cos *= np.float32(COS_STEPS)
+    cos += np.float32(0.5)
+    cv2.min(cos, COS_STEPS + 0.5, dst=cos)
     out = np.zeros((h, w), np.uint16)
-    for r0, r1 in _bands(h - 2, w):  # rows r0 + 1 .. r1 of the image, r0 .. r1 - 1 of the interior grids
-        zc = z[r0 + 1:r1 + 1, 1:-1] * scale
-        zu = cv2.subtract(z[r0 + 1:r1 + 1, 2:], z[r0 + 1:r1 + 1, :-2])
-        zv = cv2.subtract(z[r0 + 2:r1 + 2, 1:-1], z[r0:r1, 1:-1])
-        nz = cv2.add(cv2.add(cv2.multiply(a[r0:r1], zu), cv2.multiply(b[r0:r1], zv)), zc)
-        norm = cv2.add(cv2.add(cv2.multiply(zu, zu, dst=zu), cv2.multiply(zv, zv, dst=zv), dst=zu),
-                       cv2.multiply(nz, nz, dst=nz), dst=zu)
-        cos = cv2.patchNaNs(cv2.divide(zc, cv2.sqrt(norm, dst=norm), dst=zc), 0.0)  # no reading: index 0
-        cv2.multiply(cos, inv_r[r0:r1], dst=cos)
-        cos *= np.float32(COS_STEPS)
-        cos += np.float32(0.5)
-        cv2.min(cos, COS_STEPS + 0.5, dst=cos)
-        out[r0 + 1:r1 + 1, 1:-1] = cos  # float -> uint16 truncates: rint
+    out[1:-1, 1:-1] = cos  # float -> uint16 truncates: rint
     return out
 
 
@@ -257,36 +241,29 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
 
     normal = uniform_uint16(rng, depth.size)
     finite = np.isfinite(depth)
-    h, w = depth.shape
-    if np.count_nonzero(finite) >= 0.75 * depth.size:  # one pass over all pixels, band by band
-        normal = normal.reshape(depth.shape)
-        for r0, r1 in _bands(h, w):
-            band = depth[r0:r1]
-            cv2.add(band, _scaled_sigma(band, cos_index[r0:r1], normal[r0:r1]), dst=band)
-        return depth
-    valid = np.flatnonzero(finite)  # else only the pixels with a reading
-    flat, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
-    for i0 in range(0, len(valid), BAND_PIXELS):
-        at = valid[i0:i0 + BAND_PIXELS]
-        flat[at] += _scaled_sigma(flat[at], flat_cos[at], normal[at]).reshape(-1)
-    return depth
-
-
-def _scaled_sigma(z: np.ndarray, cos_index: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """sigma_z(z, theta) * N(0, 1) of each element: depths ``z`` float32, their incidence indices
-    and uniform uint16 draws ``normal``, all of one shape (1-D arrays come back as a column)."""
-    import cv2
-
+    sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
+    if sparse:
+        valid = np.flatnonzero(finite)
+        if len(valid) == 0:
+            return depth
+        z, angle, normal = depth.reshape(-1)[valid], cos_index.reshape(-1)[valid], normal[valid]
+    else:
+        z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
     # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module docstring)
     with np.errstate(invalid="ignore", divide="ignore"):
-        sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))
-    cv2.multiply(sigma, np.take(_AXIAL_ANGLE_TERM, cos_index, mode="clip"), dst=sigma)
-    quad = cv2.subtract(z, 0.4)
-    cv2.multiply(quad, quad, dst=quad)
-    quad *= np.float32(0.0019)
-    cv2.add(sigma, quad, dst=sigma)
-    sigma += np.float32(0.0012)
-    return cv2.multiply(sigma, np.take(_NORMAL_TABLE, normal, mode="clip"), dst=sigma)
+        sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))  # OpenCV gives a 1-D array back as a column
+        cv2.multiply(sigma, np.take(_AXIAL_ANGLE_TERM, angle, mode="clip"), dst=sigma)
+        quad = cv2.subtract(z, 0.4)
+        cv2.multiply(quad, quad, dst=quad)
+        quad *= np.float32(0.0019)
+        cv2.add(sigma, quad, dst=sigma)
+        sigma += np.float32(0.0012)
+        cv2.multiply(sigma, np.take(_NORMAL_TABLE, normal, mode="clip"), dst=sigma)
+    if sparse:
+        depth.reshape(-1)[valid] += sigma.reshape(-1)
+    else:
+        cv2.add(depth, sigma, dst=depth)
+    return depth
 
 
 def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, rng: np.random.Generator) -> np.ndarray:
@@ -313,15 +290,12 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
         with np.errstate(divide="ignore", invalid="ignore"):
             disparity = np.round(fb / depth / profile.disparity_step_px) * profile.disparity_step_px
             depth = (fb / disparity).astype(np.float32)
-    cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg)))
-    for r0, r1 in _bands(*depth.shape):
-        band = depth[r0:r1]
-        # min <= depth <= max (in float32, as numpy compares float32 with a Python float; NaN fails)
-        valid = cv2.inRange(band, profile.min_depth_m, profile.max_depth_m)
-        if grazing_limit:
-            cv2.bitwise_and(valid, cv2.compare(cos_index[r0:r1], cos_limit, cv2.CMP_GE), dst=valid)
-        cv2.multiply(band, cv2.LUT(valid, _KEEP_OR_NAN), dst=band)  # x 1 or x NaN
-    return depth
+    # min <= depth <= max (in float32, as numpy compares float32 with a Python float; NaN fails)
+    valid = cv2.inRange(depth, profile.min_depth_m, profile.max_depth_m)
+    if grazing_limit:
+        cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg)))
+        cv2.bitwise_and(valid, cv2.compare(cos_index, cos_limit, cv2.CMP_GE), dst=valid)
+    return cv2.multiply(depth, cv2.LUT(valid, _KEEP_OR_NAN), dst=depth)  # x 1 or x NaN
 
 
 # cv2.LUT table of a 0/255 mask: 255 -> 1 (keep the reading), 0 -> NaN (none)
