@@ -10,10 +10,12 @@ the angle between the surface normal and the viewing ray (radians). Readings out
 range and at grazing incidence are missing (NaN). Optional quantisation to 1/8 px disparity steps
 of a 7.5 cm baseline.
 
-Cost (issue 19): about half the CPU time of a direct per-pixel evaluation, with exactly the
-same random numbers per seed: uniform draws replayed from ``random_raw`` (`uniform_uint16`),
-the angle terms looked up by cos(theta) (`incidence_index`), the rest gathered at depth edges
-only; `python -m sim.benchmark` prints the noise's ms per frame.
+Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
+``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
+gathered at depth edges only, element-wise work through OpenCV (which left every frame the same,
+bit for bit); `python -m sim.benchmark` prints the noise's ms per frame. `rgb_noise` and
+`add_rgb_noise` split `apply_rgb_noise` so that `sim.world.World.render` draws the RGB noise
+while the GL driver still rasterises the image.
 """
 
 from __future__ import annotations

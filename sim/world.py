@@ -230,8 +230,8 @@ class World:
         if colour is not r:
             colour.update_scene(self.data, camera=self._cam_id)
         # The segmentation pass first, then the colour pass is only started: the GL driver (llvmpipe
-        # here) rasterises it in its own threads while this one adds the depth noise, draws the RGB
-        # noise and builds the masks (issue 19: ~0.8x the noisy frame time).
+        # here) rasterises it in its own threads while this one converts the segmentation buffers,
+        # adds the depth noise, draws the RGB noise and builds the masks (issue 19).
         segmentation = self._segmentation_pass()
         self._start_colour_pass(colour)
         geom, depth = self._ids_and_depth(*segmentation)
