@@ -7,9 +7,11 @@ with the kinect_v1 sensor noise and without it, alternating in rounds of a few f
 other load on the machine hits both alike). The noise's own cost, `apply_depth_noise` plus
 `apply_rgb_noise` on each noise-free frame, is timed directly and printed as ms per frame (median;
 wall and the calling thread's CPU time), and so is its cost inside a frame (noisy minus noise-free
-frame time). With ``--against``, the same measurement runs on another checkout's code (e.g.
-``/work/main``) in a second process, the two taking turns round by round, and the ratios
-(this checkout / the other) are printed: side-by-side figures from one run.
+frame time). The CPU time of a frame (all the process's threads, the GL driver's included) is
+less sensitive to other load than the wall clock. With ``--against``, the same measurement runs
+on another checkout's code (e.g. ``/work/main``) in a second process, the two taking turns round
+by round, and the ratios (this checkout / the other) are printed: side-by-side figures from one
+run.
 """
 
 from __future__ import annotations
@@ -28,7 +30,8 @@ ROUND = 5  # frames of one kind per turn
 
 # Runs in a child process whose PYTHONPATH is one checkout; uses only World.render and the two
 # noise functions, so it measures older checkouts too. Reads "kind n seed0" lines (kind: noisy,
-# clean or noise), answers each with a JSON list of [wall s, thread CPU s] per frame.
+# clean or noise), answers each with a JSON list of [wall s, thread CPU s, process CPU s] per frame
+# (the process's CPU includes the GL driver's threads).
 _WORKER = """
 import json, os, sys, time
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -48,13 +51,13 @@ for line in sys.stdin:
         if kind == "noise":
             frame = world.render(seed=seed, noise=False)
             rng = np.random.default_rng(seed)
-            t0, c0 = time.perf_counter(), time.thread_time()
+            t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
             apply_depth_noise(frame.depth, world.K, world.sensor, rng)
             apply_rgb_noise(frame.rgb, world.sensor.rgb_noise_sigma, rng)
         else:
-            t0, c0 = time.perf_counter(), time.thread_time()
+            t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
             world.render(seed=seed, noise=kind == "noisy")
-        times.append([time.perf_counter() - t0, time.thread_time() - c0])
+        times.append([time.perf_counter() - t0, time.thread_time() - c0, time.process_time() - p0])
     print(json.dumps(times), flush=True)
 world.close()
 """
@@ -86,10 +89,12 @@ class _Worker:
         self.process.wait()
 
     def figures(self) -> dict:
-        """Frames/s with and without noise, noise ms per frame (median wall and CPU) and the noise's
-        ms inside a frame (mean noisy minus mean noise-free frame time)."""
+        """Frames/s with and without noise, CPU ms per frame of each (process, mean), noise ms per
+        frame (median wall and CPU) and the noise's ms inside a frame (mean noisy minus mean
+        noise-free frame time)."""
         noisy, clean, noise = (1000 * np.array(self.times[k]) for k in ("noisy", "clean", "noise"))
         return {"fps_noise": 1000 / noisy[:, 0].mean(), "fps_clean": 1000 / clean[:, 0].mean(),
+                "cpu_noise_ms": float(noisy[:, 2].mean()), "cpu_clean_ms": float(clean[:, 2].mean()),
                 "noise_ms": float(np.median(noise[:, 0])), "noise_cpu_ms": float(np.median(noise[:, 1])),
                 "in_frame_ms": float(noisy[:, 0].mean() - clean[:, 0].mean())}
 
@@ -114,7 +119,7 @@ def describe(m: dict) -> str:
     w, h = m["size"]
     return (f"{w}x{h} {m['profile']} noise {m['fps_noise']:6.1f} frames/s, no noise {m['fps_clean']:6.1f} frames/s; "
             f"noise {m['noise_ms']:5.1f} ms/frame wall ({m['noise_cpu_ms']:5.1f} ms CPU), "
-            f"{m['in_frame_ms']:5.1f} ms in the frame")
+            f"{m['in_frame_ms']:5.1f} ms in the frame; CPU a frame {m['cpu_noise_ms']:5.1f} / {m['cpu_clean_ms']:5.1f} ms")
 
 
 def main(frames: int = typer.Option(100, min=1, help="Frames of each kind per scene."),
@@ -133,7 +138,8 @@ def main(frames: int = typer.Option(100, min=1, help="Frames of each kind per sc
             typer.echo(f"{'':14s} {describe(other)}  [{roots[1]}]")
             typer.echo(f"{'':14s} this / other: noisy frame time {other['fps_noise'] / this['fps_noise']:.2f}, "
                        f"noise-free {other['fps_clean'] / this['fps_clean']:.2f}, "
-                       f"noise {this['noise_ms'] / other['noise_ms']:.2f}")
+                       f"noise {this['noise_ms'] / other['noise_ms']:.2f}; CPU a frame noisy "
+                       f"{this['cpu_noise_ms'] / other['cpu_noise_ms']:.2f}, noise-free {this['cpu_clean_ms'] / other['cpu_clean_ms']:.2f}")
     typer.echo(f"# load average {os.getloadavg()[0]:.1f} at the end")
 
 
