@@ -26,7 +26,7 @@ import numpy as np
 import typer
 
 ROOT = Path(__file__).resolve().parents[1]
-ROUND = 5  # frames of one kind per turn
+ROUND = 5  # frames of one kind per turn: short, so that changes of the load hit every kind and checkout alike (not tuned)
 
 # Runs in a child process whose PYTHONPATH is one checkout; uses only World.render and the two
 # noise functions, so it measures older checkouts too. Reads "kind n seed0" lines (kind: noisy,
