@@ -21,7 +21,8 @@ from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame, ObjectTruth  # noqa: E402
 from sim.human import Person, add_person  # noqa: E402
 from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
-from sim.sensor import SensorProfile, apply_depth_noise, apply_rgb_noise, resolve_profile  # noqa: E402
+from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile  # noqa: E402
+from sim.sensor import rgb_noise as sensor_rgb_noise  # noqa: E402
 
 # T_cam_obj of an object squarely facing the camera, upright (COMMON conventions).
 FACING_CAMERA = np.diag([1.0, -1.0, -1.0])
@@ -310,19 +311,28 @@ class World:
         """
         if not self._metered:
             self.meter_exposure()
-        rgb = self._render_rgb()
-        if self._rgb_renderer is not None:
-            self._renderer.update_scene(self.data, camera=self._cam_id)
-        geom, depth = self._segmentation_and_depth()
-
+        self._forward()
+        r = self._renderer
+        r.update_scene(self.data, camera=self._cam_id)
+        colour = self._rgb_renderer or r
+        if colour is not r:
+            colour.update_scene(self.data, camera=self._cam_id)
+        # The segmentation pass first, then the colour pass is only started: the GL driver (llvmpipe
+        # here) rasterises it in its own threads while this one converts the segmentation buffers,
+        # adds the depth noise, draws the RGB noise and builds the masks (issue 19).
+        segmentation = self._segmentation_pass()
+        self._start_colour_pass(colour)
+        geom, depth = self._ids_and_depth(*segmentation)
         depth[geom == 0] = np.nan
+        rgb_noise = None
         if noise:
             rng = np.random.default_rng(seed)
             depth = apply_depth_noise(depth, self.K, self.sensor, rng)
-            rgb = apply_rgb_noise(rgb, self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
+            rgb_noise = sensor_rgb_noise((colour.height, colour.width, 3),
+                                         self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
         if not self.sensor.has_depth:
             depth = np.full_like(depth, np.nan)
-        owner, face = self._geom_object[geom], self._geom_face[geom]
+        owner, face = np.take(self._geom_object, geom, mode="clip"), np.take(self._geom_face, geom, mode="clip")
         T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
         T_cam_world = np.linalg.inv(T_world_cam)
         masks, face_masks, truths = {}, {}, {}
@@ -330,8 +340,29 @@ class World:
             masks[obj.name] = owner == i + 1
             face_masks[obj.name] = face == i + 1
             truths[obj.name] = self._truth(obj, T_cam_world, int(face_masks[obj.name].sum()))
+        rgb = self._finish_colour_pass(colour, rgb_noise)
         return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
                      profile=self.sensor.name, seed=seed, face_masks=face_masks)
+
+    def _start_colour_pass(self, colour: mujoco.Renderer) -> None:
+        """Submit the colour pass of ``colour`` (the exact or the anti-aliasing renderer, its scene
+        updated) and flush it to the GL driver without waiting; `_finish_colour_pass` reads it."""
+        from OpenGL import GL
+
+        colour._gl_context.make_current()
+        mujoco.mjr_render(colour._rect, colour.scene, colour._mjr_context)
+        GL.glFlush()
+
+    def _finish_colour_pass(self, colour: mujoco.Renderer, noise: np.ndarray | None) -> np.ndarray:
+        """(H, W, 3) uint8 RGB of the pass `_start_colour_pass` submitted, top row first, plus ``noise``
+        (`sim.sensor.rgb_noise`, None: none). Same pixels as ``colour.render()``."""
+        import cv2
+
+        bottom_up = np.empty((colour.height, colour.width, 3), np.uint8)
+        colour._gl_context.make_current()
+        mujoco.mjr_readPixels(bottom_up, None, colour._rect, colour._mjr_context)
+        rgb = cv2.flip(bottom_up, 0)  # EGL images are bottom-up
+        return rgb if noise is None else add_rgb_noise(rgb, noise, out=rgb)
 
     def geom_ids(self) -> np.ndarray:
         """(H, W) int32 MuJoCo geom id + 1 seen at each pixel of the current state (0: nothing),
@@ -342,12 +373,16 @@ class World:
 
     def _segmentation_and_depth(self) -> tuple[np.ndarray, np.ndarray]:
         """(H, W) int32 geom id + 1 (0: nothing or not a geom) and (H, W) float32 depth (m) of the
-        current scene, from ONE segmentation pass.
+        current scene, from ONE segmentation pass (`_segmentation_pass`, `_ids_and_depth`)."""
+        return self._ids_and_depth(*self._segmentation_pass())
+
+    def _segmentation_pass(self) -> tuple[np.ndarray, np.ndarray]:
+        """Render the segmentation pass of the current scene: its id colours (H, W, 3) uint8 and
+        its reversed-Z depth buffer (H, W) float32, bottom row first, for `_ids_and_depth`.
 
         mujoco.Renderer's depth mode and segmentation mode render the identical pass (segment and
         id-colour flags on) and read one buffer each; here the pass is rendered once through the
-        same renderer's context and both buffers are read, with the renderer's own conversions:
-        reversed-Z depth to metres along the optical axis (in float32, within 1e-6 relative of its float64) and the id colours to geom ids.
+        same renderer's context and both buffers are read.
         """
         r = self._renderer
         h, w = r.height, r.width
@@ -361,20 +396,31 @@ class World:
             mujoco.mjr_readPixels(colours, buffer, r._rect, r._mjr_context)
         finally:
             np.copyto(r.scene.flags, flags)
+        return colours, buffer
+
+    def _ids_and_depth(self, colours: np.ndarray, buffer: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`_segmentation_and_depth` from the buffers of `_segmentation_pass`, with mujoco.Renderer's
+        own conversions: reversed-Z depth to metres along the optical axis (in float32, within 1e-6
+        relative of its float64) and the id colours to geom ids (of the scene's current geoms)."""
+        import cv2
+
+        r = self._renderer
+        h, w = buffer.shape
         extent = self.model.stat.extent
         far, near = np.float32(self.model.vis.map.zfar * extent), np.float32(self.model.vis.map.znear * extent)
         c = np.float32(-0.5) * (-(far + near) / (far - near)) - np.float32(0.5)
         d = np.float32(-0.5) * (-(np.float32(2) * far * near) / (far - near))
-        depth = buffer[::-1] + c  # EGL images are bottom-up
+        depth = cv2.flip(buffer, 0)  # EGL images are bottom-up
+        depth += c
         np.divide(d, depth, out=depth)
-        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0
-        segid = colours[::-1, :, 0].astype(np.uint16)
-        segid |= colours[::-1, :, 1].astype(np.uint16) << 8
+        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0:
+        # segid is the little-endian uint16 of each pixel's (r, g) bytes
+        segid = np.ndarray((h, w), np.dtype("<u2"), colours, strides=(3 * w, 3))[::-1]
         lut = np.zeros(65536, np.int32)
         for g in r.scene.geoms[: r.scene.ngeom]:
             if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
                 lut[g.segid + 1] = g.objid + 1
-        return lut[segid], depth
+        return np.take(lut, segid, mode="clip"), depth
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
         T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)
