@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import io
+import re
 import shutil
 import subprocess
 import wave
+from pathlib import Path
 
 import numpy as np
 
@@ -13,6 +15,24 @@ import numpy as np
 def espeak_available() -> bool:
     """True when the espeak-ng program is on PATH."""
     return shutil.which("espeak-ng") is not None
+
+
+def engine_identity() -> dict:
+    """What `synthesize`'s audio depends on besides its arguments: espeak-ng's version line, the
+    sha256 of its program, library and voice data files, and of this module's code (for cache keys,
+    `hri.verbal.cache`). RuntimeError when espeak-ng is not installed."""
+    from hri.verbal import cache
+
+    if not espeak_available():
+        raise RuntimeError("espeak-ng is not installed (Debian/Ubuntu: apt-get install espeak-ng)")
+    program = Path(shutil.which("espeak-ng")).resolve()
+    version = subprocess.run(["espeak-ng", "--version"], capture_output=True, text=True, check=False).stdout.strip()
+    data = re.search(r"Data at:\s*(\S+)", version)
+    libs = subprocess.run(["ldd", str(program)], capture_output=True, text=True, check=False).stdout \
+        if shutil.which("ldd") else ""
+    lib = re.search(r"=>\s*(\S*libespeak\S*)", libs)
+    paths = [program, Path(__file__)] + ([Path(data.group(1))] if data else []) + ([Path(lib.group(1))] if lib else [])
+    return {"version": version, "files": cache.file_digest(*(p for p in paths if p.exists()))}
 
 
 def synthesize(text: str, voice: str = "en", speed: int = 160, noise_db: float | None = None,

@@ -9,6 +9,12 @@ training config), so the numbers are for commands the checkpoint never trained o
 of the trained template families and every command of the held-out families. Nothing is trained
 here; the architecture comparison (Table 3 / Figure 20) is read from the committed output of
 `hri verbal compare` in hri/verbal/data/comparison/.
+
+Cached on disk (`hri.verbal.cache`, ``.cache/`` in the repository): the regenerated test sets, the
+recogniser's language model, and each speech case's transcripts, keyed on the synthesis inputs,
+espeak-ng's files (`evaluation.speech_synth.engine_identity`) and the recogniser's
+``cache_identity`` (a recogniser without one, e.g. a plugin's, is run every time). A warm cache
+skips synthesis and recognition, never the parser: the rows are the same either way.
 """
 
 from __future__ import annotations
@@ -41,13 +47,30 @@ def _parser(ctx: Context):
 
 
 def checkpoint_test_sets() -> dict:
-    """The shipped checkpoint's test sets, regenerated from its training config."""
+    """The shipped checkpoint's test sets, regenerated from its training config (seconds of
+    generation; kept in the on-disk cache `hri.verbal.cache`, keyed on the config and the bytes of
+    the generator's code and vocabulary)."""
+    from hri.verbal import cache
+    from hri.verbal.dataset import CommandSample
     from hri.verbal.parser import DEFAULT_CHECKPOINT
-    from hri.verbal.train import TrainConfig, make_splits
+    from hri.verbal.vocabulary import DEFAULT_VOCABULARY
 
     cfg = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())["train_config"]
-    sp = make_splits(TrainConfig(n_samples=cfg["n_samples"], test_fraction=cfg["test_fraction"], seed=cfg["seed"]))
-    return {"random": sp.test_random, "heldout_templates": sp.test_heldout}
+    params = {k: cfg[k] for k in ("n_samples", "test_fraction", "seed")}
+    code = DATA_DIR.parent  # hri/verbal
+    inputs = {**params, **cache.python_identity(), "code": cache.file_digest(
+        code / "dataset.py", code / "vocabulary.py", code / "train.py", DEFAULT_VOCABULARY)}
+    sets = cache.cached("verbal-test-sets", inputs, lambda: _generate_test_sets(params))
+    return {name: [CommandSample(text, labels, family) for text, labels, family in samples]
+            for name, samples in sets.items()}
+
+
+def _generate_test_sets(params: dict) -> dict:
+    from hri.verbal.train import TrainConfig, make_splits
+
+    sp = make_splits(TrainConfig(**params))
+    return {name: [[s.text, s.labels, s.family] for s in samples]
+            for name, samples in (("random", sp.test_random), ("heldout_templates", sp.test_heldout))}
 
 
 def _splits(ctx: Context) -> dict:
@@ -159,16 +182,24 @@ class VerbalSuite(ContextSuite):
     def _speech(self, case: dict, ctx: Context) -> dict:
         import jiwer
 
-        from evaluation.speech_synth import synthesize
+        from evaluation.speech_synth import engine_identity, synthesize
+        from hri.verbal import cache
         from hri.verbal.dataset import tokenize
 
         asr, parser = _recognizer(ctx), _parser(ctx)
         samples = _utterances(_splits(ctx), case["seed"], case["n"])
-        refs, hyps = [], []
-        for i, s in enumerate(samples):
-            audio = synthesize(s.text, case["voice"], case["speed"], case["noise_db"], seed=case["seed"] + i)
-            refs.append(" ".join(tokenize(s.text)))
-            hyps.append(call_recognizer(asr, *audio))
+        refs = [" ".join(tokenize(s.text)) for s in samples]
+        utterances = [[s.text, case["voice"], case["speed"], case["noise_db"], case["seed"] + i]
+                      for i, s in enumerate(samples)]
+
+        def transcribe() -> list[str]:
+            return [call_recognizer(asr, *synthesize(text, voice, speed, noise, seed=seed))
+                    for text, voice, speed, noise, seed in utterances]
+
+        identity = getattr(asr, "cache_identity", None)  # a plugin recogniser without one is not cached
+        hyps = transcribe() if not isinstance(identity, str) else cache.cached("verbal-transcripts", {
+            "recognizer": identity, "synthesizer": ctx.memo(("synthesizer",), engine_identity),
+            "utterances": utterances}, transcribe)
         out = jiwer.process_words(refs, [h if h else "<empty>" for h in hyps])
         parsed = modules.parse_all(parser, hyps)
         from_text = modules.parse_all(parser, refs)

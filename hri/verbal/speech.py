@@ -8,6 +8,8 @@ use. Audio is mixed to mono, resampled to 16 kHz with soxr, padded with silence 
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 import tempfile
 import wave
@@ -116,46 +118,101 @@ def load_audio(audio) -> tuple[np.ndarray, int]:
     return samples.astype(np.float32), int(rate)
 
 
+def language_model(sentences: Iterable[list[str]] | None = None) -> dict:
+    """The recogniser's language: {"arpa": trigram model text (`arpa_trigram`), "dict":
+    pronunciation dictionary text, "words": sorted words} over the ``sentences`` (token lists;
+    default `command_sentences()`) whose every word pocketsphinx's CMU dictionary (plus
+    `EXTRA_PRONUNCIATIONS`) can pronounce. Kept in the on-disk cache (`hri.verbal.cache`), keyed on
+    the sentences (the default ones: on the generator's code and vocabulary), the dictionary file
+    and this module's code."""
+    from pocketsphinx import get_model_path
+
+    from hri.verbal import cache
+    from hri.verbal.vocabulary import DEFAULT_VOCABULARY
+
+    full_dict = Path(get_model_path("en-us/cmudict-en-us.dict"))
+    here = Path(__file__).resolve().parent
+    if sentences is None:
+        source = {"default": [30000, 1], **cache.python_identity(),
+                  "code": cache.file_digest(here / "dataset.py", here / "vocabulary.py", DEFAULT_VOCABULARY)}
+    else:
+        sentences = [list(s) for s in sentences]
+        source = {"sha256": hashlib.sha256(json.dumps(sentences).encode()).hexdigest()}
+    inputs = {"sentences": source, "dictionary": cache.file_digest(full_dict), "code": cache.file_digest(__file__)}
+    return cache.cached("speech-language-model", inputs,
+                        lambda: _language_model(sentences if sentences is not None else command_sentences(), full_dict))
+
+
+def _language_model(sentences: list[list[str]], full_dict: Path) -> dict:
+    pron: dict[str, list[str]] = {}
+    for line in full_dict.read_text(errors="replace").splitlines():
+        head, _, phones = line.partition(" ")
+        pron.setdefault(head.split("(")[0], []).append(phones.strip())
+    for word, phones in EXTRA_PRONUNCIATIONS.items():
+        pron.setdefault(word, [phones])
+    words = sorted({w for s in sentences for w in s if w in pron})
+    known = set(words)
+    pron = {w: lot_vowel_variants(w, pron[w]) for w in words}
+    sentences = [s for s in sentences if all(w in known for w in s)]
+    if not sentences:
+        raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")
+    dic = "".join(f"{w}{'' if i == 0 else f'({i + 1})'} {p}\n" for w in words for i, p in enumerate(pron[w]))
+    return {"arpa": arpa_trigram(sentences), "dict": dic, "words": words}
+
+
 @SPEECH_RECOGNIZERS.register("pocketsphinx")
 class SpeechRecognizer:
     """pocketsphinx recogniser constrained to robot commands (the `hri.interfaces.SpeechRecognizer`
     registered as "pocketsphinx"; `transcribe(*load_audio(path))` for a WAV file).
 
-    sentences: token lists the language model is estimated from (default: `command_sentences()`).
-    pad_s: silence added before and after the audio (seconds); dither: std of the added white
-    noise (full scale 1.0) so digital silence does not upset the feature normalisation (on
-    espeak-ng audio 3e-3 and 0.2 s gave the lowest word error rate of the values tried).
+    sentences: token lists the language model is estimated from (default: `command_sentences()`;
+    `language_model`). pad_s: silence added before and after the audio (seconds); dither: std of
+    the added white noise (full scale 1.0) so digital silence does not upset the feature
+    normalisation (on espeak-ng audio 3e-3 and 0.2 s gave the lowest word error rate of the values
+    tried).
+
+    ``cache_identity``: sha256 of everything a transcript depends on (language model, dictionary,
+    acoustic model files, pocketsphinx version, pad, dither, seed, this module's code): two
+    recognisers with equal identities transcribe the same audio identically, so a caller may cache
+    transcripts under it. The decoder itself is loaded on the first `transcribe`.
     """
 
     def __init__(self, sentences: Iterable[list[str]] | None = None, pad_s: float = 0.2,
                  dither: float = 3e-3, seed: int = 0):
-        from pocketsphinx import Decoder, get_model_path
+        from importlib.metadata import version
+
+        from pocketsphinx import get_model_path
+
+        from hri.verbal import cache
 
         self.pad_s, self.dither, self.seed = pad_s, dither, seed
-        sentences = [list(s) for s in (sentences if sentences is not None else command_sentences())]
-        full_dict = Path(get_model_path("en-us/cmudict-en-us.dict"))
-        pron: dict[str, list[str]] = {}
-        for line in full_dict.read_text(errors="replace").splitlines():
-            head, _, phones = line.partition(" ")
-            pron.setdefault(head.split("(")[0], []).append(phones.strip())
-        for word, phones in EXTRA_PRONUNCIATIONS.items():
-            pron.setdefault(word, [phones])
-        words = {w for s in sentences for w in s}
-        self.words = frozenset(w for w in words if w in pron)
-        pron = {w: lot_vowel_variants(w, pron[w]) for w in self.words}
-        sentences = [s for s in sentences if all(w in self.words for w in s)]
-        if not sentences:
-            raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")
-        self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
-        lm, dic = Path(self._tmp.name) / "commands.lm", Path(self._tmp.name) / "commands.dict"
-        lm.write_text(arpa_trigram(sentences))
-        dic.write_text("".join(f"{w}{'' if i == 0 else f'({i + 1})'} {p}\n"
-                               for w in sorted(self.words) for i, p in enumerate(pron[w])))
-        self._decoder = Decoder(hmm=get_model_path("en-us/en-us"), lm=str(lm), dict=str(dic), loglevel="FATAL")
+        self._language = language_model(sentences)
+        self.words = frozenset(self._language["words"])
+        self._hmm = get_model_path("en-us/en-us")
+        here = Path(__file__).resolve().parent
+        self.cache_identity = cache.key("pocketsphinx", {
+            "arpa": hashlib.sha256(self._language["arpa"].encode()).hexdigest(),
+            "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
+            "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
+            "pad_s": pad_s, "dither": dither, "seed": seed,
+            "code": cache.file_digest(__file__, here / "dataset.py")})
+        self._tmp = None
+        self._decoder = None
+
+    def _get_decoder(self):
+        if self._decoder is None:
+            from pocketsphinx import Decoder
+
+            self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
+            lm, dic = Path(self._tmp.name) / "commands.lm", Path(self._tmp.name) / "commands.dict"
+            lm.write_text(self._language["arpa"])
+            dic.write_text(self._language["dict"])
+            self._decoder = Decoder(hmm=self._hmm, lm=str(lm), dict=str(dic), loglevel="FATAL")
+        return self._decoder
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
-        is recognised."""
+        is recognised. Depends on the audio alone (not on earlier calls)."""
         import soxr
 
         samples, rate = load_audio((samples, rate_hz))
@@ -165,8 +222,13 @@ class SpeechRecognizer:
         x = np.concatenate([pad, samples.astype(np.float32), pad])
         x = x + np.random.default_rng(self.seed).normal(0.0, self.dither, x.shape).astype(np.float32)
         pcm = (np.clip(x, -1.0, 1.0) * 32767).astype(np.int16).tobytes()
-        self._decoder.start_utt()
-        self._decoder.process_raw(pcm, full_utt=True)
-        self._decoder.end_utt()
-        hyp = self._decoder.hyp()
+        decoder = self._get_decoder()
+        # From the initial feature state every time: pocketsphinx's noise and cepstral-mean
+        # estimates otherwise carry over from the utterances decoded before, so a transcript
+        # depended on which commands this process had heard (and --jobs changed the numbers).
+        decoder.reinit_feat()
+        decoder.start_utt()
+        decoder.process_raw(pcm, full_utt=True)
+        decoder.end_utt()
+        hyp = decoder.hyp()
         return " ".join(tokenize(hyp.hypstr)) if hyp is not None else ""

@@ -97,3 +97,18 @@ def test_lot_vowel_gets_the_british_rounded_variant():
     assert lot_vowel_variants("on", ["AA N", "AO N"]) == ["AA N", "AO N"]
     assert lot_vowel_variants("phone", ["F OW N"]) == ["F OW N"]
     assert lot_vowel_variants("father", ["F AA DH ER"]) == ["F AA DH ER"]
+
+
+def test_a_transcript_does_not_depend_on_what_was_decoded_before(espeak):
+    """pocketsphinx's feature state carried over between utterances; on these noisy commands the
+    last one decoded after the others differed from its transcript by a fresh decoder."""
+    from hri.verbal.speech import SpeechRecognizer
+
+    texts = ["bring me the large gray apple lying at the front of the table for me please",
+             "please follow your jar", "take the thing in the centre back to the bin",
+             "hey bring a shirt out of the shelf in the drawer so i can look at it",
+             "alright look for the plate", "take a plate from the sink please robot"]
+    audio = [synthesize(t, voice="en", speed=140, noise_db=10, seed=i) for i, t in enumerate(texts)]
+    fresh = [SpeechRecognizer().transcribe(*a) for a in audio]
+    busy = SpeechRecognizer()
+    assert [busy.transcribe(*a) for a in audio[::-1]][::-1] == fresh

@@ -2,6 +2,9 @@
 
 import json
 
+import pytest
+
+from evaluation.speech_synth import espeak_available
 from evaluation.suite import SuiteOptions
 from evaluation.suites.verbal import SUITE
 from hri.verbal.dataset import HELDOUT_FAMILIES
@@ -23,3 +26,20 @@ def test_quick_text_cases_report_every_held_out_family():
     # the families' exact counts add up to the split's
     counts = json.loads(held["family_exact"]).values()
     assert sum(k for k, _ in counts) == held["exact"] and sum(n for _, n in counts) == held["n"]
+
+
+def test_a_speech_case_gives_the_same_row_with_a_cold_and_a_warm_cache(tmp_path, monkeypatch):
+    if not espeak_available():
+        pytest.skip("espeak-ng is not installed (apt-get install espeak-ng)")
+    options = SuiteOptions(seed=0, quick=True)
+    case = next(c for c in SUITE.cases(options) if c["kind"] == "speech")
+    rows = []
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path / "cache"))
+    for _ in range(2):
+        ctx = SUITE.setup(options)
+        try:
+            rows.append(SUITE.run_case(case, ctx))
+        finally:
+            SUITE.teardown(ctx)
+    assert rows[0] == rows[1]
+    assert len(list((tmp_path / "cache" / "verbal-transcripts").glob("*.json"))) == 1
