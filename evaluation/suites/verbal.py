@@ -34,6 +34,9 @@ from hri.interfaces import call_parser, call_recognizer
 from hri.verbal.vocabulary import DATA_DIR, NONE, SLOTS
 
 COMPARISON_DIR = DATA_DIR / "comparison"
+# The shipped checkpoint's metadata (`hri.verbal.parser.DEFAULT_CHECKPOINT` with .json), named here
+# so that enumerating the cases and writing the report do not import torch (seconds).
+CHECKPOINT_META = DATA_DIR / "parser.json"
 SPLITS = ("random", "heldout_templates")
 CHUNK = 4000
 VOICES, SPEEDS, NOISES = ("en-us", "en", "en-us+f3"), (140, 180), (None, 20, 10)
@@ -52,10 +55,9 @@ def checkpoint_test_sets() -> dict:
     the generator's code and vocabulary)."""
     from hri.verbal import cache
     from hri.verbal.dataset import CommandSample
-    from hri.verbal.parser import DEFAULT_CHECKPOINT
     from hri.verbal.vocabulary import DEFAULT_VOCABULARY
 
-    cfg = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())["train_config"]
+    cfg = json.loads(CHECKPOINT_META.read_text())["train_config"]
     params = {k: cfg[k] for k in ("n_samples", "test_fraction", "seed")}
     code = DATA_DIR.parent  # hri/verbal
     inputs = {**params, **cache.python_identity(), "code": cache.file_digest(
@@ -80,9 +82,8 @@ def _splits(ctx: Context) -> dict:
 def _checkpoint_note() -> str:
     """One sentence on how the shipped checkpoint was trained and selected."""
     from hri.verbal.dataset import VALIDATION_FAMILIES
-    from hri.verbal.parser import DEFAULT_CHECKPOINT
 
-    cfg = json.loads(DEFAULT_CHECKPOINT.with_suffix(".json").read_text())["train_config"]
+    cfg = json.loads(CHECKPOINT_META.read_text())["train_config"]
     k = cfg.get("ensemble", 1)
     return (f"The checkpoint is {'one network' if k == 1 else f'the average of {k} networks trained from different seeds'}, "
             f"{cfg['epochs']} epochs, word dropout {cfg['word_dropout']}, <unk> insertion {cfg.get('unk_insert', 0.0)}, "
@@ -118,12 +119,13 @@ class VerbalSuite(ContextSuite):
     def cases(self, options: SuiteOptions) -> list[dict]:
         seed = options.seed
         cases = []
+        test_sets = None if options.quick else checkpoint_test_sets()
         for split_name in SPLITS:
             if options.quick:
                 cases.append({"case_id": f"text/{split_name}/quick", "kind": "text", "split": split_name,
                               "subsample": 500, "chunk": 0, "seed": seed})
             else:
-                n = len(checkpoint_test_sets()[split_name])
+                n = len(test_sets[split_name])
                 for c in range((n + CHUNK - 1) // CHUNK):
                     cases.append({"case_id": f"text/{split_name}/{c:03d}", "kind": "text", "split": split_name,
                                   "subsample": None, "chunk": c, "seed": seed})

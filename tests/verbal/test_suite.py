@@ -43,3 +43,10 @@ def test_a_speech_case_gives_the_same_row_with_a_cold_and_a_warm_cache(tmp_path,
             SUITE.teardown(ctx)
     assert rows[0] == rows[1]
     assert len(list((tmp_path / "cache" / "verbal-transcripts").glob("*.json"))) == 1
+
+
+def test_the_suite_reads_the_shipped_checkpoints_metadata():
+    from evaluation.suites.verbal import CHECKPOINT_META
+    from hri.verbal.parser import DEFAULT_CHECKPOINT
+
+    assert CHECKPOINT_META == DEFAULT_CHECKPOINT.with_suffix(".json") and CHECKPOINT_META.is_file()
