@@ -20,7 +20,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 from hri.errors import InputError  # noqa: E402
 from evaluation import suites as suite_registry  # noqa: E402
-from evaluation.executors import Executor, check_executor, make_executor  # noqa: E402
+from evaluation.executors import Executor, Work, check_executor, make_executor  # noqa: E402
 from evaluation.executors.worker import load_suite  # noqa: E402
 from evaluation.gates import GateOutcome, check_gates, load_gates  # noqa: E402
 from evaluation.modules import check_choices  # noqa: E402
@@ -119,18 +119,28 @@ def _make_progress():
                     console=Console(stderr=True))
 
 
-def _execute(store: ResultStore, name: str, ref: str, todo: list[dict], options: SuiteOptions,
-             executor: Executor, progress, task) -> dict:
-    """Run the cases still to do, committing each group's rows to the store as it comes back;
-    returns the suite's time: wall seconds here, CPU seconds summed over its workers."""
-    t0, cpu = time.monotonic(), 0.0
-    for _, result in executor.run(name, ref, _groups(todo), options):
+def _execute(store: ResultStore, work: list[Work], options: SuiteOptions, executor: Executor, progress,
+             tasks: dict) -> dict[str, dict]:
+    """Run the work (every suite's groups still to do, suite after suite, in one stream so that no
+    worker idles at a suite's tail), committing each group's rows to the store as it comes back;
+    returns each suite's time: ``wall_s`` from the start of its first group to the end of its last
+    (as the workers saw it; consecutive suites overlap by at most a group's time), ``cpu_s`` summed
+    over its workers."""
+    spans: dict[str, list[float]] = {}
+    times = {w.suite: {"cases": 0, "wall_s": 0.0, "cpu_s": 0.0} for w in work}
+    for item, result in executor.run(work, options):
         for case_id, row in result.rows:
-            store.add(name, case_id, row, worker=result.worker)
-        cpu += result.cpu_s
+            store.add(item.suite, case_id, row, worker=result.worker)
+        t = times[item.suite]
+        t["cases"] += len(result.rows)
+        t["cpu_s"] += result.cpu_s
+        span = spans.setdefault(item.suite, [math.inf, -math.inf])
+        span[0], span[1] = min(span[0], result.started), max(span[1], result.started + result.wall_s)
         if progress is not None:
-            progress.advance(task, len(result.rows))
-    return {"cases": len(todo), "wall_s": round(time.monotonic() - t0, 2), "cpu_s": round(cpu, 2)}
+            progress.advance(tasks[item.suite], len(result.rows))
+    for name, t in times.items():
+        t["wall_s"], t["cpu_s"] = round(spans[name][1] - spans[name][0], 2), round(t["cpu_s"], 2)
+    return times
 
 
 def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path | None = None,
@@ -176,11 +186,11 @@ def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path 
         try:
             if bar is not None:
                 bar.start()
-            for name in config.suites:
-                task = bar.add_task(name, total=len(cases[name]), completed=len(cases[name]) - len(todo[name])) \
-                    if bar is not None else None
-                if todo[name]:
-                    times[name] = _execute(store, name, refs[name], todo[name], options, runner, bar, task)
+            tasks = {name: bar.add_task(name, total=len(cases[name]), completed=len(cases[name]) - len(todo[name]))
+                     for name in config.suites} if bar is not None else {}
+            work = [Work(name, refs[name], group) for name in config.suites for group in _groups(todo[name])]
+            if work:
+                times.update(_execute(store, work, options, runner, bar, tasks))
         finally:
             if bar is not None:
                 bar.stop()
@@ -234,8 +244,10 @@ def _report_md(summary: dict, outcomes: list[GateOutcome], sections: list[str], 
     ]
     if run["time_by_suite"]:
         lines += [f"## Time per suite ({executor} executor, {jobs} worker(s))", "",
-                  "Cases run in this invocation (a resumed run counts only what it ran); CPU is summed over the "
-                  "workers, so CPU / wall above 1 means the workers ran in parallel.", "",
+                  "Cases run in this invocation (a resumed run counts only what it ran). The suites' groups run in "
+                  "one stream, so a worker that finishes one suite starts on the next while the others finish "
+                  "theirs: wall is the span from a suite's first group to its last (consecutive suites overlap "
+                  "slightly), CPU is summed over the workers, so CPU / wall above 1 means they ran in parallel.", "",
                   "| suite | cases | wall (s) | CPU (s) | CPU / wall | summary (s) | report (s) |",
                   "| --- | --- | --- | --- | --- | --- | --- |"]
         for name, t in run["time_by_suite"].items():

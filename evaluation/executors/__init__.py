@@ -4,20 +4,34 @@
   otherwise a pool of spawned worker processes.
 - `evaluation.executors.ray.RayExecutor` (``--executor ray``): Ray actors on a cluster.
 
-Every executor runs groups through `evaluation.executors.worker.WorkerState`, which holds one
-suite context (``suite.setup``) per worker across the groups it runs, and yields each finished
-group's `GroupResult` (rows, wall and CPU time, worker name) as it comes back; the runner stays
-the single writer of results.sqlite.
+The runner hands an executor the `Work` of every suite of the run in one list (suite after suite),
+so a worker that runs out of one suite's groups starts on the next suite's while the others finish
+theirs: no core idles at a suite's tail. Every executor runs groups through
+`evaluation.executors.worker.WorkerState`, which holds one suite context (``suite.setup``) per
+worker across the groups it runs (groups are handed out in list order, so a worker switches suite
+once), and yields each finished group's `GroupResult` (rows, wall and CPU time, worker name) as it
+comes back; the runner stays the single writer of results.sqlite.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Iterator, Protocol
 
 from evaluation.suite import SuiteOptions
 
 if TYPE_CHECKING:
     from evaluation.executors.worker import GroupResult
+
+
+@dataclass(frozen=True)
+class Work:
+    """One group of one suite's cases, run in order in one worker: ``suite`` its name, ``ref`` its
+    ``module:attribute``, ``cases`` the group's case dicts."""
+
+    suite: str
+    ref: str
+    cases: list[dict]
 
 
 class GroupFailed(RuntimeError):
@@ -29,10 +43,10 @@ class GroupFailed(RuntimeError):
 
 
 class Executor(Protocol):
-    def run(self, suite: str, ref: str, groups: list[list[dict]], options: SuiteOptions
-            ) -> Iterator[tuple[list[dict], "GroupResult"]]:
-        """Run every group; yield ``(group, GroupResult)`` as each finishes (any order).
-        Raises `hri.errors.InputError` from a case as is, `GroupFailed` for anything else."""
+    def run(self, work: list[Work], options: SuiteOptions) -> Iterator[tuple[Work, "GroupResult"]]:
+        """Run every group, starting them in list order; yield ``(work, GroupResult)`` as each
+        finishes (any order). Raises `hri.errors.InputError` from a case as is, `GroupFailed` for
+        anything else."""
         ...
 
     def close(self) -> None:

@@ -16,7 +16,7 @@ import os
 import time
 
 from evaluation import runner
-from evaluation.executors import make_executor
+from evaluation.executors import Work, make_executor
 from evaluation.executors.worker import load_suite
 from evaluation.suite import SuiteOptions
 from evaluation.suites.rotation import DESCRIPTORS
@@ -29,13 +29,13 @@ HEADLINE_CASES = len(DESCRIPTORS) * 13 * 18 * 3
 def measure(executor: str, jobs: int, options: SuiteOptions, address: str | None) -> dict:
     """Run every rotation case once on ``executor``; its timings and the rows (for the answers check)."""
     ref = runner.suite_ref("rotation")
-    groups = runner._groups(load_suite(ref).cases(options))
+    work = [Work("rotation", ref, g) for g in runner._groups(load_suite(ref).cases(options))]
     t0 = time.perf_counter()
     ex = make_executor(executor, jobs, address)
     t1 = time.perf_counter()
     rows, busy = {}, 0.0
     try:
-        for _, result in ex.run("rotation", ref, groups, options):
+        for _, result in ex.run(work, options):
             rows.update(result.rows)
             busy += result.wall_s
     finally:

@@ -11,7 +11,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Iterator
 
 from hri.errors import InputError
-from evaluation.executors import GroupFailed
+from evaluation.executors import GroupFailed, Work
 from evaluation.executors.worker import GroupResult, WorkerState, init_worker_process
 from evaluation.suite import SuiteOptions
 
@@ -38,7 +38,8 @@ def _pool_run(ref: str, cases: list[dict], options: SuiteOptions) -> GroupResult
 class LocalExecutor:
     """``jobs`` = 1: every group in this process, in order. ``jobs`` > 1: a spawn process pool
     (MuJoCo EGL contexts are created inside workers) with at most two groups per worker in
-    flight, so a kill loses little."""
+    flight, so a kill loses little; a finished group's successor is submitted before its rows
+    are handed to the runner."""
 
     def __init__(self, jobs: int):
         if jobs < 1:
@@ -54,44 +55,43 @@ class LocalExecutor:
                                              initializer=_pool_init, initargs=(threads, os.getpid()))
         return self._pool
 
-    def run(self, suite: str, ref: str, groups: list[list[dict]], options: SuiteOptions
-            ) -> Iterator[tuple[list[dict], GroupResult]]:
+    def run(self, work: list[Work], options: SuiteOptions) -> Iterator[tuple[Work, GroupResult]]:
         if self._state is not None:
-            for group in groups:
+            for item in work:
                 try:
-                    rows = self._state.run_group(ref, group, options)
+                    result = self._state.run_group(item.ref, item.cases, options)
                 except InputError:
                     raise
                 except Exception as err:
-                    raise GroupFailed(suite, group[0]["case_id"], f"{type(err).__name__}: {err}") from err
-                yield group, rows
+                    raise GroupFailed(item.suite, item.cases[0]["case_id"], f"{type(err).__name__}: {err}") from err
+                yield item, result
             return
-        if not groups:
+        if not work:
             return
         pool = self._get_pool()
         pending = {}
-        it = iter(groups)
-        for group in it:
-            pending[pool.submit(_pool_run, ref, group, options)] = group
+        it = iter(work)
+        for item in it:
+            pending[pool.submit(_pool_run, item.ref, item.cases, options)] = item
             if len(pending) >= 2 * self.jobs:
                 break
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
-                group = pending.pop(fut)
+                item = pending.pop(fut)
                 try:
-                    rows = fut.result()
+                    result = fut.result()
                 except InputError:
                     raise
                 except BrokenProcessPool as err:
-                    raise GroupFailed(suite, group[0]["case_id"], "a worker process died (killed, out of memory "
-                                      f"or crashed in native code): {err}") from err
+                    raise GroupFailed(item.suite, item.cases[0]["case_id"], "a worker process died (killed, out of "
+                                      f"memory or crashed in native code): {err}") from err
                 except Exception as err:
-                    raise GroupFailed(suite, group[0]["case_id"], f"{type(err).__name__}: {err}") from err
-                yield group, rows
+                    raise GroupFailed(item.suite, item.cases[0]["case_id"], f"{type(err).__name__}: {err}") from err
                 nxt = next(it, None)
-                if nxt is not None:
-                    pending[pool.submit(_pool_run, ref, nxt, options)] = nxt
+                if nxt is not None:  # before handing the result on: the worker never waits for the store
+                    pending[pool.submit(_pool_run, nxt.ref, nxt.cases, options)] = nxt
+                yield item, result
 
     def close(self) -> None:
         if self._state is not None:

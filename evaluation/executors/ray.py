@@ -1,4 +1,4 @@
-"""`--executor ray`: a suite's groups on Ray actors, from a local cluster to many machines.
+"""`--executor ray`: the suites' groups on Ray actors, from a local cluster to many machines.
 
 Use `RayExecutor(jobs, address)` through `evaluation.executors.make_executor`. ``jobs`` actors
 (one CPU each) each hold a `WorkerState`, so a suite's context (worlds, renderers, graphs) is set
@@ -28,7 +28,7 @@ try:
     from ray.exceptions import OutOfMemoryError, RayActorError, RayTaskError
 except ModuleNotFoundError:
     raise InputError("--executor ray: Ray is not installed; pip install -e '.[ray]'") from None
-from evaluation.executors import GroupFailed
+from evaluation.executors import GroupFailed, Work
 from evaluation.executors.worker import GroupResult, init_worker_process
 from evaluation.suite import SuiteOptions
 
@@ -135,11 +135,10 @@ class RayExecutor:
         self._actors[i] = self._remote.remote()
         self._pings[self._actors[i].ready.remote()] = i
 
-    def run(self, suite: str, ref: str, groups: list[list[dict]], options: SuiteOptions
-            ) -> Iterator[tuple[list[dict], GroupResult]]:
+    def run(self, work: list[Work], options: SuiteOptions) -> Iterator[tuple[Work, GroupResult]]:
         here = str(SOURCE_ROOT)
-        queue = [(g, 0) for g in reversed(groups)]  # (group, runs so far); pop() takes the next
-        pending: dict = {}  # ObjectRef -> (group, runs, actor index, actor, its source root)
+        queue = [(w, 0) for w in reversed(work)]  # (work, runs so far); pop() takes the next
+        pending: dict = {}  # ObjectRef -> (work, runs, actor index, actor, its source root)
         idle_since = time.monotonic()
         while queue or pending:
             load = {i: 0 for i in self._ready}
@@ -149,15 +148,16 @@ class RayExecutor:
             for i in sorted(load, key=load.get):
                 root = self._ready[i][1]
                 while queue and load[i] < IN_FLIGHT:
-                    group, runs = queue.pop()
+                    item, runs = queue.pop()
                     actor = self._actors[i]
-                    fut = actor.run_group.remote(ref, relocate(group, here, root), relocate(options, here, root))
-                    pending[fut] = (group, runs, i, actor, root)
+                    fut = actor.run_group.remote(item.ref, relocate(item.cases, here, root), relocate(options, here, root))
+                    pending[fut] = (item, runs, i, actor, root)
                     load[i] += 1
             done, _ = ray.wait(list(pending) + list(self._pings), num_returns=1, timeout=10.0)
             if not done:
                 if not pending and time.monotonic() - idle_since > READY_TIMEOUT_S:
-                    raise GroupFailed(suite, queue[-1][0][0]["case_id"], f"no Ray worker started in "
+                    item = queue[-1][0]
+                    raise GroupFailed(item.suite, item.cases[0]["case_id"], f"no Ray worker started in "
                                       f"{READY_TIMEOUT_S:.0f} s (cluster: {ray.cluster_resources()})")
                 continue
             if done[0] in self._pings:
@@ -168,7 +168,7 @@ class RayExecutor:
                 except (RayActorError, OutOfMemoryError):
                     self._replace(i)
                 continue
-            group, runs, i, actor, root = pending.pop(done[0])
+            item, runs, i, actor, root = pending.pop(done[0])
             idle_since = time.monotonic()
             try:
                 result = ray.get(done[0])
@@ -176,17 +176,17 @@ class RayExecutor:
                 cause = err.cause
                 if isinstance(cause, InputError):
                     raise cause from None
-                raise GroupFailed(suite, group[0]["case_id"], f"{type(cause).__name__}: {cause}") from None
+                raise GroupFailed(item.suite, item.cases[0]["case_id"], f"{type(cause).__name__}: {cause}") from None
             except (RayActorError, OutOfMemoryError) as err:
                 if runs + 1 >= ATTEMPTS:
-                    raise GroupFailed(suite, group[0]["case_id"], f"its Ray worker died {ATTEMPTS} times: "
+                    raise GroupFailed(item.suite, item.cases[0]["case_id"], f"its Ray worker died {ATTEMPTS} times: "
                                       f"{str(err).splitlines()[0]}") from None
                 if actor is self._actors[i]:
                     self._replace(i)
-                queue.append((group, runs + 1))  # next in line, on another actor
+                queue.append((item, runs + 1))  # next in line, on another actor
                 continue
             result.rows = relocate(result.rows, root, here)
-            yield group, result
+            yield item, result
 
     def close(self) -> None:
         """Tear down the actors' suite contexts, kill the actors; shut Ray down if started here."""

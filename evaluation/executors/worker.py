@@ -31,12 +31,14 @@ def load_suite(ref: str, name: str | None = None):
 @dataclass
 class GroupResult:
     """One finished group: ``rows`` (case_id, row) in case order; the worker's wall and CPU
-    seconds for the group (CPU: this process's, so threads count); ``worker`` "host:pid"."""
+    seconds for the group (CPU: this process's, so threads count); ``worker`` "host:pid";
+    ``started`` the UNIX time (s) the worker started it (the runner's per-suite wall span)."""
 
     rows: list[tuple[str, dict]]
     wall_s: float
     cpu_s: float
     worker: str
+    started: float = 0.0
 
 
 def worker_name() -> str:
@@ -55,7 +57,7 @@ class WorkerState:
 
     def run_group(self, ref: str, cases: list[dict], options: SuiteOptions) -> GroupResult:
         """Run one group of cases in order (setting the suite's context up first if needed)."""
-        t0, c0 = time.perf_counter(), time.process_time()
+        t0, c0, started = time.perf_counter(), time.process_time(), time.time()
         key = (ref, options)
         if key != self._key:
             self.close()
@@ -63,7 +65,7 @@ class WorkerState:
             self._ctx = self._suite.setup(options)
             self._key = key
         rows = [(case["case_id"], self._suite.run_case(case, self._ctx)) for case in cases]
-        return GroupResult(rows, time.perf_counter() - t0, time.process_time() - c0, worker_name())
+        return GroupResult(rows, time.perf_counter() - t0, time.process_time() - c0, worker_name(), started)
 
     def close(self) -> None:
         if self._suite is not None:

@@ -24,7 +24,7 @@ from typer.testing import CliRunner
 
 from evaluation import runner, suites
 from evaluation.cli import app
-from evaluation.executors import GroupFailed
+from evaluation.executors import GroupFailed, Work
 from evaluation.executors.ray import SOURCE_ROOT, RayExecutor, relocate
 from evaluation.store import read_workers
 from evaluation.suite import SuiteOptions
@@ -211,11 +211,11 @@ def test_two_nodes_rerun_a_killed_workers_group_with_code_from_the_runtime_env(t
     groups = runner._groups(cases)
     executor = RayExecutor(2, address)
     try:
-        results = list(executor.run("tiny", TINY_REF, groups, options))
+        results = list(executor.run([Work("tiny", TINY_REF, g) for g in groups], options))
         for kind, error in (("value", GroupFailed), ("input", InputError)):  # a case that raises: no rerun
             bad = SuiteOptions(seed=3, extra={"raise_at": ["c001", kind]})
             with pytest.raises(error, match="case c001 raised on purpose"):
-                list(executor.run("tiny", TINY_REF, runner._groups(TINY.cases(bad)), bad))
+                list(executor.run([Work("tiny", TINY_REF, g) for g in runner._groups(TINY.cases(bad))], bad))
     finally:
         executor.close()
     assert not marker.exists()  # the worker did die in c004
