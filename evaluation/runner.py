@@ -12,6 +12,7 @@ import json
 import math
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
@@ -120,14 +121,17 @@ def _make_progress():
 
 
 def _execute(store: ResultStore, work: list[Work], options: SuiteOptions, executor: Executor, progress,
-             tasks: dict) -> dict[str, dict]:
+             tasks: dict, on_complete) -> dict[str, dict]:
     """Run the work (every suite's groups still to do, suite after suite, in one stream so that no
-    worker idles at a suite's tail), committing each group's rows to the store as it comes back;
-    returns each suite's time: ``wall_s`` from the start of its first group to the end of its last
-    (as the workers saw it; consecutive suites overlap by at most a group's time), ``cpu_s`` summed
-    over its workers."""
+    worker idles at a suite's tail), committing each group's rows to the store as it comes back and
+    calling ``on_complete(suite)`` once a suite's last group is stored; returns each suite's time:
+    ``wall_s`` from the start of its first group to the end of its last (as the workers saw it;
+    consecutive suites overlap by at most a group's time), ``cpu_s`` summed over its workers."""
+    left = {}
+    for w in work:
+        left[w.suite] = left.get(w.suite, 0) + 1
     spans: dict[str, list[float]] = {}
-    times = {w.suite: {"cases": 0, "wall_s": 0.0, "cpu_s": 0.0} for w in work}
+    times = {name: {"cases": 0, "wall_s": 0.0, "cpu_s": 0.0} for name in left}
     for item, result in executor.run(work, options):
         for case_id, row in result.rows:
             store.add(item.suite, case_id, row, worker=result.worker)
@@ -138,9 +142,40 @@ def _execute(store: ResultStore, work: list[Work], options: SuiteOptions, execut
         span[0], span[1] = min(span[0], result.started), max(span[1], result.started + result.wall_s)
         if progress is not None:
             progress.advance(tasks[item.suite], len(result.rows))
+        left[item.suite] -= 1
+        if not left[item.suite]:
+            on_complete(item.suite)
     for name, t in times.items():
         t["wall_s"], t["cpu_s"] = round(spans[name][1] - spans[name][0], 2), round(t["cpu_s"], 2)
     return times
+
+
+class _Finisher:
+    """Summarises and reports each suite on one background thread as soon as its rows are complete,
+    while the workers run the next suites (`result` waits for a suite's outcome)."""
+
+    def __init__(self, suites: dict, options: SuiteOptions, out_dir: Path):
+        self._suites, self._options, self._out_dir = suites, options, out_dir
+        self._thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix="hri-report")
+        self._futures: dict = {}
+
+    def submit(self, name: str, rows: list[dict]) -> None:
+        self._futures[name] = self._thread.submit(self._finish, self._suites[name], rows)
+
+    def _finish(self, suite, rows: list[dict]) -> tuple[dict, str, float, float]:
+        t0 = time.monotonic()
+        summary = suite.summarize(rows, self._options)
+        t1 = time.monotonic()
+        section = suite.report(rows, summary, self._out_dir)
+        return summary, section, round(t1 - t0, 2), round(time.monotonic() - t1, 2)
+
+    def result(self, name: str) -> tuple[dict, str, float, float]:
+        """(summary, report section, summary seconds, report seconds) of suite ``name``."""
+        return self._futures[name].result()
+
+    def close(self, cancel: bool = False) -> None:
+        """Stop the thread once its current suite is done; ``cancel``: drop the suites not started."""
+        self._thread.shutdown(wait=True, cancel_futures=cancel)
 
 
 def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path | None = None,
@@ -181,25 +216,35 @@ def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path 
         done = {name: store.done_ids(name) for name in cases}
         todo = {name: [c for c in cs if c["case_id"] not in done[name]] for name, cs in cases.items()}
         runner = make_executor(executor, jobs, address) if any(todo.values()) else None
+        # Only the rows of this configuration's cases (a suite's code may have changed since a
+        # resumed run started; rows of cases it no longer has are kept in the store, not summarised).
+        wanted = {name: {c["case_id"] for c in cs} for name, cs in cases.items()}
+        finisher = _Finisher(suites, options, out_dir)
+
+        def complete(name: str) -> None:
+            finisher.submit(name, [r for r in store.rows(name) if r["case_id"] in wanted[name]])
+
         times: dict[str, dict] = {}
         bar = _make_progress() if progress else None
         try:
+            for name in config.suites:
+                if not todo[name]:
+                    complete(name)
             if bar is not None:
                 bar.start()
             tasks = {name: bar.add_task(name, total=len(cases[name]), completed=len(cases[name]) - len(todo[name]))
                      for name in config.suites} if bar is not None else {}
             work = [Work(name, refs[name], group) for name in config.suites for group in _groups(todo[name])]
             if work:
-                times.update(_execute(store, work, options, runner, bar, tasks))
+                times.update(_execute(store, work, options, runner, bar, tasks, complete))
+        except BaseException:
+            finisher.close(cancel=True)
+            raise
         finally:
             if bar is not None:
                 bar.stop()
             if runner is not None:
                 runner.close()
-        # Only the rows of this configuration's cases (a suite's code may have changed since a
-        # resumed run started; rows of cases it no longer has are kept in the store, not summarised).
-        wanted = {name: {c["case_id"] for c in cs} for name, cs in cases.items()}
-        rows = {name: [r for r in store.rows(name) if r["case_id"] in wanted[name]] for name in config.suites}
     commit, _ = git_state(REPO_ROOT)
     summary: dict = {"run": {
         "seed": config.seed, "quick": config.quick, "suites": list(config.suites),
@@ -208,10 +253,13 @@ def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path 
         "time_started_utc": started, "time_wall_s": None, "time_finished_utc": None,
         "time_by_suite": times,
     }}
-    for name, suite in suites.items():
-        t_sum = time.monotonic()
-        summary[name] = suite.summarize(rows[name], options)
-        times.setdefault(name, {"cases": 0, "wall_s": 0.0, "cpu_s": 0.0})["summary_s"] = round(time.monotonic() - t_sum, 2)
+    sections = []
+    for name in config.suites:
+        summary[name], section, summary_s, report_s = finisher.result(name)
+        sections.append(section)
+        t = times.setdefault(name, {"cases": 0, "wall_s": 0.0, "cpu_s": 0.0})
+        t["summary_s"], t["report_s"] = summary_s, report_s
+    finisher.close()
     outcomes = check_gates(gates, summary, config.quick)
     summary["gates"] = {
         "passed": not any(o.status == "failed" for o in outcomes),
@@ -220,11 +268,6 @@ def run_eval(config: EvalConfig, out_dir: Path, jobs: int = 1, gates_path: Path 
         "checked": sum(o.status != "skipped" for o in outcomes),
         "file": None if gates_path is None else str(gates_path),
     }
-    sections = []
-    for name, suite in suites.items():
-        t_rep = time.monotonic()
-        sections.append(suite.report(rows[name], summary[name], out_dir))
-        times[name]["report_s"] = round(time.monotonic() - t_rep, 2)
     summary["run"]["time_wall_s"] = round(time.monotonic() - t0, 3)
     summary["run"]["time_finished_utc"] = utc_now()
     summary = _clean(summary)
