@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 export MUJOCO_GL := egl
 export PYOPENGL_PLATFORM := egl
 
-.PHONY: run test setup clean
+.PHONY: run test setup clean clean-cache
 
 $(VENV)/.installed: pyproject.toml
 	@command -v espeak-ng >/dev/null || { apt-get update -qq && apt-get install -y -qq espeak-ng; } || echo "warning: espeak-ng could not be installed; speech tests need it"
@@ -29,3 +29,7 @@ test: $(VENV)/.installed
 
 clean:
 	rm -rf runs/ci .pytest_cache
+
+# the content-addressed cache of derived data (README, Reliability); always safe to delete
+clean-cache:
+	rm -rf .cache
