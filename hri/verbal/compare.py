@@ -5,13 +5,16 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hri.verbal.dataset import CommandSample
 from hri.verbal.rules import RuleParser
-from hri.verbal.train import TrainConfig, make_splits, train, training_samples
 from hri.verbal.vocabulary import NONE, SLOTS
+
+if TYPE_CHECKING:
+    from hri.verbal.train import TrainConfig
 
 ARCHITECTURES = (("rnn", False), ("rnn", True), ("gru", False), ("gru", True), ("lstm", False), ("lstm", True))
 
@@ -29,9 +32,13 @@ def rule_baseline_metrics(samples: list[CommandSample]) -> dict:
     return {"exact_match": float(all_ok.mean()), "per_slot": {s: float(v.mean()) for s, v in ok.items()}, "n": len(samples)}
 
 
-def compare_architectures(config: TrainConfig = TrainConfig(n_samples=60000, epochs=4), progress=None) -> dict:
-    """Train the six architectures (single networks) with the same data and budget; returns a JSON-ready dict."""
-    config = replace(config, ensemble=1)
+def compare_architectures(config: "TrainConfig | None" = None, progress=None) -> dict:
+    """Train the six architectures (single networks) with the same data and budget (default
+    ``TrainConfig(n_samples=60000, epochs=4)``); returns a JSON-ready dict. (torch is imported
+    here, not with the module, so that `comparison_markdown` in a report costs no torch import.)"""
+    from hri.verbal.train import TrainConfig, make_splits, train, training_samples
+
+    config = replace(config if config is not None else TrainConfig(n_samples=60000, epochs=4), ensemble=1)
     splits = make_splits(config)
     out = {"config": {k: getattr(config, k) for k in ("n_samples", "epochs", "batch_size", "lr", "embed_dim",
                                                         "hidden_dim", "word_dropout", "unk_insert", "rotate",
