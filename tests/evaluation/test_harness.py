@@ -271,6 +271,32 @@ def test_setup_runs_once_per_worker_process(tmp_path, tiny_registered):
     assert rows["setup_pid"].nunique() <= 2
 
 
+def test_the_next_suite_starts_while_the_last_group_of_one_finishes(tmp_path, monkeypatch):
+    """Five groups of 0.3 s of suite a on two workers: the worker without a fifth group starts on
+    suite b instead of waiting; the rows are those of a one-worker run."""
+    from evaluation import suites
+    from evaluation.executors import Work
+    from evaluation.executors.local import LocalExecutor
+    from evaluation.suite import SuiteOptions
+    from tests.evaluation.tiny_suite import SUITE as TINY
+
+    options = SuiteOptions(seed=3, extra={"n": 15, "sleep": 0.1})
+    work = [Work(name, TINY_REF, g) for name in ("a", "b") for g in runner._groups(TINY.cases(options))]
+    pool = LocalExecutor(2)
+    try:
+        results = list(pool.run(work, options))
+    finally:
+        pool.close()
+    a_end = max(r.started + r.wall_s for w, r in results if w.suite == "a")
+    b_start = min(r.started for w, r in results if w.suite == "b")
+    assert b_start < a_end - 0.1
+    monkeypatch.setattr(suites, "SUITES", {"a": TINY_REF, "b": TINY_REF})
+    cfg = runner.EvalConfig(suites=("a", "b"), seed=3, extra={"n": 15})
+    two = runner.run_eval(cfg, tmp_path / "two", jobs=2, progress=False).summary
+    one = runner.run_eval(cfg, tmp_path / "one", jobs=1, progress=False).summary
+    assert strip_timing(two) == strip_timing(one) and set(two["run"]["time_by_suite"]) == {"a", "b"}
+
+
 def test_a_worker_that_dies_names_its_group_keeps_rows_and_resume_finishes(tmp_path):
     """A worker process killed mid-run (here it exits with 9 inside case c007): the CLI prints one
     line naming the group, exits 1, keeps every stored row; --resume runs only what is missing."""
