@@ -7,10 +7,10 @@ scaling efficiency, and the projected wall time of the full headline sweep on N 
 
 Every worker of every run has the same number of OpenCV threads (``--threads``, default 1: one
 core per worker), so the runs differ only in executor and worker count; a last line runs the
-local executor with one worker running OpenCV on all the cores for reference. Wall time counts from the
-executor's creation (Ray: ray.init, which is not per case, is shown apart) to its last group, so
-worker start-up and suite set-up are included; "start-up" is the time before the first group
-began. Run on an idle machine for figures to quote; the load average is printed beside them.
+local executor with one worker running OpenCV on all the cores for reference. Wall time counts
+from the executor's creation (Ray: ray.init, which is not per case, is shown apart) to its last
+group, so worker start-up and suite set-up are included; "start-up" is the time before the first
+group began. Run on an idle machine for figures to quote; the load average is printed beside them.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import os
 import time
 
 from evaluation import runner
-from evaluation.executors import make_executor
+from evaluation.executors import Work, make_executor
 from evaluation.executors.worker import load_suite
 from evaluation.suite import SuiteOptions
 from evaluation.suites.rotation import DESCRIPTORS
@@ -34,13 +34,13 @@ def measure(executor: str, jobs: int, threads: int | None, options: SuiteOptions
     """Run every rotation case once on ``executor`` (``jobs`` workers of ``threads`` OpenCV threads);
     its timings and the rows (for the answers check)."""
     ref = runner.suite_ref("rotation")
-    groups = runner._groups(load_suite(ref).cases(options))
+    work = [Work("rotation", ref, g) for g in runner._groups(load_suite(ref).cases(options))]
     t0 = time.perf_counter()
     ex = make_executor(executor, jobs, address, threads)
     t1 = time.perf_counter()
     rows, busy, startup = {}, 0.0, None
     try:
-        for _, result in ex.run("rotation", ref, groups, options):
+        for _, result in ex.run(work, options):
             if startup is None:
                 startup = time.perf_counter() - t1 - result.wall_s
             rows.update(result.rows)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import cv2
 import pytest
 
-from evaluation.executors import make_executor
+from evaluation.executors import Work, make_executor
 from evaluation.suite import SuiteOptions
 from hri.errors import InputError
 from tests.evaluation.conftest import TINY_REF
@@ -15,9 +15,9 @@ OPTIONS = SuiteOptions(seed=0, extra={"n": 6, "report_threads": True})
 
 
 def _threads_seen(executor) -> set[int]:
-    groups = [[c] for c in TINY.cases(OPTIONS)]
+    work = [Work("tiny", TINY_REF, [c]) for c in TINY.cases(OPTIONS)]
     try:
-        return {row["cv_threads"] for _, result in executor.run("tiny", TINY_REF, groups, OPTIONS)
+        return {row["cv_threads"] for _, result in executor.run(work, OPTIONS)
                 for _, row in result.rows}
     finally:
         executor.close()
