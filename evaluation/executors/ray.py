@@ -33,7 +33,7 @@ from evaluation.executors.worker import GroupResult, init_worker_process
 from evaluation.suite import SuiteOptions
 
 SOURCE_ROOT = Path(__file__).resolve().parents[2]  # the tree shipped as working_dir
-EXCLUDES = ["/.venv", "/runs", "/build", ".git", "__pycache__", "*.egg-info", ".pytest_cache"]
+EXCLUDES = ["/.venv", "/.cache", "/runs", "/build", ".git", "__pycache__", "*.egg-info", ".pytest_cache"]
 ATTEMPTS = 3  # runs of one group whose actor died before it is given up
 IN_FLIGHT = 2  # groups submitted to one actor at a time
 CONNECT_TIMEOUT_S = 5.0
