@@ -1,33 +1,142 @@
-"""Pixel classes of the eye: the white of the eye, the coloured iris and the dark pupil, lids' lash
-line and limbus, by brightness (max of RGB) and chroma ((max - min) / max) of RGB uint8 pixels.
+"""Pixel classes of the eye, read against the person's own eye and skin: the white of the eye, the
+iris, the dark pupil and lid line, and the opening they make together.
 
-Set on the rendered mannequin and the synthetic test eyes; a real camera's white balance and
-lighting may need others.
+Fixed colour thresholds fail across people and light: dark skin is as dark as a pupil, light skin
+as grey as the white of the eye, a green or grey iris neither white nor strongly coloured, and a
+dim or backlit eye darker than any fixed white. So each eye gets an `EyeReference`: a brightness
+gain that brings the eye's brightest part (the white of the eye, `SCLERA_PERCENTILE` inside the lid
+contour) to `SCLERA_TARGET`, and the skin's brightness, chroma and log-chromaticity sampled in a
+ring around the lids (`eye_reference`). The classes (`opening_mask`, `iris_mask`) compare gain-
+normalised brightness and chroma with thresholds, each capped by the skin's own values, and the
+colour's distance from the skin's. Works on any RGB uint8 image; nothing here knows the simulation.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
+import cv2
 import numpy as np
 
+# Brightness (max of RGB) and chroma ((max - min) / max) classes, on gain-normalised brightness.
+# Set on the default mannequin in frontal light (whose white of the eye renders at about
+# SCLERA_TARGET), where the gain is about 1; the skin caps below make them adapt to other people.
 WHITE_CHROMA = 0.16  # chroma below this, with brightness above WHITE_VALUE: the white of the eye
 WHITE_VALUE = 110
 DARK_VALUE = 70  # brightness below this: pupil, limbus, lash line (and a dark iris)
 IRIS_CHROMA, IRIS_VALUE = 0.55, 150  # strongly coloured and not bright: the iris (skin's chroma is about 0.4)
+SCLERA_TARGET = 230.0
+SCLERA_PERCENTILE = 95
+GAIN_RANGE = (0.5, 8.0)
+# Caps by the skin: dark is also below DARK_OF_SKIN x the skin's brightness (dark skin is darker
+# than DARK_VALUE), white also below WHITE_OF_SKIN x the skin's chroma (light skin is as grey as
+# the white of the eye). A colour this far (log-chromaticity distance) from the skin's is not skin
+# whatever its brightness and chroma (a green or hazel iris).
+DARK_OF_SKIN = 0.5
+WHITE_OF_SKIN = 0.6
+SKIN_DISTANCE = 0.25
+# The skin: pixels in the ring SKIN_RING eye widths outside the lid contour, between these
+# brightness percentiles (brows, lid line, glasses rims and highlights left out).
+SKIN_RING = (0.12, 0.35)
+SKIN_PERCENTILES = (30, 90)
+# The image is smoothed by a Gaussian of this sigma (px) before it is classified (sensor noise).
+BLUR_SIGMA = 0.0
+
+
+@dataclass(frozen=True)
+class EyeReference:
+    """gain: factor on brightness; skin_value (gain-normalised), skin_chroma: the skin's max-of-RGB
+    and chroma; skin_log_chroma: (2,) its log R/G and log B/G."""
+
+    gain: float
+    skin_value: float
+    skin_chroma: float
+    skin_log_chroma: tuple[float, float]
+
+
+def _log_chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    c = np.asarray(rgb, dtype=np.float32) + 1.0
+    return np.log(c[..., 0] / c[..., 1]), np.log(c[..., 2] / c[..., 1])
 
 
 def value_chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(H, W) brightness (max of RGB, 0-255) and chroma (0-1) of an (H, W, 3) RGB image."""
     c = rgb.astype(np.float32)
-    mx, mn = c.max(axis=2), c.min(axis=2)
+    mx, mn = c.max(axis=-1), c.min(axis=-1)
     return mx, (mx - mn) / np.maximum(mx, 1.0)
 
 
-def iris_coloured(value: np.ndarray, chroma: np.ndarray) -> np.ndarray:
-    """(H, W) bool: strongly coloured pixels that are not bright (an iris), from `value_chroma`."""
-    return (chroma > IRIS_CHROMA) & (value < IRIS_VALUE)
+def smooth(rgb: np.ndarray) -> np.ndarray:
+    """(H, W, 3) float32 RGB smoothed by BLUR_SIGMA (the input of the classes)."""
+    c = rgb.astype(np.float32)
+    return cv2.GaussianBlur(c, (0, 0), BLUR_SIGMA) if BLUR_SIGMA > 0 else c
 
 
-def opening_mask(rgb: np.ndarray) -> np.ndarray:
-    """(H, W) bool: pixels that look like the eye opening (white of the eye, iris, or dark), RGB uint8 in."""
-    value, chroma = value_chroma(rgb)
-    return ((chroma < WHITE_CHROMA) & (value > WHITE_VALUE)) | (value < DARK_VALUE) | iris_coloured(value, chroma)
+def _polygon_masks(shape, contour_px: np.ndarray, radii: tuple[int, ...]) -> list[np.ndarray]:
+    poly = np.zeros(shape, np.uint8)
+    cv2.fillPoly(poly, [np.round(contour_px).astype(np.int32)], 1)
+    out = []
+    for r in radii:
+        m = poly if r == 0 else cv2.dilate(poly, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
+        out.append(m > 0)
+    return out
+
+
+def eye_reference(rgb: np.ndarray, contour_px: np.ndarray, width_px: float) -> EyeReference:
+    """The `EyeReference` of one eye: rgb (H, W, 3) uint8, its lid polygon `contour_px` (N, 2)
+    pixels, `width_px` its corner-to-corner width. An eye outside the image gets gain 1 and the
+    whole image's median as skin."""
+    h, w = rgb.shape[:2]
+    outer = int(np.ceil(SKIN_RING[1] * width_px)) + 1
+    inner = max(1, int(round(SKIN_RING[0] * width_px)))
+    x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - outer, 0)
+    x1, y1 = np.minimum(np.ceil(contour_px.max(axis=0)).astype(int) + outer + 1, (w, h))
+    if x1 - x0 < 3 or y1 - y0 < 3:
+        return _reference(np.median(rgb.reshape(-1, 3), axis=0), 1.0)
+    roi = smooth(rgb[y0:y1, x0:x1])
+    inside, near, far = _polygon_masks(roi.shape[:2], contour_px - (x0, y0), (0, inner, outer))
+    value, _ = value_chroma(roi)
+    gain = 1.0
+    if inside.sum() >= 5:
+        gain = float(np.clip(SCLERA_TARGET / max(float(np.percentile(value[inside], SCLERA_PERCENTILE)), 1.0), *GAIN_RANGE))
+    ring = roi[far & ~near]
+    if len(ring) < 10:
+        return _reference(np.median(roi.reshape(-1, 3), axis=0), gain)
+    v = ring.mean(axis=1)
+    lo, hi = np.percentile(v, SKIN_PERCENTILES)
+    keep = ring[(v >= lo) & (v <= hi)]
+    return _reference(np.median(keep if len(keep) else ring, axis=0), gain)
+
+
+def _reference(skin_rgb: np.ndarray, gain: float) -> EyeReference:
+    value, chroma = value_chroma(np.asarray(skin_rgb, np.float32)[None])
+    rg, bg = _log_chroma(np.asarray(skin_rgb, np.float32))
+    return EyeReference(gain, float(value[0]) * gain, float(chroma[0]), (float(rg), float(bg)))
+
+
+def classes(rgb: np.ndarray, ref: EyeReference) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(H, W) bool white, dark, coloured (iris-coloured or far from the skin's colour) and (H, W)
+    float gain-normalised brightness of (H, W, 3) RGB against `ref`."""
+    c = smooth(rgb)
+    value, chroma = value_chroma(c)
+    value = value * ref.gain
+    rg, bg = _log_chroma(c)
+    far = np.hypot(rg - ref.skin_log_chroma[0], bg - ref.skin_log_chroma[1]) > SKIN_DISTANCE
+    white = (chroma < min(WHITE_CHROMA, WHITE_OF_SKIN * ref.skin_chroma)) & (value > WHITE_VALUE)
+    dark = value < min(DARK_VALUE, DARK_OF_SKIN * ref.skin_value)
+    coloured = ((chroma > IRIS_CHROMA) & (value < IRIS_VALUE)) | (far & ~white & ~dark)
+    return white, dark, coloured, value
+
+
+def opening_mask(rgb: np.ndarray, ref: EyeReference) -> np.ndarray:
+    """(H, W) bool: pixels of (H, W, 3) RGB uint8 that look like the eye opening (white of the
+    eye, iris, or dark) against the eye's `ref`."""
+    white, dark, coloured, _ = classes(rgb, ref)
+    return white | dark | coloured
+
+
+def iris_mask(rgb: np.ndarray, ref: EyeReference) -> tuple[np.ndarray, np.ndarray]:
+    """(H, W) bool iris (coloured, or part of the opening darker than IRIS_VALUE: a grey or blue
+    iris) and (H, W) gain-normalised brightness of (H, W, 3) RGB uint8 against `ref`."""
+    white, dark, coloured, value = classes(rgb, ref)
+    return coloured | ((white | dark) & (value < IRIS_VALUE)), value

@@ -18,7 +18,7 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
-from hri.gaze.eye_pixels import iris_coloured, value_chroma
+from hri.gaze.eye_pixels import EyeReference, eye_reference, iris_mask
 from hri.landmarks.face import LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER, FaceLandmarks
 
 # Lid contours (MediaPipe face-mesh indices, in order around the opening) of the person's left and right eye.
@@ -71,11 +71,13 @@ def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> 
     return np.array([x0 + xs.mean(), y0 + ys.mean()])
 
 
-def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float) -> np.ndarray | None:
+def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float,
+               ref: EyeReference) -> np.ndarray | None:
     """(2,) pixel centroid of the pupil, or None when there is none: of the black blobs enclosed on
-    each of their rows, left and right, by iris-coloured pixels, inside the polygon `contour_px`
-    (N, 2) widened by `reach_px`, the one whose area (px) less half its distance (px) to
-    `near_px` (2,) is largest. rgb: (H, W, 3) uint8."""
+    each of their rows, left and right, by iris pixels (`hri.gaze.eye_pixels.iris_mask` against
+    the eye's `ref`), inside the polygon `contour_px` (N, 2) widened by
+    `reach_px`, the one whose area (px) less half its distance (px) to `near_px` (2,) is
+    largest. rgb: (H, W, 3) uint8."""
     h, w = rgb.shape[:2]
     grow = int(np.ceil(reach_px))
     x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - grow - 2, 0)
@@ -86,8 +88,8 @@ def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, rea
     region = np.zeros(roi.shape[:2], np.uint8)
     cv2.fillPoly(region, [np.round(contour_px - (x0, y0)).astype(np.int32)], 1)
     region = cv2.dilate(region, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow + 1, 2 * grow + 1))) > 0
-    value, chroma = value_chroma(roi)
-    iris = iris_coloured(value, chroma) & region
+    iris, value = iris_mask(roi, ref)
+    iris &= region
     if iris.sum() < 5:
         return None
     darkest = float(np.percentile(value[region], 1))
@@ -125,7 +127,8 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
         if radius < MIN_IRIS_RADIUS_PX:
             continue
         lids = pts[list(contour), :2]
+        ref = eye_reference(rgb, lids, float(np.linalg.norm(lids[0] - lids[8])))
         disc = darkest_disc(gray, lids, disc_scale * radius)
-        blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius)
+        blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius, ref)
         pts[centre, :2] = disc if blob is None else blob
     return dataclasses.replace(face, points_px=pts)

@@ -17,8 +17,8 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.gaze.corners import EYES
-from hri.gaze.eye_pixels import opening_mask
-from hri.gaze.iris import refine_iris
+from hri.gaze.eye_pixels import EyeReference, eye_reference, opening_mask
+from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, refine_iris
 from hri.landmarks.face import FaceLandmarks
 
 MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths is not the eye
@@ -32,7 +32,7 @@ MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths 
 MAX_CORNER_SHIFT = 0.3
 
 
-def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float) -> np.ndarray | None:
+def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float, ref: EyeReference) -> np.ndarray | None:
     """(2, 2) pixel corners (the -axis end, the +axis end) of the eye opening holding `iris_px`;
     None where it cannot be followed.
 
@@ -51,7 +51,7 @@ def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, widt
     x1, y1 = min(int(np.ceil(iris_px[0] + reach)) + 1, rgb.shape[1]), min(int(np.ceil(iris_px[1] + reach)) + 1, rgb.shape[0])
     if x1 - x0 < 3 or y1 - y0 < 3:
         return None
-    mask = opening_mask(rgb[y0:y1, x0:x1]).astype(np.float32)
+    mask = opening_mask(rgb[y0:y1, x0:x1], ref).astype(np.float32)
     ends = []
     for sign in (-1.0, 1.0):
         t = np.arange(0.0, t_max, 0.5) * sign
@@ -91,12 +91,13 @@ def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
         raise InputError(f"refine_corners needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
     pts = np.array(face.points_px, dtype=np.float64)
-    for a, b, iris in EYES:
+    for (a, b, iris), contour in zip(EYES, (LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR)):
         axis = pts[b, :2] - pts[a, :2]
         width = float(np.linalg.norm(axis))
         if width < 2.0:
             continue
-        ends = opening_corners(rgb, pts[iris, :2], axis / width, width)
+        ref = eye_reference(rgb, pts[list(contour), :2], width)
+        ends = opening_corners(rgb, pts[iris, :2], axis / width, width, ref)
         if ends is None:
             continue
         for corner, end in zip((a, b), ends):
