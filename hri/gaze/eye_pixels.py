@@ -26,7 +26,8 @@ WHITE_VALUE = 110
 DARK_VALUE = 70  # brightness below this: pupil, limbus, lash line (and a dark iris)
 IRIS_CHROMA, IRIS_VALUE = 0.55, 150  # strongly coloured and not bright: the iris (skin's chroma is about 0.4)
 SCLERA_TARGET = 230.0
-SCLERA_PERCENTILE = 95
+SCLERA_PERCENTILE = 50
+WHITE_PERCENTILE = 20
 GAIN_RANGE = (0.5, 8.0)
 # Caps by the skin: dark is also below DARK_OF_SKIN x the skin's brightness (dark skin is darker
 # than DARK_VALUE), white also below WHITE_OF_SKIN x the skin's chroma (light skin is as grey as
@@ -45,10 +46,10 @@ BLUR_SIGMA = 0.0
 
 @dataclass(frozen=True)
 class EyeReference:
-    """gain: factor on brightness; skin_value (gain-normalised), skin_chroma: the skin's max-of-RGB
+    """gain: (3,) factors on R, G, B (white balance and brightness); skin_value (gain-normalised), skin_chroma: the skin's max-of-RGB
     and chroma; skin_log_chroma: (2,) its log R/G and log B/G."""
 
-    gain: float
+    gain: tuple[float, float, float]
     skin_value: float
     skin_chroma: float
     skin_log_chroma: tuple[float, float]
@@ -92,13 +93,16 @@ def eye_reference(rgb: np.ndarray, contour_px: np.ndarray, width_px: float) -> E
     x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - outer, 0)
     x1, y1 = np.minimum(np.ceil(contour_px.max(axis=0)).astype(int) + outer + 1, (w, h))
     if x1 - x0 < 3 or y1 - y0 < 3:
-        return _reference(np.median(rgb.reshape(-1, 3), axis=0), 1.0)
+        return _reference(np.median(rgb.reshape(-1, 3), axis=0), np.ones(3))
     roi = smooth(rgb[y0:y1, x0:x1])
     inside, near, far = _polygon_masks(roi.shape[:2], contour_px - (x0, y0), (0, inner, outer))
-    value, _ = value_chroma(roi)
-    gain = 1.0
+    value, chroma = value_chroma(roi)
+    gain = np.ones(3)
     if inside.sum() >= 5:
-        gain = float(np.clip(SCLERA_TARGET / max(float(np.percentile(value[inside], SCLERA_PERCENTILE)), 1.0), *GAIN_RANGE))
+        bright = inside & (value >= np.percentile(value[inside], SCLERA_PERCENTILE))
+        grey = bright & (chroma <= np.percentile(chroma[bright], WHITE_PERCENTILE))
+        gain = np.clip(SCLERA_TARGET / np.maximum(roi[grey].mean(axis=0), 1.0), *GAIN_RANGE)
+    roi = roi * gain.astype(np.float32)
     ring = roi[far & ~near]
     if len(ring) < 10:
         return _reference(np.median(roi.reshape(-1, 3), axis=0), gain)
@@ -108,18 +112,18 @@ def eye_reference(rgb: np.ndarray, contour_px: np.ndarray, width_px: float) -> E
     return _reference(np.median(keep if len(keep) else ring, axis=0), gain)
 
 
-def _reference(skin_rgb: np.ndarray, gain: float) -> EyeReference:
+def _reference(skin_rgb: np.ndarray, gain: np.ndarray) -> EyeReference:
+    """The reference of gain-applied skin colour `skin_rgb` (3,) and `gain` (3,)."""
     value, chroma = value_chroma(np.asarray(skin_rgb, np.float32)[None])
     rg, bg = _log_chroma(np.asarray(skin_rgb, np.float32))
-    return EyeReference(gain, float(value[0]) * gain, float(chroma[0]), (float(rg), float(bg)))
+    return EyeReference(tuple(float(g) for g in gain), float(value[0]), float(chroma[0]), (float(rg), float(bg)))
 
 
 def classes(rgb: np.ndarray, ref: EyeReference) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(H, W) bool white, dark, coloured (iris-coloured or far from the skin's colour) and (H, W)
     float gain-normalised brightness of (H, W, 3) RGB against `ref`."""
-    c = smooth(rgb)
+    c = smooth(rgb) * np.asarray(ref.gain, np.float32)
     value, chroma = value_chroma(c)
-    value = value * ref.gain
     rg, bg = _log_chroma(c)
     far = np.hypot(rg - ref.skin_log_chroma[0], bg - ref.skin_log_chroma[1]) > SKIN_DISTANCE
     white = (chroma < min(WHITE_CHROMA, WHITE_OF_SKIN * ref.skin_chroma)) & (value > WHITE_VALUE)
