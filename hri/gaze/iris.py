@@ -36,6 +36,8 @@ NEAR_MINIMUM = 0.05  # plateau: within this fraction of (median - minimum) of th
 # 3.3 / 4.0 deg at 0.3, 3.3 / 3.3 at 0.45, 3.4 / 3.3 at 0.6.
 BLACK_FRACTION = 0.45
 PUPIL_REACH = 0.5
+BLOB_AGREEMENT = 0.5
+RING_SCALE = (1.5, 2.5)
 # Below this MediaPipe iris radius (px) the pupil (DISC_SCALE of it, under 1.5 px) is not resolved
 # and lid shadow or lashes are as dark: MediaPipe's iris centre is kept. In the gaze suite's headline
 # band the radius is 4.8-14 px (5th percentile 7.0, development population, seed 1); set after the
@@ -110,6 +112,19 @@ def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, rea
     return centroids[best] + (x0, y0)
 
 
+def pupil_contrast(gray: np.ndarray, centre_px: np.ndarray, radius_px: float) -> float:
+    """How much darker the disc of `radius_px` at `centre_px` (2,) is than the ring around it
+    (RING_SCALE radii): mean brightness of the ring less that of the disc. gray: (H, W)."""
+    h, w = gray.shape
+    outer = RING_SCALE[1] * radius_px
+    x, y = np.meshgrid(np.arange(w), np.arange(h), sparse=True)
+    d = np.hypot(x - centre_px[0], y - centre_px[1])
+    disc, ring = d <= radius_px, (d >= RING_SCALE[0] * radius_px) & (d <= outer)
+    if not disc.any() or not ring.any():
+        return -np.inf
+    return float(gray[ring].mean() - gray[disc].mean())
+
+
 def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE) -> FaceLandmarks:
     """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the pupil of each eye
     opening in `rgb` (H, W, 3) uint8, the image the landmarks came from: `pupil_blob`, else the
@@ -130,5 +145,8 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
         ref = eye_reference(rgb, lids, float(np.linalg.norm(lids[0] - lids[8])))
         disc = darkest_disc(gray, lids, disc_scale * radius)
         blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius, ref)
+        if blob is not None and np.linalg.norm(blob - disc) > BLOB_AGREEMENT * radius:
+            r = disc_scale * radius
+            blob = blob if pupil_contrast(gray, blob, r) >= pupil_contrast(gray, disc, r) else None
         pts[centre, :2] = disc if blob is None else blob
     return dataclasses.replace(face, points_px=pts)
