@@ -140,7 +140,7 @@ def opening_mask(rgb: np.ndarray, ref: EyeReference) -> np.ndarray:
 
 
 def iris_mask(rgb: np.ndarray, ref: EyeReference) -> tuple[np.ndarray, np.ndarray]:
-    """(H, W) bool iris (coloured, or part of the opening darker than IRIS_VALUE: a grey or blue
-    iris) and (H, W) gain-normalised brightness of (H, W, 3) RGB uint8 against `ref`."""
-    white, dark, coloured, value = classes(rgb, ref)
-    return coloured | ((white | dark) & (value < IRIS_VALUE)), value
+    """(H, W) bool iris (coloured, or white but darker than IRIS_VALUE: a grey iris) and (H, W)
+    gain-normalised brightness of (H, W, 3) RGB uint8 against `ref`."""
+    white, _, coloured, value = classes(rgb, ref)
+    return coloured | (white & (value < IRIS_VALUE)), value

@@ -6,6 +6,7 @@ import pytest
 
 from hri.errors import InputError
 from hri.gaze import refine_iris
+from hri.gaze.eye_pixels import eye_reference
 from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, darkest_disc, pupil_blob
 from hri.landmarks.face import LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_IRIS_CENTER, FaceLandmarks
 
@@ -74,7 +75,7 @@ def test_pupil_blob_finds_the_pupil_beside_a_darker_lash_line():
     gray = cv2.cvtColor(img, cv2.COLOR_RGB2GRAY)
     disc = darkest_disc(gray, lids, 3.0)
     assert np.linalg.norm(disc - pupil) > 5.0  # the darkest disc alone lands on the lash line
-    assert pupil_blob(img, lids, disc, 5.0) == pytest.approx(pupil, abs=0.3)
+    assert pupil_blob(img, lids, disc, 5.0, eye_reference(img, lids, 80.0)) == pytest.approx(pupil, abs=0.3)
     face = _face([(100.0, 100.0), (300.0, 100.0)], radius=10)
     out = refine_iris(face, img)
     assert out.points_px[RIGHT_IRIS_CENTER, :2] == pytest.approx(pupil, abs=0.3)
@@ -85,7 +86,7 @@ def test_no_pupil_blob_without_an_iris():
     img = _eye_image([(118.0, 104.0), (283.0, 97.0)])
     t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
     lids = np.c_[100 + 40 * np.cos(t), 100 + 16 * np.sin(t)]
-    assert pupil_blob(img, lids, np.array([118.0, 104.0]), 5.0) is None
+    assert pupil_blob(img, lids, np.array([118.0, 104.0]), 5.0, eye_reference(img, lids, 80.0)) is None
 
 
 def test_bad_images_are_reported():

@@ -6,7 +6,7 @@ import pytest
 
 from hri.errors import InputError
 from hri.gaze import refine_corners
-from hri.gaze.eye_pixels import opening_mask
+from hri.gaze.eye_pixels import eye_reference, opening_mask
 from hri.gaze.opening import opening_corners
 from hri.landmarks.face import (LEFT_EYE_INNER, LEFT_EYE_OUTER, LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_EYE_INNER,
                                 RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER, FaceLandmarks)
@@ -41,11 +41,39 @@ def _face(iris_x=(110, 290), corner_error=6.0):
     return FaceLandmarks(points_px=pts, image_size=(400, 200))
 
 
+def _lids(cx=100):
+    """(16, 2) lid contour on the almond opening centred at x = cx of `_eye_image`."""
+    t = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    return np.c_[cx + 40 * np.cos(t), 100 + 12 * np.sin(t)]
+
+
+def _mask(img):
+    return opening_mask(img, eye_reference(img, _lids(), 80.0))
+
+
 def test_the_mask_is_the_white_of_the_eye_and_the_iris_not_skin():
-    img = _eye_image()
-    m = opening_mask(img)
+    m = _mask(_eye_image())
     assert m[100, 80] and m[100, 110] and m[100, 120]  # white, pupil, iris
     assert not m[20, 20] and not m[100, 200]  # skin
+
+
+@pytest.mark.parametrize("skin", [(40, 34, 30), (242, 233, 222), (150, 110, 80)])
+def test_the_mask_adapts_to_the_skin(skin):
+    """Skin darker than any fixed dark threshold, and skin as light and grey as the white of the
+    eye (but more yellow), stay skin; the opening stays the opening."""
+    img = _eye_image()
+    img[np.all(img == SKIN, axis=2)] = skin
+    m = _mask(img)
+    assert m[100, 80] and m[100, 110] and m[100, 120]
+    assert not m[20, 20] and not m[100, 200] and not m[150, 100]
+
+
+@pytest.mark.parametrize("light", [(0.3, 0.3, 0.3), (1.0, 0.7, 0.4), (0.35, 0.25, 0.15)])
+def test_the_mask_is_the_same_in_dim_and_coloured_light(light):
+    """A dim, a warm (2700 K-like) and a dim warm light scale the channels: the classes follow."""
+    img = _eye_image()
+    lit = np.clip(np.round(img * np.array(light)), 0, 255).astype(np.uint8)
+    assert np.mean(_mask(lit) != _mask(img)) < 0.01
 
 
 @pytest.mark.parametrize("iris_x", [(110, 290), (75, 325), (128, 272)])
@@ -61,7 +89,8 @@ def test_no_opening_around_the_iris_keeps_the_landmarks():
     face = _face()
     out = refine_corners(face, np.full((200, 400, 3), SKIN, np.uint8))
     np.testing.assert_array_equal(out.points_px, face.points_px)
-    assert opening_corners(np.full((200, 400, 3), SKIN, np.uint8), np.array([100.0, 100.0]), np.array([1.0, 0.0]), 80.0) is None
+    plain = np.full((200, 400, 3), SKIN, np.uint8)
+    assert opening_corners(plain, np.array([100.0, 100.0]), np.array([1.0, 0.0]), 80.0, eye_reference(plain, _lids(), 80.0)) is None
 
 
 def test_an_opening_that_runs_into_a_white_background_is_not_followed():
