@@ -21,10 +21,22 @@ import numpy as np
 # Brightness (max of RGB) and chroma ((max - min) / max) classes, on gain-normalised brightness.
 # Set on the default mannequin in frontal light (whose white of the eye renders at about
 # SCLERA_TARGET), where the gain is about 1; the skin caps below make them adapt to other people.
+# Every choice below was made offline on the development population (populations/development.toml,
+# gaze suite headline band, validation seeds 1 and 2: 240 cases, 1200 frames, MediaPipe faces and
+# eye crops stored once and refined again per setting), scored by the shipped method's median error
+# pooled and in the worst groups, calibrated / uncalibrated. The fixed classes before: seed 1
+# 10.2 / 10.9 deg, seed 2 11.8 / 11.8. Smoothing the image first (sensor noise) did worse: seed 1
+# 9.9 / 10.7 at a Gaussian sigma of 0.7 px, 21.2 / 21.8 at 1.2, against 6.8 / 8.4 without.
 WHITE_CHROMA = 0.16  # chroma below this, with brightness above WHITE_VALUE: the white of the eye
 WHITE_VALUE = 110
 DARK_VALUE = 70  # brightness below this: pupil, limbus, lash line (and a dark iris)
 IRIS_CHROMA, IRIS_VALUE = 0.55, 150  # strongly coloured and not bright: the iris (skin's chroma is about 0.4)
+# The gain: per channel (white balance and brightness), bringing the mean of the greyest
+# WHITE_PERCENTILE % of the brighter half (SCLERA_PERCENTILE) of the pixels inside the lids to
+# SCLERA_TARGET. Seed 1, pooled calibrated / uncalibrated: one brightness gain from the 95th
+# percentile 8.1 / 9.2 deg (dim warm light 24.8 / 27.3); per channel from the brightest 5 % (often
+# lit lid skin) 16.4 / 13.1; from the greyest of the brighter half 6.8 / 8.4 (dim warm 28.6, 7.7
+# after the pupil rule of `hri.gaze.iris`).
 SCLERA_TARGET = 230.0
 SCLERA_PERCENTILE = 50
 WHITE_PERCENTILE = 20
@@ -33,15 +45,17 @@ GAIN_RANGE = (0.5, 8.0)
 # than DARK_VALUE), white also below WHITE_OF_SKIN x the skin's chroma (light skin is as grey as
 # the white of the eye). A colour this far (log-chromaticity distance) from the skin's is not skin
 # whatever its brightness and chroma (a green or hazel iris).
+# Seeds 1 + 2 pooled, calibrated / uncalibrated median, worst group calibrated: 7.05 / 8.55, 21.8
+# at (0.5, 0.6, 0.25); DARK_OF_SKIN 0.4: 6.94 / 8.80, 18.6; 0.6: 7.13 / 8.52, 22.5; WHITE_OF_SKIN
+# 0.4: 7.05 / 8.60; 0.8: 7.13 / 8.51; SKIN_DISTANCE 0.15: 8.19 / 10.01, 25.5; 0.35: 6.41 / 8.20,
+# 21.6; with MAX_CORNER_SHIFT 0.4 (`hri.gaze.opening`): 0.35: 6.17 / 7.67, 20.8; 0.45: 6.83 / 8.33, 27.3.
 DARK_OF_SKIN = 0.5
 WHITE_OF_SKIN = 0.6
-SKIN_DISTANCE = 0.25
+SKIN_DISTANCE = 0.35
 # The skin: pixels in the ring SKIN_RING eye widths outside the lid contour, between these
 # brightness percentiles (brows, lid line, glasses rims and highlights left out).
 SKIN_RING = (0.12, 0.35)
 SKIN_PERCENTILES = (30, 90)
-# The image is smoothed by a Gaussian of this sigma (px) before it is classified (sensor noise).
-BLUR_SIGMA = 0.0
 
 
 @dataclass(frozen=True)
@@ -67,12 +81,6 @@ def value_chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return mx, (mx - mn) / np.maximum(mx, 1.0)
 
 
-def smooth(rgb: np.ndarray) -> np.ndarray:
-    """(H, W, 3) float32 RGB smoothed by BLUR_SIGMA (the input of the classes)."""
-    c = rgb.astype(np.float32)
-    return cv2.GaussianBlur(c, (0, 0), BLUR_SIGMA) if BLUR_SIGMA > 0 else c
-
-
 def _polygon_masks(shape, contour_px: np.ndarray, radii: tuple[int, ...]) -> list[np.ndarray]:
     poly = np.zeros(shape, np.uint8)
     cv2.fillPoly(poly, [np.round(contour_px).astype(np.int32)], 1)
@@ -94,7 +102,7 @@ def eye_reference(rgb: np.ndarray, contour_px: np.ndarray, width_px: float) -> E
     x1, y1 = np.minimum(np.ceil(contour_px.max(axis=0)).astype(int) + outer + 1, (w, h))
     if x1 - x0 < 3 or y1 - y0 < 3:
         return _reference(np.median(rgb.reshape(-1, 3), axis=0), np.ones(3))
-    roi = smooth(rgb[y0:y1, x0:x1])
+    roi = rgb[y0:y1, x0:x1].astype(np.float32)
     inside, near, far = _polygon_masks(roi.shape[:2], contour_px - (x0, y0), (0, inner, outer))
     value, chroma = value_chroma(roi)
     gain = np.ones(3)
@@ -122,7 +130,7 @@ def _reference(skin_rgb: np.ndarray, gain: np.ndarray) -> EyeReference:
 def classes(rgb: np.ndarray, ref: EyeReference) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(H, W) bool white, dark, coloured (iris-coloured or far from the skin's colour) and (H, W)
     float gain-normalised brightness of (H, W, 3) RGB against `ref`."""
-    c = smooth(rgb) * np.asarray(ref.gain, np.float32)
+    c = rgb.astype(np.float32) * np.asarray(ref.gain, np.float32)
     value, chroma = value_chroma(c)
     rg, bg = _log_chroma(c)
     far = np.hypot(rg - ref.skin_log_chroma[0], bg - ref.skin_log_chroma[1]) > SKIN_DISTANCE

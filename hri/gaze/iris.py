@@ -2,10 +2,13 @@
 
 MediaPipe's iris landmarks lag behind the true iris when the eye turns (they stay near the eye's
 middle). Each centre is moved to the pupil: the black blob that iris colour encloses on the left
-and the right of every row it covers (`pupil_blob`). The lash line and the limbus are as dark but
+and the right of every row it covers (`pupil_blob`; iris pixels are read against the eye's own
+white and skin, `hri.gaze.eye_pixels.eye_reference`). The lash line and the limbus are as dark but
 run on past the iris, so they are not enclosed. Where no such blob is found (a pupil the lid
 hides, or one that merges with the lash line), the centre is the darkest pupil-sized disc
 (`darkest_disc`, `disc_scale` times MediaPipe's iris radius; a pupil is about 0.3 of the iris).
+A blob far from that disc (noise in a dim image, a grey iris as light as the white) is kept only
+when it is darker against its surroundings than the disc (`pupil_contrast`).
 Both are searched inside that eye's lid contour (16 MediaPipe landmarks), widened. Works on any
 RGB image; nothing here knows about the simulation.
 """

@@ -2,10 +2,11 @@
 
 MediaPipe's eye corners drift on turned eyes and on faces unlike its training data, and the
 "corners" gaze method reads the iris against them. The opening between the lids is what is
-not skin: the white of the eye (bright, nearly grey), the iris (strongly coloured) and the pupil
-and lash line (dark). From each refined iris centre the opening is followed outward to both ends
-along the eye's axis (MediaPipe's corner-to-corner direction); its ends are the corners. Works on
-any RGB image.
+not skin: the white of the eye (bright, nearly grey), the iris (coloured) and the pupil and lash
+line (dark), each read against that eye's own white and skin (`hri.gaze.eye_pixels`), so dark
+and light skin, dim, coloured and back light are classed alike. From each refined iris centre the
+opening is followed outward to both ends along the eye's axis (MediaPipe's corner-to-corner
+direction); its ends are the corners. Works on any RGB image.
 """
 
 from __future__ import annotations
@@ -28,8 +29,10 @@ MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths 
 # (populations/development.toml, near band, 40 cases each of validation seeds 1 and 2, shipped
 # method calibrated), median / 90th percentile error, seed 1 and seed 2: 9.5 / 33.4 and 9.0 / 34.9
 # deg without the limit; 8.4 / 25.2 and 7.7 / 29.9 at 0.3 and at 0.4; seed 1 at 0.2: 8.6 / 24.2;
-# seed 2 at 0.15: 11.6 / 28.2, at 0.5: 9.0 / 30.0.
-MAX_CORNER_SHIFT = 0.3
+# seed 2 at 0.15: 11.6 / 28.2, at 0.5: 9.0 / 30.0. Re-chosen with the skin-relative classes
+# (`hri.gaze.eye_pixels`; seeds 1 + 2, 240 headline cases, calibrated / uncalibrated median): 0.2
+# 9.17 / 9.76 deg, 0.3 7.05 / 8.55, 0.4 6.89 / 8.34.
+MAX_CORNER_SHIFT = 0.4
 
 
 def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float, ref: EyeReference) -> np.ndarray | None:

@@ -31,8 +31,13 @@ def _eye_image(iris_x=(110, 290), size=(400, 200), brow=False):
 
 
 def _face(iris_x=(110, 290), corner_error=6.0):
-    """FaceLandmarks with irises at `iris_x` and every eye corner `corner_error` px off (up and inward)."""
+    """FaceLandmarks with lid contours on the openings, irises at `iris_x` and every eye corner
+    `corner_error` px off (up and inward)."""
+    from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR
+
     pts = np.zeros((N_WITH_IRIS, 3))
+    for contour, cx in ((RIGHT_EYE_CONTOUR, 100), (LEFT_EYE_CONTOUR, 300)):
+        pts[list(contour), :2] = _lids(cx)
     for (a, b, iris), cx, ix in (((RIGHT_EYE_OUTER, RIGHT_EYE_INNER, RIGHT_IRIS_CENTER), 100, iris_x[0]),
                                  ((LEFT_EYE_INNER, LEFT_EYE_OUTER, LEFT_IRIS_CENTER), 300, iris_x[1])):
         pts[a, :2] = (cx - 40 + corner_error, 100 - corner_error)
