@@ -33,6 +33,15 @@ MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths 
 # (`hri.gaze.eye_pixels`; seeds 1 + 2, 240 headline cases, calibrated / uncalibrated median): 0.2
 # 9.17 / 9.76 deg, 0.3 7.05 / 8.55, 0.4 6.89 / 8.34.
 MAX_CORNER_SHIFT = 0.4
+# The refined corners of an eye are kept only when their distance is within this range of
+# MediaPipe's (else both stay MediaPipe's): the true / MediaPipe width on the development
+# population (seed 1, 1200 eyes) is 0.85-1.37 (5th-95th percentile), 0.82-1.91 (1st-99th). Set
+# after the astronaut photograph read 19.9 deg off the camera (its outer corner leaked 0.35 eye
+# widths, the eye grew to 1.6 times MediaPipe's width), so that photograph no longer checks it
+# independently. Development seeds 1 + 2, calibrated / uncalibrated median: no limit 6.17 / 7.67
+# deg; (0.6, 1.55) 6.17 / 7.74; (0.8, 1.5) or (0.8, 1.8) 8.10 / 9.07 (refined eyes are often
+# narrower than MediaPipe's, whose corners land on the lids).
+WIDTH_RATIO = (0.6, 1.55)
 
 
 def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, width_px: float, ref: EyeReference) -> np.ndarray | None:
@@ -88,7 +97,8 @@ def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, widt
 def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     """A copy of `face` whose four eye corners sit at the ends of each eye opening in `rgb`
     (H, W, 3) uint8; a corner stays MediaPipe's where no opening is found around the iris or
-    where the end found lies more than MAX_CORNER_SHIFT eye widths from MediaPipe's corner.
+    where the end found lies more than MAX_CORNER_SHIFT eye widths from MediaPipe's corner; both
+    stay MediaPipe's where the refined eye's width is off WIDTH_RATIO times MediaPipe's.
     Refine the iris first (`hri.gaze.refine_iris`): the opening is searched from it."""
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
@@ -103,9 +113,12 @@ def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
         ends = opening_corners(rgb, pts[iris, :2], axis / width, width, ref)
         if ends is None:
             continue
-        for corner, end in zip((a, b), ends):
-            if np.linalg.norm(end - pts[corner, :2]) <= MAX_CORNER_SHIFT * width:
-                pts[corner, :2] = end
+        found = pts[[a, b], :2].copy()
+        for k, end in enumerate(ends):
+            if np.linalg.norm(end - found[k]) <= MAX_CORNER_SHIFT * width:
+                found[k] = end
+        if WIDTH_RATIO[0] <= np.linalg.norm(found[1] - found[0]) / width <= WIDTH_RATIO[1]:
+            pts[[a, b], :2] = found
     return dataclasses.replace(face, points_px=pts)
 
 
