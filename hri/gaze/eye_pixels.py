@@ -82,13 +82,11 @@ def value_chroma(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _polygon_masks(shape, contour_px: np.ndarray, radii: tuple[int, ...]) -> list[np.ndarray]:
+    """(H, W) bool masks of the polygon `contour_px` (N, 2) grown by each of `radii` (px; 0: itself)."""
     poly = np.zeros(shape, np.uint8)
     cv2.fillPoly(poly, [np.round(contour_px).astype(np.int32)], 1)
-    out = []
-    for r in radii:
-        m = poly if r == 0 else cv2.dilate(poly, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1, 2 * r + 1)))
-        out.append(m > 0)
-    return out
+    dist = cv2.distanceTransform(1 - poly, cv2.DIST_L2, 3)
+    return [dist <= r for r in radii]
 
 
 def eye_reference(rgb: np.ndarray, contour_px: np.ndarray, width_px: float) -> EyeReference:

@@ -128,11 +128,23 @@ def pupil_contrast(gray: np.ndarray, centre_px: np.ndarray, radius_px: float) ->
     return float(gray[ring].mean() - gray[disc].mean())
 
 
-def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE) -> FaceLandmarks:
+def eye_references(face: FaceLandmarks, rgb: np.ndarray) -> tuple[EyeReference, EyeReference]:
+    """The (person's left, right) eyes' `hri.gaze.eye_pixels.EyeReference` in `rgb` (H, W, 3) uint8,
+    from their lid contours."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
+        raise InputError(f"eye refinement needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+    pts = np.asarray(face.points_px, dtype=np.float64)[:, :2]
+    return tuple(eye_reference(rgb, pts[list(c)], float(np.linalg.norm(pts[c[0]] - pts[c[8]])))
+                 for c in (LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR))
+
+
+def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE,
+                refs: tuple[EyeReference, EyeReference] | None = None) -> FaceLandmarks:
     """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the pupil of each eye
     opening in `rgb` (H, W, 3) uint8, the image the landmarks came from: `pupil_blob`, else the
     darkest pupil-sized disc. An eye whose MediaPipe iris radius is under MIN_IRIS_RADIUS_PX keeps
-    MediaPipe's centre."""
+    MediaPipe's centre. refs: the eyes' `eye_references` (computed here when None)."""
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
         raise InputError(f"refine_iris needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
@@ -140,12 +152,12 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
         raise InputError(f"refine_iris: landmarks are of a {face.image_size} image, got {rgb.shape[1]}x{rgb.shape[0]}")
     gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
     pts = np.array(face.points_px, dtype=np.float64)
-    for centre, contour in ((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)):
+    refs = eye_references(face, rgb) if refs is None else refs
+    for (centre, contour), ref in zip(((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)), refs):
         radius = np.linalg.norm(pts[centre + 1 : centre + 5, :2] - pts[centre, :2], axis=1).mean()
         if radius < MIN_IRIS_RADIUS_PX:
             continue
         lids = pts[list(contour), :2]
-        ref = eye_reference(rgb, lids, float(np.linalg.norm(lids[0] - lids[8])))
         disc = darkest_disc(gray, lids, disc_scale * radius)
         blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius, ref)
         if blob is not None and np.linalg.norm(blob - disc) > BLOB_AGREEMENT * radius:

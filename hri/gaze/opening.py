@@ -18,8 +18,8 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.gaze.corners import EYES
-from hri.gaze.eye_pixels import EyeReference, eye_reference, opening_mask
-from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, refine_iris
+from hri.gaze.eye_pixels import EyeReference, opening_mask
+from hri.gaze.iris import eye_references, refine_iris
 from hri.landmarks.face import FaceLandmarks
 
 MAX_RUN = 0.6  # an opening run across the axis wider than this many eye widths is not the eye
@@ -94,22 +94,24 @@ def opening_corners(rgb: np.ndarray, iris_px: np.ndarray, axis: np.ndarray, widt
     return np.array(ends)
 
 
-def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
+def refine_corners(face: FaceLandmarks, rgb: np.ndarray,
+                   refs: tuple[EyeReference, EyeReference] | None = None) -> FaceLandmarks:
     """A copy of `face` whose four eye corners sit at the ends of each eye opening in `rgb`
     (H, W, 3) uint8; a corner stays MediaPipe's where no opening is found around the iris or
     where the end found lies more than MAX_CORNER_SHIFT eye widths from MediaPipe's corner; both
     stay MediaPipe's where the refined eye's width is off WIDTH_RATIO times MediaPipe's.
-    Refine the iris first (`hri.gaze.refine_iris`): the opening is searched from it."""
+    Refine the iris first (`hri.gaze.refine_iris`): the opening is searched from it. refs: the
+    eyes' `hri.gaze.iris.eye_references` (computed here when None)."""
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
         raise InputError(f"refine_corners needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
     pts = np.array(face.points_px, dtype=np.float64)
-    for (a, b, iris), contour in zip(EYES, (LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR)):
+    refs = eye_references(face, rgb) if refs is None else refs
+    for (a, b, iris), ref in zip(EYES, refs):
         axis = pts[b, :2] - pts[a, :2]
         width = float(np.linalg.norm(axis))
         if width < 2.0:
             continue
-        ref = eye_reference(rgb, pts[list(contour), :2], width)
         ends = opening_corners(rgb, pts[iris, :2], axis / width, width, ref)
         if ends is None:
             continue
@@ -125,4 +127,5 @@ def refine_corners(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
 def refine_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     """`face` with its iris centres (`hri.gaze.refine_iris`) and then its eye corners
     (`refine_corners`) refined on `rgb`, the image the landmarks came from."""
-    return refine_corners(refine_iris(face, rgb), rgb)
+    refs = eye_references(face, rgb)
+    return refine_corners(refine_iris(face, rgb, refs=refs), rgb, refs=refs)
