@@ -11,6 +11,16 @@ uncalibrated: corners_refined 10.7 / 10.0 deg, sphere_calibrated 14.0 / 12.2, pa
 corners_calibrated 19.5 / 15.6, paper_calibrated 26.5 / 18.4 (seed 1, first 24 cases, before the
 corner limit `hri.gaze.opening.MAX_CORNER_SHIFT`: 12.8 vs sphere_calibrated 11.1).
 
+The eye refinement then read its pixel classes with fixed thresholds set on one mannequin and failed
+on dark and light skin, grey / green irises and dim, warm, side and back light. It now reads every
+eye against its own white and skin (`hri.gaze.eye_pixels.eye_reference`: a per-channel gain from
+the greyest bright pixels inside the lids, the skin sampled in a ring around them). Its constants
+were chosen offline on the development population only (headline band of validation seeds 1 and 2,
+240 cases, the MediaPipe faces and eye crops stored once): the shipped method's median error
+calibrated / uncalibrated, seeds 1 + 2, from 10.2 / 10.9 (seed 1) and 11.8 / 11.8 (seed 2) deg
+with the fixed classes to 6.2 / 7.7 pooled; worst group skin_VI_side (a dark face in side light,
+the eye in shadow) 20.8 / 19.1. The method itself was not re-chosen.
+
 Use `shipped_estimator(K, calibration)` and give it faces passed through `refine_eyes`.
 """
 
