@@ -17,9 +17,9 @@ eye against its own white and skin (`hri.gaze.eye_pixels.eye_reference`: a per-c
 the greyest bright pixels inside the lids, the skin sampled in a ring around them). Its constants
 were chosen offline on the development population only (headline band of validation seeds 1 and 2,
 240 cases, the MediaPipe faces and eye crops stored once): the shipped method's median error
-calibrated / uncalibrated, seeds 1 + 2, from 10.2 / 10.9 (seed 1) and 11.8 / 11.8 (seed 2) deg
-with the fixed classes to 6.2 / 7.7 pooled; worst group skin_VI_side (a dark face in side light,
-the eye in shadow) 20.8 / 19.1. The method itself was not re-chosen.
+calibrated / uncalibrated, seeds 1 + 2 pooled, from 10.7 / 11.5 deg with the fixed classes (worst
+group 23.6 light_dim_warm / 25.7 skin_II_green_dim) to 6.2 / 7.7 (worst skin_VI_side, a dark face
+in side light with the eye in shadow, 20.8 / 19.1). The method itself was not re-chosen.
 
 Use `shipped_estimator(K, calibration)` and give it faces passed through `refine_eyes`.
 """
