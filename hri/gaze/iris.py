@@ -2,10 +2,13 @@
 
 MediaPipe's iris landmarks lag behind the true iris when the eye turns (they stay near the eye's
 middle). Each centre is moved to the pupil: the black blob that iris colour encloses on the left
-and the right of every row it covers (`pupil_blob`). The lash line and the limbus are as dark but
+and the right of every row it covers (`pupil_blob`; iris pixels are read against the eye's own
+white and skin, `hri.gaze.eye_pixels.eye_reference`). The lash line and the limbus are as dark but
 run on past the iris, so they are not enclosed. Where no such blob is found (a pupil the lid
 hides, or one that merges with the lash line), the centre is the darkest pupil-sized disc
 (`darkest_disc`, `disc_scale` times MediaPipe's iris radius; a pupil is about 0.3 of the iris).
+A blob far from that disc (noise in a dim image, a grey iris as light as the white) is kept only
+when it is darker against its surroundings than the disc (`pupil_contrast`).
 Both are searched inside that eye's lid contour (16 MediaPipe landmarks), widened. Works on any
 RGB image; nothing here knows about the simulation.
 """
@@ -18,7 +21,7 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
-from hri.gaze.eye_pixels import iris_coloured, value_chroma
+from hri.gaze.eye_pixels import EyeReference, eye_reference, iris_mask
 from hri.landmarks.face import LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER, FaceLandmarks
 
 # Lid contours (MediaPipe face-mesh indices, in order around the opening) of the person's left and right eye.
@@ -36,6 +39,8 @@ NEAR_MINIMUM = 0.05  # plateau: within this fraction of (median - minimum) of th
 # 3.3 / 4.0 deg at 0.3, 3.3 / 3.3 at 0.45, 3.4 / 3.3 at 0.6.
 BLACK_FRACTION = 0.45
 PUPIL_REACH = 0.5
+BLOB_AGREEMENT = 0.5
+RING_SCALE = (1.5, 2.5)
 # Below this MediaPipe iris radius (px) the pupil (DISC_SCALE of it, under 1.5 px) is not resolved
 # and lid shadow or lashes are as dark: MediaPipe's iris centre is kept. In the gaze suite's headline
 # band the radius is 4.8-14 px (5th percentile 7.0, development population, seed 1); set after the
@@ -71,11 +76,13 @@ def darkest_disc(gray: np.ndarray, contour_px: np.ndarray, radius_px: float) -> 
     return np.array([x0 + xs.mean(), y0 + ys.mean()])
 
 
-def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float) -> np.ndarray | None:
+def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, reach_px: float,
+               ref: EyeReference) -> np.ndarray | None:
     """(2,) pixel centroid of the pupil, or None when there is none: of the black blobs enclosed on
-    each of their rows, left and right, by iris-coloured pixels, inside the polygon `contour_px`
-    (N, 2) widened by `reach_px`, the one whose area (px) less half its distance (px) to
-    `near_px` (2,) is largest. rgb: (H, W, 3) uint8."""
+    each of their rows, left and right, by iris pixels (`hri.gaze.eye_pixels.iris_mask` against
+    the eye's `ref`), inside the polygon `contour_px` (N, 2) widened by
+    `reach_px`, the one whose area (px) less half its distance (px) to `near_px` (2,) is
+    largest. rgb: (H, W, 3) uint8."""
     h, w = rgb.shape[:2]
     grow = int(np.ceil(reach_px))
     x0, y0 = np.maximum(np.floor(contour_px.min(axis=0)).astype(int) - grow - 2, 0)
@@ -86,8 +93,8 @@ def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, rea
     region = np.zeros(roi.shape[:2], np.uint8)
     cv2.fillPoly(region, [np.round(contour_px - (x0, y0)).astype(np.int32)], 1)
     region = cv2.dilate(region, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow + 1, 2 * grow + 1))) > 0
-    value, chroma = value_chroma(roi)
-    iris = iris_coloured(value, chroma) & region
+    iris, value = iris_mask(roi, ref)
+    iris &= region
     if iris.sum() < 5:
         return None
     darkest = float(np.percentile(value[region], 1))
@@ -108,11 +115,36 @@ def pupil_blob(rgb: np.ndarray, contour_px: np.ndarray, near_px: np.ndarray, rea
     return centroids[best] + (x0, y0)
 
 
-def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE) -> FaceLandmarks:
+def pupil_contrast(gray: np.ndarray, centre_px: np.ndarray, radius_px: float) -> float:
+    """How much darker the disc of `radius_px` at `centre_px` (2,) is than the ring around it
+    (RING_SCALE radii): mean brightness of the ring less that of the disc. gray: (H, W)."""
+    h, w = gray.shape
+    outer = RING_SCALE[1] * radius_px
+    x, y = np.meshgrid(np.arange(w), np.arange(h), sparse=True)
+    d = np.hypot(x - centre_px[0], y - centre_px[1])
+    disc, ring = d <= radius_px, (d >= RING_SCALE[0] * radius_px) & (d <= outer)
+    if not disc.any() or not ring.any():
+        return -np.inf
+    return float(gray[ring].mean() - gray[disc].mean())
+
+
+def eye_references(face: FaceLandmarks, rgb: np.ndarray) -> tuple[EyeReference, EyeReference]:
+    """The (person's left, right) eyes' `hri.gaze.eye_pixels.EyeReference` in `rgb` (H, W, 3) uint8,
+    from their lid contours."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
+        raise InputError(f"eye refinement needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+    pts = np.asarray(face.points_px, dtype=np.float64)[:, :2]
+    return tuple(eye_reference(rgb, pts[list(c)], float(np.linalg.norm(pts[c[0]] - pts[c[8]])))
+                 for c in (LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR))
+
+
+def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE,
+                refs: tuple[EyeReference, EyeReference] | None = None) -> FaceLandmarks:
     """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the pupil of each eye
     opening in `rgb` (H, W, 3) uint8, the image the landmarks came from: `pupil_blob`, else the
     darkest pupil-sized disc. An eye whose MediaPipe iris radius is under MIN_IRIS_RADIUS_PX keeps
-    MediaPipe's centre."""
+    MediaPipe's centre. refs: the eyes' `eye_references` (computed here when None)."""
     rgb = np.asarray(rgb)
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
         raise InputError(f"refine_iris needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
@@ -120,12 +152,16 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
         raise InputError(f"refine_iris: landmarks are of a {face.image_size} image, got {rgb.shape[1]}x{rgb.shape[0]}")
     gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
     pts = np.array(face.points_px, dtype=np.float64)
-    for centre, contour in ((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)):
+    refs = eye_references(face, rgb) if refs is None else refs
+    for (centre, contour), ref in zip(((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)), refs):
         radius = np.linalg.norm(pts[centre + 1 : centre + 5, :2] - pts[centre, :2], axis=1).mean()
         if radius < MIN_IRIS_RADIUS_PX:
             continue
         lids = pts[list(contour), :2]
         disc = darkest_disc(gray, lids, disc_scale * radius)
-        blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius)
+        blob = pupil_blob(rgb, lids, disc, PUPIL_REACH * radius, ref)
+        if blob is not None and np.linalg.norm(blob - disc) > BLOB_AGREEMENT * radius:
+            r = disc_scale * radius
+            blob = blob if pupil_contrast(gray, blob, r) >= pupil_contrast(gray, disc, r) else None
         pts[centre, :2] = disc if blob is None else blob
     return dataclasses.replace(face, points_px=pts)
