@@ -48,14 +48,19 @@ def _unit(v: np.ndarray) -> np.ndarray | None:
     return v / n if n > 1e-12 and np.isfinite(n) else None
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross's result, without its overhead of a few tens of us)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _inside_image(p: np.ndarray, shape: tuple[int, int]) -> bool:
     return bool(np.all(np.isfinite(p)) and -0.5 <= p[0] < shape[1] - 0.5 and -0.5 <= p[1] < shape[0] - 0.5)
 
 
 def _polygon_test(quad: np.ndarray):
-    """A function (uu, vv) -> whether those pixels lie inside or on the quadrilateral (4, 2): for a
-    convex one (every accepted detection's), the sign of the cross product edge x (pixel - edge
-    start) on all four edges; otherwise cv2.pointPolygonTest per pixel."""
+    """A function (uu, vv) -> whether those pixels (arrays of any one shape) lie inside or on the
+    quadrilateral (4, 2): for a convex one (every accepted detection's), the sign of the cross
+    product edge x (pixel - edge start) on all four edges; otherwise cv2.pointPolygonTest per pixel."""
     q = quad.astype(np.float64)
     nxt = q[[1, 2, 3, 0]]
     edges = nxt - q
@@ -65,8 +70,7 @@ def _polygon_test(quad: np.ndarray):
                                         for a, b in zip(uu.ravel(), vv.ravel())]).reshape(uu.shape)
     ex, ey = (edges * np.sign(turn[0])).T
     x0, y0 = q.T
-    return lambda uu, vv: np.all(ex[:, None, None] * (vv - y0[:, None, None]) - ey[:, None, None] * (uu - x0[:, None, None])
-                                 >= 0, axis=0)
+    return lambda uu, vv: np.all(ex * (vv[..., None] - y0) - ey * (uu[..., None] - x0) >= 0, axis=-1)
 
 
 def eq3_points(template: Template) -> np.ndarray:
@@ -109,27 +113,43 @@ class PaperPose:
         self.window_px = int(window_px)
         self.lift = lift
         self.outlier_m = float(outlier_m)
+        self._du, self._dv = np.meshgrid(np.arange(-self.window_px, self.window_px + 1),
+                                         np.arange(-self.window_px, self.window_px + 1))  # window offsets (2r+1, 2r+1)
 
-    def _lift(self, depth: np.ndarray, K: np.ndarray, p: np.ndarray, inside_quad) -> np.ndarray | None:
-        r = self.window_px
-        u, v = int(round(p[0])), int(round(p[1]))
-        u0, u1 = max(0, u - r), min(depth.shape[1], u + r + 1)
-        v0, v1 = max(0, v - r), min(depth.shape[0], v + r + 1)
-        patch = depth[v0:v1, u0:u1]
-        vv, uu = np.mgrid[v0:v1, u0:u1]
-        inside = inside_quad(uu, vv)
-        ok = np.isfinite(patch) & (patch > 0) & inside
-        if not ok.any():
-            return None
-        median = float(np.median(patch[ok]))
-        ok &= np.abs(patch - median) <= self.outlier_m  # e.g. background pixels inside a loose quad
-        if self.lift == "plane" and ok.sum() >= 3:
-            # Least-squares depth plane z = a + b du + c dv over the window, evaluated at p (du = dv = 0).
-            A = np.column_stack([np.ones(ok.sum()), uu[ok] - p[0], vv[ok] - p[1]])
-            coef, _, rank, _ = np.linalg.lstsq(A, patch[ok].astype(float), rcond=None)
-            if rank == 3 and coef[0] > 0:
-                return back_project(p[None], coef[0], K)[0]
-        return back_project(p[None], median, K)[0]
+    def _lift(self, depth: np.ndarray, K: np.ndarray, pts: np.ndarray, inside_quad) -> list[np.ndarray | None]:
+        """The points (n, 2) lifted to 3D (class docstring), all windows at once (n, 2r+1, 2r+1);
+        None for a point whose window has no valid reading. Points must be finite."""
+        h, w = depth.shape
+        centre = np.rint(pts).astype(np.int64)  # half to even, as Python's round
+        uu, vv = centre[:, 0, None, None] + self._du, centre[:, 1, None, None] + self._dv
+        in_frame = (uu >= 0) & (uu < w) & (vv >= 0) & (vv < h)
+        patch = depth[np.clip(vv, 0, h - 1), np.clip(uu, 0, w - 1)]
+        ok = in_frame & np.isfinite(patch) & (patch > 0) & inside_quad(uu, vv)
+        n = len(pts)
+        count = ok.reshape(n, -1).sum(axis=1)
+        # The median of each window's valid readings (np.median's: the mean of the two middle values).
+        ranked = np.sort(np.where(ok, patch, np.nan).reshape(n, -1), axis=1)
+        rows = np.arange(n)
+        lo, hi = ranked[rows, np.maximum(count - 1, 0) // 2], ranked[rows, count // 2]
+        median = (lo + hi) / 2  # in the depth's dtype, as np.median
+        z = median.astype(float)
+        ok &= np.abs(patch - median[:, None, None]) <= self.outlier_m  # e.g. background pixels inside a loose quad
+        if self.lift == "plane":
+            # Least-squares depth plane z = a + b du + c dv over each window, evaluated at p (du = dv = 0):
+            # np.linalg.lstsq's SVD solution, the rows of unused pixels zeroed (they change neither
+            # the solution nor the singular values).
+            du, dv = uu - pts[:, 0, None, None], vv - pts[:, 1, None, None]
+            A = (np.stack([np.ones_like(du), du, dv], axis=-1) * ok[..., None]).reshape(n, -1, 3)
+            b = np.where(ok, patch, 0).astype(float).reshape(n, -1)
+            U, S, Vt = np.linalg.svd(A, full_matrices=False)
+            used = ok.reshape(n, -1).sum(axis=1)
+            full_rank = (S > np.finfo(float).eps * np.maximum(used, 3)[:, None] * S[:, :1]).all(axis=1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                a = np.einsum("nk,nk->n", Vt[:, :, 0], np.einsum("njk,nj->nk", U, b) / S)
+            plane = (used >= 3) & full_rank & (a > 0)
+            z = np.where(plane, a, z)
+        lifted = back_project(pts, z, K)
+        return [lifted[i] if count[i] else None for i in range(n)]
 
     def estimate(self, H, template, K, depth=None, corners_px=None):
         if K is None:
@@ -139,18 +159,17 @@ class PaperPose:
         pts = apply_homography(H, eq3_points(template))
         quad = np.asarray(corners_px if corners_px is not None else apply_homography(H, template.corners_px), np.float32)
         inside_quad = _polygon_test(quad)
-        lifted = []
-        for name, p in zip(("p_c", "p_x", "p_y"), pts):
-            if not _inside_image(p, depth.shape):
+        inside = [_inside_image(p, depth.shape) for p in pts]
+        lifted = self._lift(depth, K, np.where(np.array(inside)[:, None], pts, 0.0), inside_quad)
+        for name, p, p_in, q in zip(("p_c", "p_x", "p_y"), pts, inside, lifted):
+            if not p_in:
                 return None, f"{name} ({p[0]:.0f}, {p[1]:.0f}) is outside the frame"
-            q = self._lift(depth, K, p, inside_quad)
             if q is None:
                 return None, f"no valid depth within {self.window_px} px of {name} ({p[0]:.0f}, {p[1]:.0f})"
-            lifted.append(q)
         c, X, Y = lifted
         x, y = X - c, Y - c
-        z = np.cross(x, y)
-        x_new = np.cross(y, z)
+        z = _cross(x, y)
+        x_new = _cross(y, z)
         i, j, k, x_unit = _unit(x_new), _unit(y), _unit(z), _unit(x)
         if i is None or j is None or k is None or x_unit is None:
             return None, "degenerate axes: the lifted points p_c, p_x, p_y coincide or are collinear"
