@@ -60,12 +60,13 @@ PAPER_TABLE1 = {"sift": (48, 2, 0.21), "surf": (37, 2, 0.27), "akaze": (18, 1, 0
 def _descriptors(options: SuiteOptions) -> tuple[str, ...]:
     from hri.interfaces import FEATURE_EXTRACTORS
     from hri.perception.features import DESCRIPTORS as KNOWN, SURF_MESSAGE
+    from hri.perception.search import MODES
 
     names = options.descriptors or (QUICK_DESCRIPTORS if options.quick else DESCRIPTORS)
     for d in names:
         if d == "surf":
             raise InputError(f"--descriptor surf: {SURF_MESSAGE}")
-        if d not in KNOWN:  # a plugin's (`hri list`) or module:attr: InputError, one line, if unknown or broken
+        if d not in KNOWN and d not in MODES:  # a plugin's (`hri list`) or module:attr: InputError, one line, if unknown or broken
             FEATURE_EXTRACTORS.factory(d)
     return tuple(names)
 
@@ -289,10 +290,12 @@ def _render_frame(case: dict, ctx: Context):
 def detector_for(scene_path: str, descriptor: str):
     """(ObjectDetector, templates by name, thickness by name) for a scene's objects."""
     from hri.perception import ObjectDetector
+    from hri.perception.search import detector_options
 
     scene = scoring.load(Path(scene_path))
     templates = scoring.templates_for(scene.objects)
-    detector = ObjectDetector(templates, descriptor=descriptor, matcher="shared", pose="paper")
+    # A detection mode's name (`hri.perception.search.MODES`) stands for its detector options.
+    detector = ObjectDetector(templates, matcher="shared", pose="paper", **detector_options(descriptor))
     return detector, {t.name: t for t in templates}, {o.name: o.thickness_m for o in scene.objects}
 
 

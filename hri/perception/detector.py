@@ -19,9 +19,11 @@ from hri.perception.describe import make_describer
 from hri.perception.homography import HomographyEstimator
 from hri.perception.matching import FeatureMatcher
 from hri.perception.pose import PlanarPose
+from hri.perception.search import SEARCHES, CoarseToFine, describe_regions
 from hri.perception.template import Template, as_rgb_image
 
-_MATCHER_PARAMS = {"ratio", "knn", "same_point_px", "flann_trees", "flann_checks", "binary_index", "seed"}
+_MATCHER_PARAMS = {"ratio", "knn", "same_point_px", "flann_trees", "flann_checks", "binary_index", "seed", "float_index",
+                   "flann_branching"}
 _HOMOGRAPHY_PARAMS = {
     "homography_method": "method",
     "reproj_threshold_px": "reproj_threshold_px",
@@ -113,9 +115,11 @@ class ObjectDetector:
     ``feature_params``: the extractor's parameters (OpenCV's for the built-ins; asift: ``base``,
     ``tilts``, ``rotation_step_deg``) plus the template pyramid's ``template_max_side``,
     ``template_scales`` and ``template_pad_px`` (`hri.perception.describe`); ``pose_params``:
-    the estimator's parameters.
+    the estimator's parameters. ``search``: ``"full"`` (describe the whole frame) or
+    ``"coarse_to_fine"`` (find the templates at reduced resolution first, then describe the frame
+    only around what was found; `hri.perception.search`, its parameters in ``search_params``).
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
-    binary_index, seed) and homography (homography_method, reproj_threshold_px, min_matches,
+    binary_index, float_index, flann_branching, seed) and homography (homography_method, reproj_threshold_px, min_matches,
     min_inliers, min_inlier_ratio, min_area_px, max_iters, confidence, refine=None|"ecc",
     ecc_iterations, ecc_max_shift_px; see `hri.perception.homography`).
     """
@@ -129,6 +133,8 @@ class ObjectDetector:
         *,
         feature_params: dict | None = None,
         pose_params: dict | None = None,
+        search: str = "full",
+        search_params: dict | None = None,
         **params,
     ) -> None:
         templates = list(templates)
@@ -149,6 +155,13 @@ class ObjectDetector:
         self.pose_estimator = None if pose is None else _pose_estimator(pose, pose_params or {})
         self.template_features = [self.features.describe_template(t.gray) for t in templates]
         self.matcher.fit(self.template_features, views_per_point=self.features.views_per_point())
+        if search not in SEARCHES:
+            raise InputError(f"unknown search {search!r}; choose one of: {', '.join(SEARCHES)}")
+        if search == "full" and search_params:
+            raise InputError("search_params need search='coarse_to_fine'")
+        self.search = search
+        self.coarse = (CoarseToFine(ObjectDetector, templates, self.features.extractor, matcher, **(search_params or {}))
+                       if search == "coarse_to_fine" else None)
 
     def run(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> DetectionResult:
         """Detections in one frame: RGB uint8 (H, W, 3), depth float32 (H, W) metres (NaN = none),
@@ -160,7 +173,10 @@ class ObjectDetector:
         depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
         result = DetectionResult()
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        frame = self.features.describe(gray)
+        if self.coarse is None:
+            frame = self.features.describe(gray)
+        else:
+            frame = describe_regions(self.features, gray, self.coarse.boxes(rgb), self.template_features[0].descriptors.shape[1])
         t1 = time.perf_counter()
         all_matches = self.matcher.match(frame)
         t2 = time.perf_counter()

@@ -1,6 +1,7 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use FLANN's randomised kd-trees; binary ones
+Float descriptors (sift, kaze, asift over sift) use a FLANN index (a hierarchical k-means tree by
+default, or randomised kd-trees: ``float_index``); binary ones
 (akaze, brisk, orb) the Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
@@ -44,6 +45,15 @@ from hri.errors import InputError
 from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
+FLOAT_INDEXES = ("kdtree", "kmeans")
+# Default float index "kmeans" with 32 branches, 32 checks (issue 19, item 1): on the rotation suite,
+# validation seed 1, six_objects, angles 0,20,30..70, SIFT max yaw / pitch 49.6 / 49.2 deg and
+# recognition 0.625 as the 4-tree kd forest (kdtree 1 tree: 49.6 / 47.9, 0.614; kmeans 16
+# branches: 49.6 / 48.8, 0.621), at about half the kd forest's search CPU (25 vs 49 ms for the
+# benchmark's 6-in-6 frame, 1633 queries into 5443 descriptors, one thread), and closer to exact
+# search: of the ratio-test matches exact search keeps, it keeps 96-98 % (kd forest 94-99 %) and
+# adds fewer that exact search rejects.
+KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11: the same matches, slower to build)
 
 
 @dataclass
@@ -77,9 +87,11 @@ def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
 
 
 class _KnnIndex:
-    """kNN over one descriptor array: kd-tree (float), brute-force Hamming or LSH (binary)."""
+    """kNN over one descriptor array: kd-trees or a k-means tree (float), brute-force Hamming or
+    LSH (binary)."""
 
-    def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, trees: int, checks: int, seed: int):
+    def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, float_index: str, trees: int,
+                 branching: int, checks: int, seed: int):
         self.data = descriptors
         self.binary = binary
         self.binary_index = binary_index
@@ -88,8 +100,10 @@ class _KnnIndex:
         if len(descriptors) == 0:
             return
         if not binary:
-            cv2.setRNGSeed(seed)  # FLANN's randomised trees draw from OpenCV's RNG
-            self._flann = cv2.flann_Index(descriptors, {"algorithm": 1, "trees": trees})
+            cv2.setRNGSeed(seed)  # FLANN's randomised trees and k-means centres draw from OpenCV's RNG
+            params = ({"algorithm": 1, "trees": trees} if float_index == "kdtree" else
+                      {"algorithm": 2, "branching": branching, "iterations": KMEANS_ITERATIONS})
+            self._flann = cv2.flann_Index(descriptors, params)
         elif binary_index == "lsh":
             cv2.setRNGSeed(seed)
             self._flann = cv2.flann_Index(
@@ -194,7 +208,10 @@ class FeatureMatcher:
     descriptors, 8 for asift or a template pyramid, shared: + 1 per further template).
     ``same_point_px``: template pixels within which two neighbours count as the same point
     (divided by the pyramid level, see the module docstring). ``flann_trees``/``flann_checks``:
-    kd-tree / LSH search effort. ``seed`` makes the randomised trees reproducible.
+    search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
+    ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
+    ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
+    children per node). ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
     def __init__(
@@ -207,6 +224,8 @@ class FeatureMatcher:
         flann_checks: int = 32,
         binary_index: str = "bf",
         seed: int = 0,
+        float_index: str = "kmeans",
+        flann_branching: int = 32,
     ) -> None:
         if strategy not in STRATEGIES:
             raise InputError(f"unknown matcher {strategy!r}; choose one of: {', '.join(STRATEGIES)}")
@@ -216,6 +235,10 @@ class FeatureMatcher:
             raise InputError(f"knn must be >= 2, got {knn}")
         if binary_index not in ("bf", "lsh"):
             raise InputError(f"binary_index must be 'bf' or 'lsh', got {binary_index!r}")
+        if float_index not in FLOAT_INDEXES:
+            raise InputError(f"float_index must be one of {', '.join(FLOAT_INDEXES)}, got {float_index!r}")
+        if isinstance(flann_branching, bool) or not isinstance(flann_branching, int) or flann_branching < 2:
+            raise InputError(f"flann_branching must be an integer >= 2, got {flann_branching!r}")
         self.strategy = strategy
         self.ratio = float(ratio)
         self.knn = knn
@@ -224,6 +247,8 @@ class FeatureMatcher:
         self.flann_checks = int(flann_checks)
         self.binary_index = binary_index
         self.seed = int(seed)
+        self.float_index = float_index
+        self.flann_branching = flann_branching
 
     def fit(self, templates: list[Features], views_per_point: int = 1) -> "FeatureMatcher":
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
@@ -249,12 +274,14 @@ class FeatureMatcher:
             self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
             subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
-                                            self.flann_checks, self.binary_index, self.seed)
+                                            self.flann_checks, self.binary_index, self.seed, self.float_index,
+                                            self.flann_branching)
             self.identity_.fit(subsets, views_per_point=max(len(set(t.level.tolist())) for t in subsets))
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
-        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.flann_trees, self.flann_checks, self.seed)
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index, self.flann_trees,
+                         self.flann_branching, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
         """Good matches per template, in the order given to `fit`."""

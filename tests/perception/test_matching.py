@@ -110,3 +110,21 @@ def test_identity_view_matches_survive_distractors_from_other_views(strategy, rn
     pooled = FeatureMatcher(strategy).fit([Features(template.xy, template.descriptors, False, template.level)],
                                           views_per_point=2).match(frame)[0]
     assert np.all(pooled.template_idx >= 40)
+
+
+@pytest.mark.parametrize("float_index", ["kdtree", "kmeans"])
+def test_float_indexes_find_near_copies_and_are_reproducible(float_index, rng):
+    """Both FLANN float indexes find a frame of noisy copies of a template's descriptors (each
+    copy's true neighbour far nearer than any other), and give the same matches for one seed."""
+    desc = (rng.random((1500, 128)) * 100).astype(np.float32)
+    template = feats(rng.uniform(0, 500, (1500, 2)), desc)
+    frame = feats(np.zeros((400, 2)), desc[:400] + rng.normal(scale=1.0, size=(400, 128)).astype(np.float32))
+    a = FeatureMatcher("shared", float_index=float_index, seed=5).fit([template]).match(frame)[0]
+    b = FeatureMatcher("shared", float_index=float_index, seed=5).fit([template]).match(frame)[0]
+    assert len(a) >= 390
+    np.testing.assert_array_equal(a.template_idx, a.frame_idx)
+    np.testing.assert_array_equal(a.template_idx, b.template_idx)
+    with pytest.raises(InputError, match="float_index"):
+        FeatureMatcher(float_index="hnsw")
+    with pytest.raises(InputError, match="flann_branching"):
+        FeatureMatcher(flann_branching=1)

@@ -1,0 +1,106 @@
+"""Where in a frame the detector describes features: the whole frame, or coarse-to-fine regions.
+
+`ObjectDetector(search="full")` (default) describes the whole frame. ``search="coarse_to_fine"``
+(issue 19, item 2) first finds the templates at a reduced resolution (`CoarseToFine`: the same
+extractor on the frame and templates shrunk by ``scale``, `hri.perception.features.Rescaled`, with
+relaxed acceptance thresholds, detection only), then describes the frame at full resolution only
+inside the bounding boxes of what it found, widened by ``margin`` of their size and ``pad_px``
+pixels (descriptor support), clipped to the frame and merged where they overlap
+(`describe_regions`); matching, homography and pose then run on those features as usual. The
+coarse pass only localises: the reported corners, inliers and pose come from the full-resolution
+features. An object the coarse pass misses is not detected at all (no full-frame fallback).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.perception.features import Features, Rescaled
+
+SEARCHES = ("full", "coarse_to_fine")
+
+# Coarse acceptance, chosen on the rotation suite, validation seed 1 (six_objects): see `CoarseToFine`.
+COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier_ratio": 0.2,
+                   "reproj_threshold_px": 6.0, "margin": 0.25, "pad_px": 16}
+
+MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"}}
+"""Named detection modes: `ObjectDetector` keyword arguments under a name that suites accept
+beside the descriptors (``hri eval --suite rotation --descriptor sift --descriptor sift_coarse``)."""
+
+
+def detector_options(name: str) -> dict:
+    """`ObjectDetector` keyword arguments of a mode of `MODES`, else ``{"descriptor": name}``."""
+    return dict(MODES.get(name, {"descriptor": name}))
+
+
+class CoarseToFine:
+    """The coarse pass of ``search="coarse_to_fine"`` (module docstring).
+
+    ``detector_cls``: the `ObjectDetector` class (to build the coarse detector). ``templates``,
+    ``extractor`` (the fine describer's extractor), ``matcher`` (strategy name) as the detector's.
+    ``scale`` (0, 1): resolution of the coarse pass. ``min_matches``, ``min_inliers``,
+    ``min_inlier_ratio``, ``reproj_threshold_px`` (full-frame pixels): the coarse homography's
+    acceptance (`hri.perception.homography`). ``margin``: fraction of a found quadrilateral's
+    bounding-box width and height added on each side; ``pad_px``: pixels added on each side.
+    """
+
+    def __init__(self, detector_cls, templates, extractor, matcher: str, **params) -> None:
+        unknown = set(params) - set(COARSE_DEFAULTS)
+        if unknown:
+            raise InputError(f"coarse_to_fine: unknown parameter(s) {sorted(unknown)}; known: {sorted(COARSE_DEFAULTS)}")
+        p = {**COARSE_DEFAULTS, **params}
+        if not 0 < p["scale"] < 1:
+            raise InputError(f"coarse_to_fine: scale must be in (0, 1), got {p['scale']}")
+        if p["margin"] < 0 or p["pad_px"] < 0:
+            raise InputError(f"coarse_to_fine: margin and pad_px must be >= 0, got {p['margin']}, {p['pad_px']}")
+        self.params = p
+        coarse = Rescaled(extractor, p["scale"])
+        self.detector = detector_cls(templates, coarse, matcher, pose=None, min_matches=p["min_matches"],
+                                     min_inliers=p["min_inliers"], min_inlier_ratio=p["min_inlier_ratio"],
+                                     reproj_threshold_px=p["reproj_threshold_px"])
+
+    def boxes(self, rgb: np.ndarray) -> list[tuple[int, int, int, int]]:
+        """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1), where the coarse pass
+        found a template, widened, clipped to the frame and merged where they overlap."""
+        h, w = rgb.shape[:2]
+        boxes = []
+        for det in self.detector.run(rgb).detections:
+            lo, hi = det.corners_px.min(axis=0), det.corners_px.max(axis=0)
+            grow = self.params["margin"] * (hi - lo) + self.params["pad_px"]
+            x0, y0 = np.floor(np.maximum(lo - grow, 0)).astype(int)
+            x1, y1 = np.ceil(np.minimum(hi + grow, [w, h])).astype(int)
+            if x1 - x0 >= 16 and y1 - y0 >= 16:
+                boxes.append((int(x0), int(y0), int(x1), int(y1)))
+        return merge_boxes(boxes)
+
+
+def merge_boxes(boxes: list[tuple[int, int, int, int]]) -> list[tuple[int, int, int, int]]:
+    """Boxes (x0, y0, x1, y1) with every overlapping pair replaced by their union, until none overlap."""
+    boxes = list(boxes)
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(boxes)):
+            for j in range(i + 1, len(boxes)):
+                a, b = boxes[i], boxes[j]
+                if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
+                    boxes[i] = (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+                    del boxes[j]
+                    merged = True
+                    break
+            if merged:
+                break
+    return sorted(boxes)
+
+
+def describe_regions(describer, gray: np.ndarray, boxes: list[tuple[int, int, int, int]], dim: int) -> Features:
+    """The frame's `Features` from ``describer.describe`` run on each box's crop of ``gray``
+    (uint8 (H, W)), keypoints in frame pixels; no keypoints (descriptors (0, ``dim``)) without a box."""
+    xy, desc = [np.zeros((0, 2))], [np.zeros((0, dim), np.uint8 if describer.binary else np.float32)]
+    for x0, y0, x1, y1 in boxes:
+        part = describer.describe(np.ascontiguousarray(gray[y0:y1, x0:x1]))
+        if len(part):
+            xy.append(part.xy + (x0, y0))
+            desc.append(part.descriptors)
+    return Features(np.vstack(xy), np.vstack(desc), describer.binary)
