@@ -173,10 +173,11 @@ class ObjectDetector:
         depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
         result = DetectionResult()
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        if self.coarse is None:
+        boxes = None if self.coarse is None else self.coarse.boxes(gray)
+        if boxes is None or (not boxes and self.coarse.params["fallback"]):
             frame = self.features.describe(gray)
         else:
-            frame = describe_regions(self.features, gray, self.coarse.boxes(rgb), self.template_features[0].descriptors.shape[1])
+            frame = describe_regions(self.features, gray, boxes, self.template_features[0].descriptors.shape[1])
         t1 = time.perf_counter()
         all_matches = self.matcher.match(frame)
         t2 = time.perf_counter()

@@ -8,11 +8,14 @@ inside the bounding boxes of what it found, widened by ``margin`` of their size 
 pixels (descriptor support), clipped to the frame and merged where they overlap
 (`describe_regions`); matching, homography and pose then run on those features as usual. The
 coarse pass only localises: the reported corners, inliers and pose come from the full-resolution
-features. An object the coarse pass misses is not detected at all (no full-frame fallback).
+features. When the coarse pass finds no region at all, the whole frame is described
+(``fallback``, default True): fine textures (brick, small print) give the half-resolution pass no
+matches at all. A frame where the coarse pass finds one object but misses another still misses it.
 """
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 
 from hri.errors import InputError
@@ -22,7 +25,8 @@ SEARCHES = ("full", "coarse_to_fine")
 
 # Coarse acceptance, chosen on the rotation suite, validation seed 1 (six_objects): see `CoarseToFine`.
 COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier_ratio": 0.2,
-                   "reproj_threshold_px": 6.0, "margin": 0.25, "pad_px": 16}
+                   "reproj_threshold_px": 6.0, "min_similarity_inliers": 2, "similarity_threshold_px": 10.0,
+                   "margin": 0.25, "pad_px": 16, "fallback": True}
 
 MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"}}
 """Named detection modes: `ObjectDetector` keyword arguments under a name that suites accept
@@ -41,8 +45,11 @@ class CoarseToFine:
     ``extractor`` (the fine describer's extractor), ``matcher`` (strategy name) as the detector's.
     ``scale`` (0, 1): resolution of the coarse pass. ``min_matches``, ``min_inliers``,
     ``min_inlier_ratio``, ``reproj_threshold_px`` (full-frame pixels): the coarse homography's
-    acceptance (`hri.perception.homography`). ``margin``: fraction of a found quadrilateral's
+    acceptance (`hri.perception.homography`). ``min_similarity_inliers``,
+    ``similarity_threshold_px`` (full-frame pixels): the fallback when no homography is accepted
+    (`CoarseToFine.boxes`). ``margin``: fraction of a found quadrilateral's
     bounding-box width and height added on each side; ``pad_px``: pixels added on each side.
+    ``fallback``: describe the whole frame when no region is found (module docstring).
     """
 
     def __init__(self, detector_cls, templates, extractor, matcher: str, **params) -> None:
@@ -60,19 +67,40 @@ class CoarseToFine:
                                      min_inliers=p["min_inliers"], min_inlier_ratio=p["min_inlier_ratio"],
                                      reproj_threshold_px=p["reproj_threshold_px"])
 
-    def boxes(self, rgb: np.ndarray) -> list[tuple[int, int, int, int]]:
-        """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1), where the coarse pass
-        found a template, widened, clipped to the frame and merged where they overlap."""
-        h, w = rgb.shape[:2]
+    def boxes(self, gray: np.ndarray) -> list[tuple[int, int, int, int]]:
+        """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1) of the grey frame (uint8
+        (H, W)), where the coarse pass found a template: its accepted homography's quadrilateral,
+        else, with at least ``min_similarity_inliers`` matches agreeing on one similarity
+        transform (RANSAC, ``similarity_threshold_px``), the template's corners mapped by it;
+        widened, clipped to the frame and merged where they overlap."""
+        h, w = gray.shape[:2]
+        det, p = self.detector, self.params
+        frame = det.features.describe(gray)
         boxes = []
-        for det in self.detector.run(rgb).detections:
-            lo, hi = det.corners_px.min(axis=0), det.corners_px.max(axis=0)
-            grow = self.params["margin"] * (hi - lo) + self.params["pad_px"]
-            x0, y0 = np.floor(np.maximum(lo - grow, 0)).astype(int)
-            x1, y1 = np.ceil(np.minimum(hi + grow, [w, h])).astype(int)
+        for template, feats, m in zip(det.templates, det.template_features, det.matcher.match(frame)):
+            t_xy, f_xy = feats.xy[m.template_idx], frame.xy[m.frame_idx]
+            hom = det.homography.estimate(t_xy, f_xy, template.corners_px)
+            quad = hom.corners_px if hom.reason is None else _similar_quad(t_xy, f_xy, template.corners_px, p)
+            if quad is None:
+                continue
+            lo, hi = quad.min(axis=0), quad.max(axis=0)
+            grow = p["margin"] * (hi - lo) + p["pad_px"]
+            x0, y0 = np.floor(np.clip(lo - grow, 0, [w, h])).astype(int)
+            x1, y1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
             if x1 - x0 >= 16 and y1 - y0 >= 16:
                 boxes.append((int(x0), int(y0), int(x1), int(y1)))
         return merge_boxes(boxes)
+
+
+def _similar_quad(t_xy: np.ndarray, f_xy: np.ndarray, corners: np.ndarray, p: dict) -> np.ndarray | None:
+    """The template corners (4, 2) mapped by the similarity transform most matches agree on, or None."""
+    if len(t_xy) < max(2, p["min_similarity_inliers"]):
+        return None
+    A, inliers = cv2.estimateAffinePartial2D(t_xy.astype(np.float32), f_xy.astype(np.float32), method=cv2.RANSAC,
+                                             ransacReprojThreshold=p["similarity_threshold_px"])
+    if A is None or inliers is None or int(inliers.sum()) < p["min_similarity_inliers"] or not np.all(np.isfinite(A)):
+        return None
+    return corners @ A[:, :2].T + A[:, 2]
 
 
 def merge_boxes(boxes: list[tuple[int, int, int, int]]) -> list[tuple[int, int, int, int]]:
