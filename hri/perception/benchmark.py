@@ -16,7 +16,10 @@ load; printed per case: features / OpenCV (the feature stage's overhead: input c
 conversion, keypoint conversion) and total / features (matching, homography and pose).
 
     python -m hri.perception.benchmark [--descriptors sift,orb] [--repeats 15] [--pose paper]
-        [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
+        [--search coarse_to_fine] [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
+
+``--search coarse_to_fine`` times that search (`hri.perception.search`) instead of the whole frame;
+its features / OpenCV ratio is then below 1 (OpenCV describes the whole frame).
 """
 
 from __future__ import annotations
@@ -94,6 +97,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--descriptors", default="sift", help="comma-separated descriptor names (default sift)")
     parser.add_argument("--matchers", default="per_template,shared")
     parser.add_argument("--pose", default="paper")
+    parser.add_argument("--search", default="full", help="full (default) or coarse_to_fine (hri.perception.search)")
     parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--threads", type=int, default=None, help="cv2.setNumThreads (default: OpenCV's choice)")
     parser.add_argument("--feature-params", default="{}", help='JSON of descriptor parameters, e.g. \'{"nOctaveLayers": 2}\'')
@@ -110,9 +114,10 @@ def main(argv: list[str] | None = None) -> None:
     results = []
     for descriptor in args.descriptors.split(","):
         for matcher in args.matchers.split(","):
-            row = {"descriptor": descriptor, "matcher": matcher}
+            row = {"descriptor": descriptor, "matcher": matcher, "search": args.search}
             for n, (templates, render) in cases.items():
-                detector = ObjectDetector(templates, descriptor, matcher, args.pose, feature_params=feature_params)
+                detector = ObjectDetector(templates, descriptor, matcher, args.pose, feature_params=feature_params,
+                                          search=args.search)
                 m = measure(detector, render, K, args.repeats)
                 row[n] = m
                 print(f"{descriptor:10} {matcher:13} {n:>7} {m['detected']:5d} {m['total_ms']:9.1f} {m['cpu_ms']:7.1f} {m['features_ms']:9.1f} "

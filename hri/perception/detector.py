@@ -17,7 +17,7 @@ from hri.errors import InputError
 from hri.interfaces import POSE_ESTIMATORS, PoseEstimator
 from hri.perception.describe import make_describer
 from hri.perception.homography import HomographyEstimator
-from hri.perception.matching import FeatureMatcher
+from hri.perception.matching import FeatureMatcher, parallel_map
 from hri.perception.pose import PlanarPose
 from hri.perception.search import SEARCHES, CoarseToFine, describe_regions
 from hri.perception.template import Template, as_rgb_image
@@ -173,7 +173,7 @@ class ObjectDetector:
         depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
         result = DetectionResult()
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        boxes = None if self.coarse is None else self.coarse.boxes(gray)
+        boxes = None if self.coarse is None else self.coarse.boxes(gray)  # None: the whole frame
         if boxes is None or (not boxes and self.coarse.params["fallback"]):
             frame = self.features.describe(gray)
         else:
@@ -182,10 +182,15 @@ class ObjectDetector:
         all_matches = self.matcher.match(frame)
         t2 = time.perf_counter()
         accepted = []
-        for template, feats, m in zip(self.templates, self.template_features, all_matches):
-            hom = self.homography.estimate(
-                feats.xy[m.template_idx], frame.xy[m.frame_idx], template.corners_px, template.gray, gray
-            )
+
+        def fit(item):
+            template, feats, m = item
+            return self.homography.estimate(feats.xy[m.template_idx], frame.xy[m.frame_idx], template.corners_px,
+                                            template.gray, gray)
+
+        # One RANSAC per template, in parallel threads (OpenCV releases the GIL; the same results).
+        homs = parallel_map(fit, list(zip(self.templates, self.template_features, all_matches)))
+        for template, hom in zip(self.templates, homs):
             if hom.reason is not None:
                 result.rejected.append(Rejection(template.name, hom.reason))
             else:

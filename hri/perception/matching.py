@@ -71,18 +71,28 @@ class Matches:
 _POOL: list = []
 
 
+def parallel_map(fn, items: list) -> list:
+    """``[fn(x) for x in items]``, spread over cv2.getNumThreads() threads of one shared pool when
+    there are several threads and items; for calls into OpenCV, which releases the GIL. The
+    order of the results is that of ``items``, whatever thread ran each."""
+    threads = max(1, cv2.getNumThreads())
+    if threads == 1 or len(items) < 2:
+        return [fn(x) for x in items]
+    if not _POOL or _POOL[0][0] != threads:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL[:] = [(threads, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-perception"))]
+    return list(_POOL[0][1].map(fn, items))
+
+
 def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
     """``search(q)`` -> (indices, distances), with the rows split over cv2.getNumThreads() threads
-    (OpenCV releases the GIL; each row's search is independent of the others, so the result is
-    the same as one call's)."""
+    (`parallel_map`; each row's search is independent of the others, so the result is the same
+    as one call's)."""
     threads = max(1, cv2.getNumThreads())
     if threads == 1 or len(q) < min_rows * 2:
         return search(q)
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _POOL.append(ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-knn"))
-    parts = list(_POOL[0].map(search, np.array_split(q, min(threads, len(q) // min_rows))))
+    parts = parallel_map(search, np.array_split(q, min(threads, len(q) // min_rows)))
     return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
 
 

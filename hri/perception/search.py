@@ -26,7 +26,8 @@ SEARCHES = ("full", "coarse_to_fine")
 # Coarse acceptance, chosen on the rotation suite, validation seed 1 (six_objects): see `CoarseToFine`.
 COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier_ratio": 0.2,
                    "reproj_threshold_px": 6.0, "min_similarity_inliers": 2, "similarity_threshold_px": 10.0,
-                   "margin": 0.25, "pad_px": 16, "fallback": True}
+                   "margin": 0.25, "pad_px": 16, "fallback": True,
+                   "max_similarity_fraction": 0.25, "max_region_fraction": 0.5}
 
 MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"}}
 """Named detection modes: `ObjectDetector` keyword arguments under a name that suites accept
@@ -50,6 +51,10 @@ class CoarseToFine:
     (`CoarseToFine.boxes`). ``margin``: fraction of a found quadrilateral's
     bounding-box width and height added on each side; ``pad_px``: pixels added on each side.
     ``fallback``: describe the whole frame when no region is found (module docstring).
+    ``max_similarity_fraction``: a similarity-mapped template covering more than this share of
+    the frame is dropped (two chance matches can imply any scale); ``max_region_fraction``: when
+    the regions cover more than this share of the frame, the whole frame is described instead
+    (`boxes` returns None: describing the crops would cost more).
     """
 
     def __init__(self, detector_cls, templates, extractor, matcher: str, **params) -> None:
@@ -67,12 +72,13 @@ class CoarseToFine:
                                      min_inliers=p["min_inliers"], min_inlier_ratio=p["min_inlier_ratio"],
                                      reproj_threshold_px=p["reproj_threshold_px"])
 
-    def boxes(self, gray: np.ndarray) -> list[tuple[int, int, int, int]]:
+    def boxes(self, gray: np.ndarray) -> list[tuple[int, int, int, int]] | None:
         """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1) of the grey frame (uint8
         (H, W)), where the coarse pass found a template: its accepted homography's quadrilateral,
         else, with at least ``min_similarity_inliers`` matches agreeing on one similarity
         transform (RANSAC, ``similarity_threshold_px``), the template's corners mapped by it;
-        widened, clipped to the frame and merged where they overlap."""
+        widened, clipped to the frame and merged where they overlap; None when they cover more
+        than ``max_region_fraction`` of the frame."""
         h, w = gray.shape[:2]
         det, p = self.detector, self.params
         frame = det.features.describe(gray)
@@ -81,7 +87,7 @@ class CoarseToFine:
             t_xy, f_xy = feats.xy[m.template_idx], frame.xy[m.frame_idx]
             hom = det.homography.estimate(t_xy, f_xy, template.corners_px)
             quad = hom.corners_px if hom.reason is None else _similar_quad(t_xy, f_xy, template.corners_px, p)
-            if quad is None:
+            if quad is None or (hom.reason is not None and _area(quad) > p["max_similarity_fraction"] * w * h):
                 continue
             lo, hi = quad.min(axis=0), quad.max(axis=0)
             grow = p["margin"] * (hi - lo) + p["pad_px"]
@@ -89,7 +95,14 @@ class CoarseToFine:
             x1, y1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
             if x1 - x0 >= 16 and y1 - y0 >= 16:
                 boxes.append((int(x0), int(y0), int(x1), int(y1)))
-        return merge_boxes(boxes)
+        boxes = merge_boxes(boxes)
+        return None if sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in boxes) > p["max_region_fraction"] * w * h else boxes
+
+
+def _area(quad: np.ndarray) -> float:
+    """Shoelace area of a quadrilateral (4, 2), pixels squared."""
+    x, y = quad[:, 0], quad[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 def _similar_quad(t_xy: np.ndarray, f_xy: np.ndarray, corners: np.ndarray, p: dict) -> np.ndarray | None:

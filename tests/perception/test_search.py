@@ -53,3 +53,16 @@ def test_search_options_are_checked(astronaut):
     with pytest.raises(InputError, match="search_params"):
         ObjectDetector([astronaut], search_params={"scale": 0.5})
     assert detector_options("orb") == {"descriptor": "orb"}
+
+
+def test_regions_covering_much_of_the_frame_give_the_whole_frame(six_templates, six_scene, K):
+    """Regions over more than max_region_fraction of the frame: boxes() is None and the whole
+    frame is described, so the detections are the full search's."""
+    import cv2
+
+    det = ObjectDetector(six_templates, search="coarse_to_fine", search_params={"max_region_fraction": 0.05})
+    assert det.coarse.boxes(cv2.cvtColor(six_scene.rgb, cv2.COLOR_RGB2GRAY)) is None
+    full = ObjectDetector(six_templates).run(six_scene.rgb, six_scene.depth, K)
+    got = det.run(six_scene.rgb, six_scene.depth, K)
+    assert sorted(d.name for d in got.detections) == sorted(d.name for d in full.detections)
+    assert len(got.detections) >= 5
