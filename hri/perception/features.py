@@ -190,7 +190,8 @@ def sift_half(**params) -> Rescaled:
     resolution up and drops the finer ones, at about 0.2-0.4x SIFT's CPU time per frame
     (`python -m hri.perception.benchmark --descriptors sift,sift_half`). It does not keep SIFT's
     envelope: rotation suite, validation seed 1, six_objects, max yaw / pitch 39 / 42 deg
-    against SIFT's 50 / 49."""
+    against SIFT's 50 / 49. The detection mode ``sift_coarse`` (`hri.perception.search`) uses it
+    to localise, then SIFT at full resolution around what it found."""
     ext = Rescaled(Sift(**params), 0.5)
     ext.name = "sift_half"
     return ext

@@ -23,7 +23,14 @@ from hri.perception.features import Features, Rescaled
 
 SEARCHES = ("full", "coarse_to_fine")
 
-# Coarse acceptance, chosen on the rotation suite, validation seed 1 (six_objects): see `CoarseToFine`.
+# Chosen on the rotation suite, validation seed 1 (frames recognised, beside SIFT's count; CPU per
+# frame against SIFT's). six_objects, 45-55 deg (72 frames, SIFT 45): the coarse homography alone
+# (6 matches and inliers, 6 px, ratio 0.2) 38 at 0.25x; 4 / 4 px: 41; 5, 8 px, ratio 0.1: 40;
+# scale 0.6: 39 at 0.35x; with the similarity fallback of 3 inliers: 44 at 0.30x (4: 41; 6 px: 43;
+# margin 0.4: 44); of 2 inliers, 45-60 deg (96 frames, SIFT 45): 45 at 0.32x (3: 44 at 0.25x).
+# hard_textures, 0-50 deg (180 frames, SIFT 106): without the whole-frame fallback 92 (brick and
+# text give the half-resolution pass no match at all), with it 106 at 0.35x. The two fractions
+# are not tuned: they bound the cost (a 6-face frame filling the image is described whole).
 COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier_ratio": 0.2,
                    "reproj_threshold_px": 6.0, "min_similarity_inliers": 2, "similarity_threshold_px": 10.0,
                    "margin": 0.25, "pad_px": 16, "fallback": True,
