@@ -119,9 +119,10 @@ class ObjectDetector:
     ``"coarse_to_fine"`` (find the templates at reduced resolution first, then describe the frame
     only around what was found; `hri.perception.search`, its parameters in ``search_params``).
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
-    binary_index, float_index, flann_branching, seed) and homography (homography_method, reproj_threshold_px, min_matches,
-    min_inliers, min_inlier_ratio, min_area_px, max_iters, confidence, refine=None|"ecc",
-    ecc_iterations, ecc_max_shift_px; see `hri.perception.homography`).
+    binary_index, float_index, flann_branching, seed; `hri.perception.matching`) and homography
+    (homography_method, reproj_threshold_px, min_matches, min_inliers, min_inlier_ratio,
+    min_area_px, max_iters, confidence, refine=None|"ecc", ecc_iterations, ecc_max_shift_px;
+    see `hri.perception.homography`).
     """
 
     def __init__(
