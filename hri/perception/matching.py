@@ -1,8 +1,8 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use a FLANN index (a hierarchical k-means tree by
-default, or randomised kd-trees: ``float_index``); binary ones
-(akaze, brisk, orb) the Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
+Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: by default a
+hierarchical k-means tree for sift, randomised kd-trees for kaze and asift); binary ones (akaze,
+brisk, orb) the Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
 Strategies:
@@ -46,13 +46,15 @@ from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
 FLOAT_INDEXES = ("kdtree", "kmeans")
-# Default float index "kmeans" with 32 branches, 32 checks (issue 19, item 1): on the rotation suite,
+# Default float index "kmeans" with 32 branches, 32 checks for sift (issue 19, item 1): on the rotation suite,
 # validation seed 1, six_objects, angles 0,20,30..70, SIFT max yaw / pitch 49.6 / 49.2 deg and
 # recognition 0.625 as the 4-tree kd forest (kdtree 1 tree: 49.6 / 47.9, 0.614; kmeans 16
 # branches: 49.6 / 48.8, 0.621), at about half the kd forest's search CPU (25 vs 49 ms for the
 # benchmark's 6-in-6 frame, 1633 queries into 5443 descriptors, one thread), and closer to exact
 # search: of the ratio-test matches exact search keeps, it keeps 96-98 % (kd forest 94-99 %) and
-# adds fewer that exact search rejects.
+# adds fewer that exact search rejects. Not for asift (52522 template descriptors of the benchmark's
+# six templates: fit 2.4 s against the kd forest's 0.4 s and no faster a frame) nor kaze (not
+# validated): with a pyramid or views the default stays the kd forest.
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11: the same matches, slower to build)
 
 
@@ -221,7 +223,9 @@ class FeatureMatcher:
     search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
     ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
     ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
-    children per node). ``seed`` makes the randomised trees and k-means centres reproducible.
+    children per node); None (default): kmeans for one descriptor per template point (sift),
+    kdtree with a template pyramid or simulated views (kaze, asift), as validated (`FLOAT_INDEXES`).
+    ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
     def __init__(
@@ -234,7 +238,7 @@ class FeatureMatcher:
         flann_checks: int = 32,
         binary_index: str = "bf",
         seed: int = 0,
-        float_index: str = "kmeans",
+        float_index: str | None = None,
         flann_branching: int = 32,
     ) -> None:
         if strategy not in STRATEGIES:
@@ -245,7 +249,7 @@ class FeatureMatcher:
             raise InputError(f"knn must be >= 2, got {knn}")
         if binary_index not in ("bf", "lsh"):
             raise InputError(f"binary_index must be 'bf' or 'lsh', got {binary_index!r}")
-        if float_index not in FLOAT_INDEXES:
+        if float_index is not None and float_index not in FLOAT_INDEXES:
             raise InputError(f"float_index must be one of {', '.join(FLOAT_INDEXES)}, got {float_index!r}")
         if isinstance(flann_branching, bool) or not isinstance(flann_branching, int) or flann_branching < 2:
             raise InputError(f"flann_branching must be an integer >= 2, got {flann_branching!r}")
@@ -264,6 +268,7 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
+        self.float_index_ = self.float_index or ("kmeans" if views_per_point == 1 else "kdtree")
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
@@ -284,13 +289,13 @@ class FeatureMatcher:
             self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
             subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
-                                            self.flann_checks, self.binary_index, self.seed, self.float_index,
+                                            self.flann_checks, self.binary_index, self.seed, self.float_index_,
                                             self.flann_branching)
             self.identity_.fit(subsets, views_per_point=max(len(set(t.level.tolist())) for t in subsets))
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
-        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index, self.flann_trees,
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index_, self.flann_trees,
                          self.flann_branching, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
