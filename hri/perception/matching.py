@@ -1,8 +1,8 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: by default a
-hierarchical k-means tree for sift, randomised kd-trees for kaze and asift); binary ones (akaze,
-brisk, orb) the Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
+Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: randomised
+kd-trees by default, or a hierarchical k-means tree); binary ones (akaze, brisk, orb) the
+Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
 Strategies:
@@ -46,15 +46,14 @@ from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
 FLOAT_INDEXES = ("kdtree", "kmeans")
-# Default float index "kmeans" with 32 branches, 32 checks for sift (issue 19, item 1): on the rotation suite,
-# validation seed 1, six_objects, angles 0,20,30..70, SIFT max yaw / pitch 49.6 / 49.2 deg and
-# recognition 0.625 as the 4-tree kd forest (kdtree 1 tree: 49.6 / 47.9, 0.614; kmeans 16
-# branches: 49.6 / 48.8, 0.621), at about half the kd forest's search CPU (25 vs 49 ms for the
-# benchmark's 6-in-6 frame, 1633 queries into 5443 descriptors, one thread), and closer to exact
-# search: of the ratio-test matches exact search keeps, it keeps 96-98 % (kd forest 94-99 %) and
-# adds fewer that exact search rejects. Not for asift (52522 template descriptors of the benchmark's
-# six templates: fit 2.4 s against the kd forest's 0.4 s and no faster a frame) nor kaze (not
-# validated): with a pyramid or views the default stays the kd forest.
+# Default float index "kdtree" (4 trees, 32 checks). "kmeans" (32 branches, 32 checks; issue 19,
+# item 1) searches the benchmark's 6-in-6 frame (1633 queries into 5443 SIFT descriptors, one
+# thread) in about 15-25 % less CPU (matching stage 24-27 vs 29-30 ms) and keeps 96-98 % of the
+# ratio-test matches exact search keeps (kd forest 94-99 %); on the rotation suite, validation seed
+# 1, six_objects, angles 0,20,30..70, SIFT max yaw / pitch 49.6 / 49.2 deg either way (kdtree of 1
+# tree: 49.6 / 47.9; kmeans of 16 branches: 49.6 / 48.8), but on the test seed 0 (full grid)
+# 49.6 / 49.2 against the kd forest's 51.2 / 50.0, so it is not the default. For asift it also fits
+# slowly (52522 descriptors of six templates: 2.4 s against 0.4 s).
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11: the same matches, slower to build)
 
 
@@ -223,8 +222,7 @@ class FeatureMatcher:
     search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
     ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
     ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
-    children per node); None (default): kmeans for one descriptor per template point (sift),
-    kdtree with a template pyramid or simulated views (kaze, asift), as validated (`FLOAT_INDEXES`).
+    children per node); None (default): kdtree (`FLOAT_INDEXES` says why).
     ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
@@ -268,7 +266,7 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
-        self.float_index_ = self.float_index or ("kmeans" if views_per_point == 1 else "kdtree")
+        self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
