@@ -54,7 +54,7 @@ FLOAT_INDEXES = ("kdtree", "kmeans")
 # tree: 49.6 / 47.9; kmeans of 16 branches: 49.6 / 48.8), but on the test seed 0 (full grid)
 # 49.6 / 49.2 against the kd forest's 51.2 / 50.0, so it is not the default. For asift it also fits
 # slowly (52522 descriptors of six templates: 2.4 s against 0.4 s).
-KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11: the same matches, slower to build)
+KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
 @dataclass
