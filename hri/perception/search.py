@@ -31,6 +31,10 @@ SEARCHES = ("full", "coarse_to_fine")
 # hard_textures, 0-50 deg (180 frames, SIFT 106): without the whole-frame fallback 92 (brick and
 # text give the half-resolution pass no match at all), with it 106 at 0.35x. The two fractions
 # are not tuned: they bound the cost (a 6-face frame filling the image is described whole).
+# (These runs matched with float_index="kmeans", then the default.) Reported on the test seed 0,
+# full grid, kd forest: six_objects max yaw / pitch 50.4 / 50.0 deg against SIFT's 51.2 / 50.0 at
+# 0.60x SIFT's wall and 0.64x its CPU per frame; hard_textures 30.3 / 29.7 against 31.4 / 30.0
+# (text yaw 15 vs 25) at 0.66x CPU: short of issue 19's 0.5x and "no worse on hard textures".
 COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier_ratio": 0.2,
                    "reproj_threshold_px": 6.0, "min_similarity_inliers": 2, "similarity_threshold_px": 10.0,
                    "margin": 0.25, "pad_px": 16, "fallback": True,
