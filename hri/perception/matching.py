@@ -1,7 +1,8 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use FLANN's randomised kd-trees; binary ones
-(akaze, brisk, orb) the Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
+Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: randomised
+kd-trees by default, or a hierarchical k-means tree); binary ones (akaze, brisk, orb) the
+Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
 Strategies:
@@ -44,6 +45,16 @@ from hri.errors import InputError
 from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
+FLOAT_INDEXES = ("kdtree", "kmeans")
+# Default float index "kdtree" (4 trees, 32 checks). "kmeans" (32 branches, 32 checks; issue 19,
+# item 1) searches the benchmark's 6-in-6 frame (1633 queries into 5443 SIFT descriptors, one
+# thread) in about 15-25 % less CPU (matching stage 24-27 vs 29-30 ms) and keeps 96-98 % of the
+# ratio-test matches exact search keeps (kd forest 94-99 %); on the rotation suite, validation seed
+# 1, six_objects, angles 0,20,30..70, SIFT max yaw / pitch 49.6 / 49.2 deg either way (kdtree of 1
+# tree: 49.6 / 47.9; kmeans of 16 branches: 49.6 / 48.8), but on the test seed 0 (full grid)
+# 49.6 / 49.2 against the kd forest's 51.2 / 50.0, so it is not the default. For asift it also fits
+# slowly (52522 descriptors of six templates: 2.4 s against 0.4 s).
+KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
 @dataclass
@@ -61,25 +72,37 @@ class Matches:
 _POOL: list = []
 
 
+def parallel_map(fn, items: list) -> list:
+    """``[fn(x) for x in items]``, spread over cv2.getNumThreads() threads of one shared pool when
+    there are several threads and items; for calls into OpenCV, which releases the GIL. The
+    order of the results is that of ``items``, whatever thread ran each."""
+    threads = max(1, cv2.getNumThreads())
+    if threads == 1 or len(items) < 2:
+        return [fn(x) for x in items]
+    if not _POOL or _POOL[0][0] != threads:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL[:] = [(threads, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-perception"))]
+    return list(_POOL[0][1].map(fn, items))
+
+
 def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
     """``search(q)`` -> (indices, distances), with the rows split over cv2.getNumThreads() threads
-    (OpenCV releases the GIL; each row's search is independent of the others, so the result is
-    the same as one call's)."""
+    (`parallel_map`; each row's search is independent of the others, so the result is the same
+    as one call's)."""
     threads = max(1, cv2.getNumThreads())
     if threads == 1 or len(q) < min_rows * 2:
         return search(q)
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _POOL.append(ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-knn"))
-    parts = list(_POOL[0].map(search, np.array_split(q, min(threads, len(q) // min_rows))))
+    parts = parallel_map(search, np.array_split(q, min(threads, len(q) // min_rows)))
     return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
 
 
 class _KnnIndex:
-    """kNN over one descriptor array: kd-tree (float), brute-force Hamming or LSH (binary)."""
+    """kNN over one descriptor array: kd-trees or a k-means tree (float), brute-force Hamming or
+    LSH (binary)."""
 
-    def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, trees: int, checks: int, seed: int):
+    def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, float_index: str, trees: int,
+                 branching: int, checks: int, seed: int):
         self.data = descriptors
         self.binary = binary
         self.binary_index = binary_index
@@ -88,8 +111,10 @@ class _KnnIndex:
         if len(descriptors) == 0:
             return
         if not binary:
-            cv2.setRNGSeed(seed)  # FLANN's randomised trees draw from OpenCV's RNG
-            self._flann = cv2.flann_Index(descriptors, {"algorithm": 1, "trees": trees})
+            cv2.setRNGSeed(seed)  # FLANN's randomised trees and k-means centres draw from OpenCV's RNG
+            params = ({"algorithm": 1, "trees": trees} if float_index == "kdtree" else
+                      {"algorithm": 2, "branching": branching, "iterations": KMEANS_ITERATIONS})
+            self._flann = cv2.flann_Index(descriptors, params)
         elif binary_index == "lsh":
             cv2.setRNGSeed(seed)
             self._flann = cv2.flann_Index(
@@ -194,7 +219,11 @@ class FeatureMatcher:
     descriptors, 8 for asift or a template pyramid, shared: + 1 per further template).
     ``same_point_px``: template pixels within which two neighbours count as the same point
     (divided by the pyramid level, see the module docstring). ``flann_trees``/``flann_checks``:
-    kd-tree / LSH search effort. ``seed`` makes the randomised trees reproducible.
+    search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
+    ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
+    ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
+    children per node); None (default): kdtree (`FLOAT_INDEXES` says why).
+    ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
     def __init__(
@@ -207,6 +236,8 @@ class FeatureMatcher:
         flann_checks: int = 32,
         binary_index: str = "bf",
         seed: int = 0,
+        float_index: str | None = None,
+        flann_branching: int = 32,
     ) -> None:
         if strategy not in STRATEGIES:
             raise InputError(f"unknown matcher {strategy!r}; choose one of: {', '.join(STRATEGIES)}")
@@ -216,6 +247,10 @@ class FeatureMatcher:
             raise InputError(f"knn must be >= 2, got {knn}")
         if binary_index not in ("bf", "lsh"):
             raise InputError(f"binary_index must be 'bf' or 'lsh', got {binary_index!r}")
+        if float_index is not None and float_index not in FLOAT_INDEXES:
+            raise InputError(f"float_index must be one of {', '.join(FLOAT_INDEXES)}, got {float_index!r}")
+        if isinstance(flann_branching, bool) or not isinstance(flann_branching, int) or flann_branching < 2:
+            raise InputError(f"flann_branching must be an integer >= 2, got {flann_branching!r}")
         self.strategy = strategy
         self.ratio = float(ratio)
         self.knn = knn
@@ -224,11 +259,14 @@ class FeatureMatcher:
         self.flann_checks = int(flann_checks)
         self.binary_index = binary_index
         self.seed = int(seed)
+        self.float_index = float_index
+        self.flann_branching = flann_branching
 
     def fit(self, templates: list[Features], views_per_point: int = 1) -> "FeatureMatcher":
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
+        self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
@@ -249,12 +287,14 @@ class FeatureMatcher:
             self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
             subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
-                                            self.flann_checks, self.binary_index, self.seed)
+                                            self.flann_checks, self.binary_index, self.seed, self.float_index_,
+                                            self.flann_branching)
             self.identity_.fit(subsets, views_per_point=max(len(set(t.level.tolist())) for t in subsets))
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
-        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.flann_trees, self.flann_checks, self.seed)
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index_, self.flann_trees,
+                         self.flann_branching, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
         """Good matches per template, in the order given to `fit`."""
