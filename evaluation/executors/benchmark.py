@@ -54,6 +54,40 @@ def measure(executor: str, jobs: int, threads: int | None, options: SuiteOptions
             "busy_per_case_s": busy / len(rows), "rows": rows}
 
 
+def _python_loop(_) -> float:
+    t = time.perf_counter()
+    s = 0
+    for i in range(6_000_000):
+        s += i * i
+    return time.perf_counter() - t
+
+
+def _image_arithmetic(_) -> float:
+    import numpy as np
+
+    a = np.random.default_rng(0).random((1200, 1600, 3)).astype(np.float32)
+    t = time.perf_counter()
+    for _ in range(40):
+        a = np.sqrt(a * 1.5 + 0.3)
+    return time.perf_counter() - t
+
+
+def machine_ceiling() -> dict[str, float]:
+    """This machine's own scaling efficiency at 2 processes, with no executor: the time of one job
+    alone over that of two run at once, for a pure-Python loop and for memory-bound image arithmetic."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    out = {}
+    for fn in (_python_loop, _image_arithmetic):
+        with ctx.Pool(1) as pool:
+            one = pool.map(fn, [0])[0]
+        with ctx.Pool(2) as pool:
+            two = max(pool.map(fn, [0, 1]))
+        out[fn.__name__.strip("_")] = one / two
+    return out
+
+
 def _differences(a: dict, b: dict) -> list[str]:
     """"case_id:key" of every row value (timings aside) that differs between two runs' rows."""
     return [f"{c}:{k}" for c in a for k in a[c] if "_ms" not in k and repr(a[c][k]) != repr(b.get(c, {}).get(k))]
@@ -95,6 +129,9 @@ def main() -> None:
     for e in ("local", "ray"):
         print(f"- scaling efficiency at 2 workers, {e}: {by[e, 2]['cps'] / (2 * by[e, 1]['cps']):.2f} start-up "
               f"included, {by[e, 2]['steady_cps'] / (2 * by[e, 1]['steady_cps']):.2f} after start-up")
+    ceiling = machine_ceiling()
+    print(f"- this machine's own ceiling at 2 processes (no executor): {ceiling['python_loop']:.2f} for a Python loop, "
+          f"{ceiling['image_arithmetic']:.2f} for memory-bound image arithmetic")
     for r in runs[1:]:
         diff = _differences(runs[0]["rows"], r["rows"])
         print(f"- rows (timings aside) of {r['executor']} x {r['jobs']} ({r['threads']} threads) against local x 1: {len(diff)} values differ "

@@ -39,7 +39,7 @@ class LocalExecutor:
     """``jobs`` = 1: every group in this process, in order. ``jobs`` > 1: a spawn process pool
     (MuJoCo EGL contexts are created inside workers) with at most two groups per worker in
     flight, so a kill loses little; a finished group's successor is submitted before its rows
-    are handed to the runner. ``threads``: OpenCV threads per worker; None: each pool worker gets
+    are handed to the runner. ``threads``: OpenCV and BLAS threads per worker; None: each pool worker gets
     its share of the CPUs (cpu_count // jobs), and ``jobs`` = 1 keeps this process's setting
     (set again at `close`)."""
 
@@ -52,11 +52,12 @@ class LocalExecutor:
         self.threads = threads
         self._state = WorkerState() if jobs == 1 else None
         self._pool: ProcessPoolExecutor | None = None
-        self._own_threads = None  # this process's OpenCV threads before a jobs=1 run changed them
+        self._own_threads = None  # this process's OpenCV threads and BLAS limits before a jobs=1 run changed them
         if jobs == 1 and threads is not None:
             import cv2
+            from threadpoolctl import threadpool_limits
 
-            self._own_threads = cv2.getNumThreads()
+            self._own_threads = (cv2.getNumThreads(), threadpool_limits(threads))
             cv2.setNumThreads(threads)
 
     def _get_pool(self) -> ProcessPoolExecutor:
@@ -110,7 +111,8 @@ class LocalExecutor:
         if self._own_threads is not None:
             import cv2
 
-            cv2.setNumThreads(self._own_threads)
+            cv2.setNumThreads(self._own_threads[0])
+            self._own_threads[1].restore_original_limits()
             self._own_threads = None
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)

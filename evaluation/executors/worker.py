@@ -75,16 +75,19 @@ class WorkerState:
 
 
 def init_worker_process(threads: int) -> WorkerState:
-    """Set-up of a worker process: headless rendering, OpenCV threads and the software
-    rasteriser's threads (Mesa llvmpipe, ``LP_NUM_THREADS``: same pixels at any count) bounded to
-    ``threads`` so that workers do not oversubscribe the cores; returns its WorkerState (torn down
-    at exit). Call it before the process creates any GL context."""
+    """Set-up of a worker process: headless rendering, the threads of OpenCV, of numpy's BLAS and
+    of the software rasteriser (Mesa llvmpipe, ``LP_NUM_THREADS``: same pixels at any count)
+    bounded to ``threads`` so that workers do not oversubscribe the cores; returns its WorkerState
+    (torn down at exit). Call it before the process creates any GL context."""
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
     os.environ.setdefault("LP_NUM_THREADS", str(threads))
     import cv2
+    import numpy  # noqa: F401  (loaded, so that its BLAS is limited below)
+    from threadpoolctl import threadpool_limits
 
     cv2.setNumThreads(threads)
+    threadpool_limits(threads)  # numpy's BLAS: two workers' spinning BLAS threads share the cores badly
     state = WorkerState()
     atexit.register(state.close)
     return state
