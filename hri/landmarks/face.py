@@ -32,19 +32,17 @@ LEFT_MOUTH_CORNER = 291
 RIGHT_IRIS_CENTER = 468  # iris points 468-472 surround the person's right eye (image left when facing)
 LEFT_IRIS_CENTER = 473  # iris points 473-477: the person's left eye
 
-# FaceMeshLandmarker's default face-detection threshold (MediaPipe's own default is 0.5). 0.3 was
-# chosen on the development population: over the uoi suite's Figure 23 scene (a) (both people
-# facing the robot, the right one 1.05 m away), 6 frames x 2 seeds, static mode, the farther face
-# was found in 1/12 frames at 0.5 and 7/12 at 0.3 for skin_I (default lights, auto-exposed),
-# 9/12 -> 12/12 for light_dim_warm, and for groups made of development colours and lightings,
-# 6/12 -> 12/12 for skin I with blue irises in the backlit window, 0/12 -> 4/12 for skin VI in the
-# warm dim light; the nearer face was found in every frame either way. CLAHE before the mesh
-# (`hri.landmarks.contrast`, clip 2) instead found the far face in 5/12 and 0/12 of the last two.
-# The whole uoi suite on the development population (seed 1, spread): Figure 23 scenes right in
-# every group at 0.3 (skin_I's scene (a) failed at 0.5); but faces in full profile (90 deg, the
-# person looking at the other one) are now found too and the facing model, whose dataset turns
-# heads 20-65 deg, called two of them facing (light_dim_warm, skin_II_green_dim: facing 0.667).
-MIN_DETECTION_CONFIDENCE = 0.3
+# FaceMeshLandmarker's default face-detection threshold: MediaPipe's own, 0.5. 0.3 was tried on the
+# development population: over the uoi suite's Figure 23 scene (a) (both people facing the robot,
+# the right one 1.05 m away), 6 frames x 2 seeds, static mode, the farther face was found in 1/12
+# frames at 0.5 and 7/12 at 0.3 for skin_I (default lights, auto-exposed), 9/12 -> 12/12 for
+# light_dim_warm, and for groups made of development colours and lightings, 6/12 -> 12/12 for
+# skin I with blue irises in the backlit window, 0/12 -> 4/12 for skin VI in the warm dim light.
+# But over the whole uoi suite on the development population (seed 1, spread) as many groups
+# missed a goal at 0.3 as at 0.5 (8): faces in full profile were found too and the facing model
+# called two of them facing. And 0.3 moved the Grace Hopper photograph's landmarks by under a
+# pixel, enough to read its gaze 19.8 deg off the camera instead of 7.7 (no mutual gaze). Kept at 0.5.
+MIN_DETECTION_CONFIDENCE = 0.5
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.
 INNER_LIP_PAIRS = ((191, 95), (80, 88), (81, 178), (82, 87), (13, 14), (312, 317), (311, 402), (310, 318), (415, 324))
@@ -94,7 +92,7 @@ class FaceMeshLandmarker:
     """MediaPipe face mesh with iris refinement over RGB uint8 images.
 
     max_faces: most faces returned per image. min_detection_confidence: MediaPipe's face-detection
-    threshold in [0, 1] (`MIN_DETECTION_CONFIDENCE`, chosen on the development population). static_image_mode: detect on every image (True,
+    threshold in [0, 1] (`MIN_DETECTION_CONFIDENCE`). static_image_mode: detect on every image (True,
     deterministic, what the evaluation uses) or track across a video stream (False, faster).
     zoom_retry (static mode only): when the whole image gives no face, search the 3x3 grid of
     half-size windows (50% overlap, nearest the centre first) until one gives faces. MediaPipe's
