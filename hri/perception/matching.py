@@ -36,6 +36,8 @@ keeps every match its base extractor makes.
 
 from __future__ import annotations
 
+import functools
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import cv2
@@ -69,7 +71,10 @@ class Matches:
         return len(self.frame_idx)
 
 
-_POOL: list = []
+@functools.lru_cache(maxsize=1)
+def _thread_pool(threads: int) -> ThreadPoolExecutor:
+    """The process's one pool of `threads` threads for `parallel_map` (a new count replaces it)."""
+    return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-perception")
 
 
 def parallel_map(fn, items: list) -> list:
@@ -79,11 +84,7 @@ def parallel_map(fn, items: list) -> list:
     threads = max(1, cv2.getNumThreads())
     if threads == 1 or len(items) < 2:
         return [fn(x) for x in items]
-    if not _POOL or _POOL[0][0] != threads:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _POOL[:] = [(threads, ThreadPoolExecutor(max_workers=threads, thread_name_prefix="hri-perception"))]
-    return list(_POOL[0][1].map(fn, items))
+    return list(_thread_pool(threads).map(fn, items))
 
 
 def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
