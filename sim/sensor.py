@@ -184,6 +184,9 @@ def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     return out
 
 
+_NEAR_KERNEL = np.ones((9, 9), np.uint8)  # pixels up to 4 px from a discontinuity jitter
+
+
 def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Lateral noise: a pixel near a depth discontinuity reads the depth (and incidence,
     ``cos_index`` of `incidence_index`) of the pixel displaced by rint(N(0, sigma_L^2)) px in u
@@ -212,20 +215,24 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
     jump[:, :-1] |= ju
     jump[1:] |= jv
     jump[:-1] |= jv
-    near = cv2.findNonZero(cv2.dilate(jump, np.ones((9, 9), np.uint8)))  # (N, 1, 2) x, y in row-major order
-    if near is None:
+    near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
+    at = np.flatnonzero(near.view(bool))  # row-major, the order the draws below pair with
+    if len(at) == 0:
         return
-    us, vs = near[:, 0, 0].astype(np.int64), near[:, 0, 1].astype(np.int64)
+    vs, us = np.divmod(at, w)
     flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
-    at = vs * w + us
     sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at), mode="clip")
-    du = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int64)
-    dv = np.rint(sigma * standard_normal(rng, (len(us),))).astype(np.int64)
+    # du, dv: the samples of two `standard_normal` draws of n each, in one: a draw of odd n leaves
+    # the second half of its last 32-bit word unused, so each takes ceil(n / 2) words
+    n, half = len(at), len(at) + len(at) % 2
+    normal = np.take(_NORMAL_TABLE, uniform_uint16(rng, 2 * half), mode="clip")
+    du = np.rint(sigma * normal[:n]).astype(np.int64)
+    dv = np.rint(sigma * normal[half:half + n]).astype(np.int64)
     source_at = np.clip(vs + dv, 0, h - 1) * w + np.clip(us + du, 0, w - 1)
     own, source = np.take(flat_depth, at), np.take(flat_depth, source_at)
-    row = vs * w
-    gu = (np.take(flat_depth, row + np.minimum(us + 1, w - 1)) - np.take(flat_depth, row + np.maximum(us - 1, 0))) * 0.5
-    gv = (np.take(flat_depth, np.minimum(vs + 1, h - 1) * w + us) - np.take(flat_depth, np.maximum(vs - 1, 0) * w + us)) * 0.5
+    # central differences, one-sided at the image border
+    gu = (np.take(flat_depth, at + (us < w - 1)) - np.take(flat_depth, at - (us > 0))) * 0.5
+    gv = (np.take(flat_depth, at + w * (vs < h - 1)) - np.take(flat_depth, at - w * (vs > 0))) * 0.5
     with np.errstate(invalid="ignore"):
         same_surface = (np.abs(source - (own + gu * du + gv * dv)) <= 0.01 + 0.02 * own) | ((du == 0) & (dv == 0))
     take = ~same_surface
@@ -334,7 +341,17 @@ def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = N
 
     if noise.shape != rgb.shape:
         raise SceneError(f"add_rgb_noise: noise of shape {noise.shape} for an image of shape {rgb.shape}")
-    return cv2.add(rgb, noise, dst=out, dtype=cv2.CV_8U)
+    if noise.dtype != np.int8 or rgb.dtype != np.uint8:
+        return cv2.add(rgb, noise, dst=out, dtype=cv2.CV_8U)
+    # x XOR 128 read as int8 is x - 128: one saturating int8 add gives clip(rgb + noise, 0, 255) - 128,
+    # bit for bit the mixed-type cv2.add at ~0.4x its time (OpenCV widens mixed types per element).
+    # Single-channel 2-D views, so that the scalar 128 applies to every element.
+    rows = rgb.shape[0]
+    shifted = cv2.bitwise_xor(rgb.reshape(rows, -1), 128, dst=None if out is None else out.reshape(rows, -1))
+    signed = shifted.view(np.int8)
+    cv2.add(signed, noise.reshape(rows, -1), dst=signed)
+    cv2.bitwise_xor(shifted, 128, dst=shifted)
+    return shifted.reshape(rgb.shape) if out is None else out
 
 
 def resolve_profile(name: str, **overrides) -> SensorProfile:

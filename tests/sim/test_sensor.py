@@ -165,6 +165,20 @@ def test_rgb_noise_apart_is_apply_rgb_noise():
     assert a.bit_generator.state == b.bit_generator.state
 
 
+@pytest.mark.parametrize("into", ["new", "rgb", "other"])
+def test_adding_rgb_noise_saturates_every_intensity_and_noise_value(into):
+    """Every uint8 intensity with every int8 noise value: clip(rgb + noise, 0, 255), into a new
+    image, the image itself or another one."""
+    rgb = np.repeat(np.arange(256, dtype=np.uint8), 256).reshape(256, 256, 1).repeat(3, axis=2)
+    noise = np.tile(np.arange(-128, 128), 256).reshape(256, 256, 1).repeat(3, axis=2).astype(np.int8)
+    expected = np.clip(rgb.astype(int) + noise, 0, 255)
+    out = {"new": None, "rgb": rgb.copy(), "other": np.empty_like(rgb)}[into]
+    source = out if into == "rgb" else rgb
+    result = sensor.add_rgb_noise(source, noise, out=out)
+    assert result.dtype == np.uint8 and result.shape == rgb.shape and (out is None or result is out)
+    np.testing.assert_array_equal(result, expected)
+
+
 def test_no_rgb_noise_draws_nothing():
     rng = np.random.default_rng(2)
     state = rng.bit_generator.state
