@@ -13,9 +13,10 @@ of a 7.5 cm baseline.
 Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
 ``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
 gathered at depth edges only, element-wise work through OpenCV (which left every frame the same,
-bit for bit); `python -m sim.benchmark` prints the noise's ms per frame. `rgb_noise` and
-`add_rgb_noise` split `apply_rgb_noise` so that `sim.world.World.render` draws the RGB noise
-while the GL driver still rasterises the image.
+bit for bit); the RGB noise from one byte a sample through a 256-entry table (`rgb_noise`, which
+changed the RGB noise of every frame, not its distribution); `python -m sim.benchmark` prints the
+noise's ms per frame. `rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that
+`sim.world.World.render` draws the RGB noise while the GL driver still rasterises the image.
 """
 
 from __future__ import annotations
@@ -311,7 +312,27 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
 _KEEP_OR_NAN = np.where(np.arange(256) == 255, 1.0, np.nan).astype(np.float32)
 
 
-_RGB_STEPS: dict[float, np.ndarray] = {}
+# RGB noise: one uniform byte per sample indexes a table of rint(sigma z_i), z_i the standard
+# normal quantiles at the centres of 256 equal-probability bins (the 65536 of `_NORMAL_TABLE`
+# before, 2 bytes a sample and a numpy gather, ~2.5x the cost). Its distribution is rint(N(0,
+# sigma^2)) to within 1/512 in the CDF at every intensity step for any sigma, its sd within 1 %
+# from sigma 0.5 on (2.016 against 2.021 at sigma 2, tests/sim/test_sensor.py); the tails are cut at
+# +-2.89 sigma (0.4 % of the samples lie beyond: at sigma 2, |noise| <= 6).
+_BYTE_QUANTILES = ndtri((np.arange(256) + 0.5) / 256)
+
+
+@functools.lru_cache(maxsize=64)
+def _rgb_steps(sigma: float) -> np.ndarray:
+    """rint(sigma z_i) over the 256 bins of `_BYTE_QUANTILES`, int8 while it fits (sigma < 44)."""
+    steps = np.rint(sigma * _BYTE_QUANTILES)
+    steps = steps.astype(np.int8 if np.abs(steps).max() <= 127 else np.int16)
+    steps.flags.writeable = False
+    return steps
+
+
+def uniform_uint8(rng: np.random.Generator, n: int) -> np.ndarray:
+    """``n`` uniform uint8 from ``rng``: the bytes of ceil(n / 8) raw 64-bit outputs of its bit generator."""
+    return rng.bit_generator.random_raw((n + 7) // 8).view(np.uint8)[:n]
 
 
 def apply_rgb_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
@@ -323,15 +344,19 @@ def apply_rgb_noise(rgb: np.ndarray, sigma: float, rng: np.random.Generator) -> 
 
 
 def rgb_noise(shape: tuple[int, ...], sigma: float, rng: np.random.Generator) -> np.ndarray | None:
-    """rint(N(0, sigma^2)) per element of ``shape`` (e.g. (H, W, 3)), int8 (int16 from sigma 29
-    on), drawn from ``rng``; None when ``sigma`` <= 0 (no noise, nothing drawn)."""
+    """rint(N(0, sigma^2)) per element of ``shape`` (e.g. (H, W, 3)), int8 (int16 from sigma 44
+    on), one byte drawn from ``rng`` per element (`_rgb_steps`); None when ``sigma`` <= 0 (no
+    noise, nothing drawn)."""
     if sigma <= 0:
         return None
-    steps = _RGB_STEPS.get(sigma)
-    if steps is None:  # rint(sigma N(0, 1)) per table entry, as int8 while it fits (sigma < 29)
-        steps = np.rint(sigma * _NORMAL_TABLE).astype(np.int16)
-        steps = _RGB_STEPS.setdefault(sigma, steps.astype(np.int8) if np.abs(steps).max() <= 127 else steps)
-    return np.take(steps, uniform_uint16(rng, int(np.prod(shape))), mode="clip").reshape(shape)
+    import cv2
+
+    steps = _rgb_steps(float(sigma))
+    n = math.prod(shape)
+    if n == 0:
+        return np.zeros(shape, steps.dtype)
+    draws = uniform_uint8(rng, n).reshape(shape[0], -1)  # 2-D for OpenCV
+    return cv2.LUT(draws, steps).reshape(shape)
 
 
 def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:

@@ -179,6 +179,26 @@ def test_adding_rgb_noise_saturates_every_intensity_and_noise_value(into):
     np.testing.assert_array_equal(result, expected)
 
 
+@pytest.mark.parametrize("sigma", [0.5, 1.0, 2.0, 2.83, 8.0, 40.0, 64.0])
+def test_rgb_noise_is_rint_of_a_normal_to_within_a_512th_in_its_cdf(sigma):
+    """The byte table against the exact distribution of rint(N(0, sigma^2)): its CDF at every
+    intensity step within 1/512 (+ rounding), its sd within 1 %; and a frame's worth of draws."""
+    from scipy.stats import norm
+
+    steps = sensor._rgb_steps(sigma).astype(int)
+    k = np.arange(-4 * int(sigma) - 8, 4 * int(sigma) + 9)
+    exact_cdf = norm.cdf((k + 0.5) / sigma)
+    table_cdf = (steps[None, :] <= k[:, None]).mean(axis=1)
+    assert np.abs(table_cdf - exact_cdf).max() <= 1 / 512 + 1e-9
+    pmf = np.diff(np.concatenate([[0.0], exact_cdf]))
+    assert np.std(steps) == pytest.approx(np.sqrt(np.sum(pmf * k**2)), rel=0.01)
+    noise = sensor.rgb_noise((480, 640, 3), sigma, np.random.default_rng(3))
+    assert noise.dtype == (np.int8 if sigma < 44 else np.int16)
+    assert np.std(noise) == pytest.approx(np.std(steps), rel=0.01) and abs(np.mean(noise)) < 0.01 * sigma
+    again = sensor.rgb_noise((480, 640, 3), sigma, np.random.default_rng(3))
+    np.testing.assert_array_equal(noise, again)
+
+
 def test_no_rgb_noise_draws_nothing():
     rng = np.random.default_rng(2)
     state = rng.bit_generator.state
