@@ -127,11 +127,12 @@ def lateral_sigma_px(theta: np.ndarray) -> np.ndarray:
 @functools.lru_cache(maxsize=8)
 def _ray_grids(h: int, w: int, fx: float, fy: float, cx: float, cy: float):
     """Per camera, over the interior pixels (h-2, w-2), float32: a = (u - cx) / fx, b = (v - cy) / fy
-    and 1 / |r| of their rays r = (a, b, 1), full size (OpenCV's element-wise ops do not broadcast)."""
+    and 2 COS_STEPS / (fx |r|) of their rays r = (a, b, 1), full size (OpenCV's element-wise ops do
+    not broadcast)."""
     a = ((np.arange(1, w - 1, dtype=np.float64) - cx) / fx)[None, :]
     b = ((np.arange(1, h - 1, dtype=np.float64) - cy) / fy)[:, None]
-    inv_r = 1.0 / np.sqrt(a * a + b * b + 1.0)
-    grids = [np.ascontiguousarray(np.broadcast_to(g, inv_r.shape), np.float32) for g in (a, b, inv_r)]
+    scale = 2.0 * COS_STEPS / fx / np.sqrt(a * a + b * b + 1.0)
+    grids = [np.ascontiguousarray(np.broadcast_to(g, scale.shape), np.float32) for g in (a, b, scale)]
     for g in grids:
         g.flags.writeable = False
     return tuple(grids)
@@ -146,12 +147,13 @@ _THETA = np.arccos(np.linspace(0.0, 1.0, COS_STEPS + 1))
 _AXIAL_ANGLE_TERM = axial_angle_term(_THETA).astype(np.float32)
 _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 
-# Implementation notes (issue 19), all keeping the float32 results bit for bit: element-wise
-# array-array operations, sqrt, absdiff, comparisons and range tests go through OpenCV (about half
-# numpy's time on 640x480 float32, numpy being slowest on the strided interior views); scalar
-# multiplications stay in numpy (cv2.multiply by a scalar rounds through float64); table look-ups
-# use np.take(mode="clip") (no per-index bounds check: ~0.6x the default "raise"; every index is
-# in range by construction).
+# Implementation notes (issue 19): element-wise work goes through OpenCV (about half numpy's time
+# on 640x480 float32, numpy being slowest on the strided interior views), fused where OpenCV has
+# the operation (magnitude, scaleAdd, a division straight into uint16 with rounding and
+# saturation); table look-ups use np.take(mode="clip") (no per-index
+# bounds check: ~0.6x the default "raise"; every index is in range by construction). The lateral
+# jitter's discontinuity test stays numpy's float32 arithmetic: the number of pixels it selects
+# sets how many samples are drawn before the axial noise's.
 
 
 def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -167,21 +169,16 @@ def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     import cv2
 
     h, w = depth.shape
-    a, b, inv_r = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
+    a, b, scale = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
     z = depth.astype(np.float32, copy=False)
-    zc = z[1:-1, 1:-1] * np.float32(2.0 / K[0, 0])
+    zi = z[1:-1, 1:-1]
     zu = cv2.subtract(z[1:-1, 2:], z[1:-1, :-2])
     zv = cv2.subtract(z[2:, 1:-1], z[:-2, 1:-1])
-    nz = cv2.add(cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)), zc)
-    norm = cv2.add(cv2.add(cv2.multiply(zu, zu, dst=zu), cv2.multiply(zv, zv, dst=zv), dst=zu),
-                   cv2.multiply(nz, nz, dst=nz), dst=zu)
-    cos = cv2.patchNaNs(cv2.divide(zc, cv2.sqrt(norm, dst=norm), dst=zc), 0.0)  # no reading: index 0
-    cv2.multiply(cos, inv_r, dst=cos)
-    cos *= np.float32(COS_STEPS)
-    cos += np.float32(0.5)
-    cv2.min(cos, COS_STEPS + 0.5, dst=cos)
+    nz = cv2.scaleAdd(zi, 2.0 / K[0, 0], cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)))
+    norm = cv2.magnitude(cv2.magnitude(zu, zv), nz)
     out = np.zeros((h, w), np.uint16)
-    out[1:-1, 1:-1] = cos  # float -> uint16 truncates: rint
+    # rint(COS_STEPS cos theta), saturated to 0..COS_STEPS; NaN (no reading) -> 0
+    cv2.divide(cv2.multiply(zi, scale), norm, dst=out[1:-1, 1:-1], dtype=cv2.CV_16U)
     return out
 
 

@@ -83,6 +83,29 @@ def test_missing_readings_stay_missing(kinect_plane_world, columns):
     assert (far & board).sum() > 10_000 and np.isfinite(noisy[far & board]).all()
 
 
+def test_incidence_index_is_the_rounded_cosine_between_normal_and_ray(kinect_plane_world):
+    """Against float64 arithmetic on the same central differences: within one step (rounding),
+    0 on the border and next to a missing reading."""
+    depth = plane_depth(kinect_plane_world, 1.3, 40.0)
+    depth[200:230, 300:340] = np.nan
+    K = kinect_plane_world.K
+    index = sensor.incidence_index(depth, K)
+    z = depth.astype(float)
+    h, w = z.shape
+    a = (np.arange(w) - K[0, 2]) / K[0, 0]
+    b = ((np.arange(h) - K[1, 2]) / K[1, 1])[:, None]
+    zu, zv = np.zeros_like(z), np.zeros_like(z)
+    zu[:, 1:-1], zv[1:-1] = (z[:, 2:] - z[:, :-2]) / 2, (z[2:] - z[:-2]) / 2
+    normal = np.stack([-zu, -zv, a * zu + b * zv + z / K[0, 0]])
+    ray = np.stack(np.broadcast_arrays(a, b, 1.0))
+    cos = (z / K[0, 0]) / (np.linalg.norm(normal, axis=0) * np.linalg.norm(ray, axis=0))
+    expected = np.nan_to_num(np.rint(sensor.COS_STEPS * cos), nan=0.0)
+    expected[[0, -1]], expected[:, [0, -1]] = 0, 0
+    assert np.abs(index - expected).max() <= 1 and np.mean(index != expected) < 0.01
+    assert (index[expected == 0] == 0).all() and (expected == 0).sum() > 30 * 40
+    assert np.mean(index > 0) > 0.95
+
+
 def test_an_image_without_readings_stays_without_and_draws_as_many_samples(kinect_plane_world):
     clean = plane_depth(kinect_plane_world, 1.0)
     empty = np.full_like(clean, np.nan)
