@@ -209,10 +209,8 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
     jump = np.zeros((h, w), np.uint8)
     ju = cv2.compare(cv2.absdiff(z[:, 1:], z[:, :-1]), threshold[:, 1:], cv2.CMP_GT)
     jv = cv2.compare(cv2.absdiff(z[1:], z[:-1]), threshold[1:], cv2.CMP_GT)
-    jump[:, 1:] |= ju
-    jump[:, :-1] |= ju
-    jump[1:] |= jv
-    jump[:-1] |= jv
+    for both, pairs in ((jump[:, 1:], ju), (jump[:, :-1], ju), (jump[1:], jv), (jump[:-1], jv)):
+        cv2.bitwise_or(both, pairs, dst=both)  # both pixels of a pair
     near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
     at = np.flatnonzero(near.view(bool))  # row-major, the order the draws below pair with
     if len(at) == 0:
@@ -240,10 +238,22 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
     flat_cos[moved] = moved_cos
 
 
-def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+@functools.lru_cache(maxsize=8)
+def _axial_angle_table(min_cos_index: int) -> np.ndarray:
+    """`_AXIAL_ANGLE_TERM`, NaN below ``min_cos_index``: there sigma_z, so the reading, is NaN."""
+    if min_cos_index <= 0:
+        return _AXIAL_ANGLE_TERM
+    table = _AXIAL_ANGLE_TERM.copy()
+    table[:min_cos_index] = np.nan
+    table.flags.writeable = False
+    return table
+
+
+def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator, min_cos_index: int = 0) -> np.ndarray:
     """``depth`` plus N(0, sigma_z^2) per pixel (`axial_sigma` at the incidence ``cos_index`` of
     `incidence_index`), in place; float32. One N(0, 1) sample is drawn for every pixel (the random
-    stream does not depend on the scene) but only pixels with a reading are computed."""
+    stream does not depend on the scene) but only pixels with a reading are computed. Pixels whose
+    ``cos_index`` is below ``min_cos_index`` (a grazing-incidence limit) lose their reading (NaN)."""
     import cv2
 
     normal = uniform_uint16(rng, depth.size)
@@ -259,7 +269,7 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
     # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module docstring)
     with np.errstate(invalid="ignore", divide="ignore"):
         sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))  # OpenCV gives a 1-D array back as a column
-        cv2.multiply(sigma, np.take(_AXIAL_ANGLE_TERM, angle, mode="clip"), dst=sigma)
+        cv2.multiply(sigma, np.take(_axial_angle_table(min_cos_index), angle, mode="clip"), dst=sigma)
         quad = cv2.subtract(z, 0.4)
         cv2.multiply(quad, quad, dst=quad)
         quad *= np.float32(0.0019)
@@ -289,9 +299,10 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
         raise SceneError(f"apply_depth_noise: a depth image (H, W) of at least 3 x 3 pixels, got shape {depth.shape}")
     depth = depth.astype(np.float32)  # the output; the caller's image is not changed
     cos_index = incidence_index(depth, K)
+    cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg))) if grazing_limit else 0
     if profile.depth_noise:
         jitter_in_place(depth, cos_index, rng)
-        axial_noise(depth, cos_index, rng)
+        axial_noise(depth, cos_index, rng, cos_limit)  # NaN beyond the grazing limit
     if profile.disparity_quantisation:
         fb = K[0, 0] * profile.baseline_m
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -299,8 +310,7 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
             depth = (fb / disparity).astype(np.float32)
     # min <= depth <= max (in float32, as numpy compares float32 with a Python float; NaN fails)
     valid = cv2.inRange(depth, profile.min_depth_m, profile.max_depth_m)
-    if grazing_limit:
-        cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg)))
+    if grazing_limit and not profile.depth_noise:
         cv2.bitwise_and(valid, cv2.compare(cos_index, cos_limit, cv2.CMP_GE), dst=valid)
     return cv2.multiply(depth, cv2.LUT(valid, _KEEP_OR_NAN), dst=depth)  # x 1 or x NaN
 

@@ -153,6 +153,22 @@ def test_axial_noise_has_the_model_sigma(kinect_plane_world):
     assert np.mean(np.abs(z_scores) > 2) == pytest.approx(0.0455, abs=0.005)  # Gaussian tails
 
 
+def test_the_grazing_limit_drawn_into_the_axial_noise_is_the_limit_after_it(kinect_plane_world):
+    """apply_depth_noise = jitter, axial noise, then NaN outside the range and beyond 80 deg."""
+    clean = plane_depth(kinect_plane_world, 1.5, 80.0)  # about half the board beyond 80 deg
+    K = kinect_plane_world.K
+    out = sensor.apply_depth_noise(clean, K, KINECT, np.random.default_rng(4))
+    rng = np.random.default_rng(4)
+    depth = clean.copy()
+    cos_index = sensor.incidence_index(depth, K)
+    sensor.jitter_in_place(depth, cos_index, rng)
+    sensor.axial_noise(depth, cos_index, rng)
+    steep = cos_index < round(sensor.COS_STEPS * np.cos(np.radians(KINECT.max_incidence_deg)))
+    keep = (depth >= KINECT.min_depth_m) & (depth <= KINECT.max_depth_m) & ~steep
+    np.testing.assert_array_equal(out, np.where(keep, depth, np.float32(np.nan)))
+    assert (steep & np.isfinite(depth)).sum() > 10_000 and keep.sum() > 10_000
+
+
 def test_working_range_bounds_are_inclusive(kinect_plane_world):
     """Without noise, the range test alone: readings at the bounds stay, beyond them go."""
     profile = dataclasses.replace(KINECT, depth_noise=False, max_incidence_deg=90.0)
