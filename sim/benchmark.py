@@ -7,7 +7,8 @@ with the kinect_v1 sensor noise and without it, alternating in rounds of a few f
 other load on the machine hits both alike). The noise's own cost, `apply_depth_noise` plus
 `apply_rgb_noise` on each noise-free frame, is timed directly and printed as ms per frame (median;
 wall and the calling thread's CPU time), and so is its cost inside a frame (noisy minus noise-free
-frame time). The CPU time of a frame (all the process's threads, the GL driver's included) is
+frame time); so is `apply_rgb_noise` alone on a 1920x1080 image at the ``c920`` profile's sigma
+(the webcam of the person suites). The CPU time of a frame (all the process's threads, the GL driver's included) is
 less sensitive to other load than the wall clock. With ``--against``, the same measurement runs
 on another checkout's code (e.g. ``/work/main``) in a second process, the two taking turns round
 by round, and the ratios (this checkout / the other) are printed: side-by-side figures from one
@@ -26,23 +27,26 @@ import numpy as np
 import typer
 
 ROOT = Path(__file__).resolve().parents[1]
+KINDS = ("noisy", "clean", "noise", "c920")
 ROUND = 5  # frames of one kind per turn: short, so that changes of the load hit every kind and checkout alike (not tuned)
 
 # Runs in a child process whose PYTHONPATH is one checkout; uses only World.render and the two
 # noise functions, so it measures older checkouts too. Reads "kind n seed0" lines (kind: noisy,
-# clean or noise), answers each with a JSON list of [wall s, thread CPU s, process CPU s] per frame
-# (the process's CPU includes the GL driver's threads).
+# clean, noise or c920), answers each with a JSON list of [wall s, thread CPU s, process CPU s] per
+# frame (the process's CPU includes the GL driver's threads).
 _WORKER = """
 import json, os, sys, time
 os.environ.setdefault("MUJOCO_GL", "egl")
+import cv2
 import numpy as np
 from scenes import bundled_scene
 from sim.scene import load_scene
-from sim.sensor import apply_depth_noise, apply_rgb_noise
+from sim.sensor import PROFILES, apply_depth_noise, apply_rgb_noise
 from sim.world import World
 
 world = World(load_scene(bundled_scene(sys.argv[1])))
 world.render(seed=0, noise=True)
+full_hd = cv2.resize(world.render(seed=0, noise=False).rgb, (1920, 1080))
 print(json.dumps({"size": [world.sensor.width_px, world.sensor.height_px], "profile": world.sensor.name}), flush=True)
 for line in sys.stdin:
     kind, n, seed0 = line.split()
@@ -54,6 +58,10 @@ for line in sys.stdin:
             t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
             apply_depth_noise(frame.depth, world.K, world.sensor, rng)
             apply_rgb_noise(frame.rgb, world.sensor.rgb_noise_sigma, rng)
+        elif kind == "c920":
+            rng = np.random.default_rng(seed)
+            t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
+            apply_rgb_noise(full_hd, PROFILES["c920"].rgb_noise_sigma, rng)
         else:
             t0, c0, p0 = time.perf_counter(), time.thread_time(), time.process_time()
             world.render(seed=seed, noise=kind == "noisy")
@@ -71,7 +79,7 @@ class _Worker:
         self.process = subprocess.Popen([sys.executable, "-c", _WORKER, scene], cwd=root, env=env, text=True,
                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         self.info = json.loads(self._line())
-        self.times: dict[str, list] = {"noisy": [], "clean": [], "noise": []}
+        self.times: dict[str, list] = {kind: [] for kind in KINDS}
 
     def _line(self) -> str:
         line = self.process.stdout.readline()
@@ -90,13 +98,14 @@ class _Worker:
 
     def figures(self) -> dict:
         """Frames/s with and without noise, CPU ms per frame of each (process, mean), noise ms per
-        frame (median wall and CPU) and the noise's ms inside a frame (mean noisy minus mean
-        noise-free frame time)."""
-        noisy, clean, noise = (1000 * np.array(self.times[k]) for k in ("noisy", "clean", "noise"))
+        frame (median wall and CPU), the noise's ms inside a frame (mean noisy minus mean
+        noise-free frame time) and the RGB noise's ms on a 1920x1080 image (median CPU)."""
+        noisy, clean, noise, c920 = (1000 * np.array(self.times[k]) for k in KINDS)
         return {"fps_noise": 1000 / noisy[:, 0].mean(), "fps_clean": 1000 / clean[:, 0].mean(),
                 "cpu_noise_ms": float(noisy[:, 2].mean()), "cpu_clean_ms": float(clean[:, 2].mean()),
                 "noise_ms": float(np.median(noise[:, 0])), "noise_cpu_ms": float(np.median(noise[:, 1])),
-                "in_frame_ms": float(noisy[:, 0].mean() - clean[:, 0].mean())}
+                "in_frame_ms": float(noisy[:, 0].mean() - clean[:, 0].mean()),
+                "rgb_1080p_cpu_ms": float(np.median(c920[:, 1]))}
 
 
 def measure(scene_name: str, frames: int, roots: list[Path]) -> list[dict]:
@@ -106,7 +115,7 @@ def measure(scene_name: str, frames: int, roots: list[Path]) -> list[dict]:
     try:
         for turn, seed0 in enumerate(range(0, frames, ROUND)):
             n = min(ROUND, frames - seed0)
-            for kind in ("noisy", "clean", "noise"):
+            for kind in KINDS:
                 for worker in workers[::-1] if turn % 2 else workers:
                     worker.run(kind, n, seed0)
     finally:
@@ -119,7 +128,8 @@ def describe(m: dict) -> str:
     w, h = m["size"]
     return (f"{w}x{h} {m['profile']} noise {m['fps_noise']:6.1f} frames/s, no noise {m['fps_clean']:6.1f} frames/s; "
             f"noise {m['noise_ms']:5.1f} ms/frame wall ({m['noise_cpu_ms']:5.1f} ms CPU), "
-            f"{m['in_frame_ms']:5.1f} ms in the frame; CPU a frame {m['cpu_noise_ms']:5.1f} / {m['cpu_clean_ms']:5.1f} ms")
+            f"{m['in_frame_ms']:5.1f} ms in the frame; CPU a frame {m['cpu_noise_ms']:5.1f} / {m['cpu_clean_ms']:5.1f} ms; "
+            f"RGB noise at 1920x1080 {m['rgb_1080p_cpu_ms']:5.1f} ms CPU")
 
 
 def main(frames: int = typer.Option(100, min=1, help="Frames of each kind per scene."),
@@ -138,7 +148,8 @@ def main(frames: int = typer.Option(100, min=1, help="Frames of each kind per sc
             typer.echo(f"{'':14s} {describe(other)}  [{roots[1]}]")
             typer.echo(f"{'':14s} this / other: noisy frame time {other['fps_noise'] / this['fps_noise']:.2f}, "
                        f"noise-free {other['fps_clean'] / this['fps_clean']:.2f}, "
-                       f"noise {this['noise_ms'] / other['noise_ms']:.2f}; CPU a frame noisy "
+                       f"noise {this['noise_ms'] / other['noise_ms']:.2f} (CPU {this['noise_cpu_ms'] / other['noise_cpu_ms']:.2f}), "
+                       f"RGB noise at 1920x1080 {this['rgb_1080p_cpu_ms'] / other['rgb_1080p_cpu_ms']:.2f}; CPU a frame noisy "
                        f"{this['cpu_noise_ms'] / other['cpu_noise_ms']:.2f}, noise-free {this['cpu_clean_ms'] / other['cpu_clean_ms']:.2f}")
     typer.echo(f"# load average {os.getloadavg()[0]:.1f} at the end")
 
