@@ -308,15 +308,20 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
         with np.errstate(divide="ignore", invalid="ignore"):
             disparity = np.round(fb / depth / profile.disparity_step_px) * profile.disparity_step_px
             depth = (fb / disparity).astype(np.float32)
-    # min <= depth <= max (in float32, as numpy compares float32 with a Python float; NaN fails)
-    valid = cv2.inRange(depth, profile.min_depth_m, profile.max_depth_m)
+    # a reading unless min <= depth <= max (in float32, as numpy compares float32 with a Python
+    # float; NaN fails): NaN copied in from a NaN image
+    lost = cv2.bitwise_not(cv2.inRange(depth, profile.min_depth_m, profile.max_depth_m))
     if grazing_limit and not profile.depth_noise:
-        cv2.bitwise_and(valid, cv2.compare(cos_index, cos_limit, cv2.CMP_GE), dst=valid)
-    return cv2.multiply(depth, cv2.LUT(valid, _KEEP_OR_NAN), dst=depth)  # x 1 or x NaN
+        cv2.bitwise_or(lost, cv2.compare(cos_index, cos_limit, cv2.CMP_LT), dst=lost)
+    return cv2.copyTo(_nan_image(depth.shape), lost, depth)
 
 
-# cv2.LUT table of a 0/255 mask: 255 -> 1 (keep the reading), 0 -> NaN (none)
-_KEEP_OR_NAN = np.where(np.arange(256) == 255, 1.0, np.nan).astype(np.float32)
+@functools.lru_cache(maxsize=4)
+def _nan_image(shape: tuple[int, int]) -> np.ndarray:
+    """A read-only float32 image of NaN."""
+    image = np.full(shape, np.nan, np.float32)
+    image.flags.writeable = False
+    return image
 
 
 # RGB noise: one uniform byte per sample indexes a table of rint(sigma z_i), z_i the standard
