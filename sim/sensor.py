@@ -12,10 +12,10 @@ of a 7.5 cm baseline.
 
 Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
 ``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
-gathered at depth edges only, element-wise work through OpenCV (which left every frame the same,
-bit for bit); the RGB noise from one byte a sample through a 256-entry table (`rgb_noise`, which
-changed the RGB noise of every frame, not its distribution); `python -m sim.benchmark` prints the
-noise's ms per frame. `rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that
+gathered at depth edges only, element-wise work through OpenCV; the RGB noise from one byte a
+sample through a 256-entry table (`rgb_noise`). The byte table changed every frame's RGB noise
+(not its distribution) and the fused incidence arithmetic a noisy depth by one float32 step at
+~0.02 % of the pixels; `python -m sim.benchmark` prints the noise's ms per frame. `rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that
 `sim.world.World.render` draws the RGB noise while the GL driver still rasterises the image.
 """
 
@@ -101,12 +101,6 @@ def uniform_uint16(rng: np.random.Generator, n: int) -> np.ndarray:
     return (np.concatenate(head + [raw]) if head else raw).view(np.uint16)[:n]
 
 
-def standard_normal(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
-    """float32 N(0, 1) samples of ``shape`` from ``rng`` (deterministic for its seed)."""
-    n = int(np.prod(shape))
-    return np.take(_NORMAL_TABLE, uniform_uint16(rng, n)).reshape(shape)
-
-
 def axial_angle_term(theta: np.ndarray) -> np.ndarray:
     """theta^2 / (pi/2 - theta)^2 of the axial sigma, theta (rad) capped at 89 deg."""
     theta = np.minimum(theta, math.radians(89.0))
@@ -150,10 +144,10 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # Implementation notes (issue 19): element-wise work goes through OpenCV (about half numpy's time
 # on 640x480 float32, numpy being slowest on the strided interior views), fused where OpenCV has
 # the operation (magnitude, scaleAdd, a division straight into uint16 with rounding and
-# saturation); table look-ups use np.take(mode="clip") (no per-index
-# bounds check: ~0.6x the default "raise"; every index is in range by construction). The lateral
-# jitter's discontinuity test stays numpy's float32 arithmetic: the number of pixels it selects
-# sets how many samples are drawn before the axial noise's.
+# saturation); table look-ups use np.take(mode="clip") (no per-index bounds check: ~0.6x the
+# default "raise"; every index is in range by construction). The lateral jitter's discontinuity
+# test and the axial sigma keep their float32 operations (OpenCV multiplies by a scalar through
+# float64): the pixels the test selects set how many samples are drawn before the axial noise's.
 
 
 def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -218,8 +212,8 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
     vs, us = np.divmod(at, w)
     flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
     sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at), mode="clip")
-    # du, dv: the samples of two `standard_normal` draws of n each, in one: a draw of odd n leaves
-    # the second half of its last 32-bit word unused, so each takes ceil(n / 2) words
+    # du, dv: N(0, 1) through `_NORMAL_TABLE` of two draws of n uniform uint16 each, made as one: a
+    # draw of odd n leaves the second half of its last 32-bit word unused
     n, half = len(at), len(at) + len(at) % 2
     normal = np.take(_NORMAL_TABLE, uniform_uint16(rng, 2 * half), mode="clip")
     du = np.rint(sigma * normal[:n]).astype(np.int64)
@@ -378,7 +372,7 @@ def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = N
 
     if noise.shape != rgb.shape:
         raise SceneError(f"add_rgb_noise: noise of shape {noise.shape} for an image of shape {rgb.shape}")
-    if noise.dtype != np.int8 or rgb.dtype != np.uint8:
+    if noise.dtype != np.int8 or rgb.dtype != np.uint8 or not (out is None or out.flags.c_contiguous):
         return cv2.add(rgb, noise, dst=out, dtype=cv2.CV_8U)
     # x XOR 128 read as int8 is x - 128: one saturating int8 add gives clip(rgb + noise, 0, 255) - 128,
     # bit for bit the mixed-type cv2.add at ~0.4x its time (OpenCV widens mixed types per element).

@@ -204,14 +204,14 @@ def test_rgb_noise_apart_is_apply_rgb_noise():
     assert a.bit_generator.state == b.bit_generator.state
 
 
-@pytest.mark.parametrize("into", ["new", "rgb", "other"])
+@pytest.mark.parametrize("into", ["new", "rgb", "other", "view"])
 def test_adding_rgb_noise_saturates_every_intensity_and_noise_value(into):
     """Every uint8 intensity with every int8 noise value: clip(rgb + noise, 0, 255), into a new
-    image, the image itself or another one."""
+    image, the image itself, another one or a view into a larger one."""
     rgb = np.repeat(np.arange(256, dtype=np.uint8), 256).reshape(256, 256, 1).repeat(3, axis=2)
     noise = np.tile(np.arange(-128, 128), 256).reshape(256, 256, 1).repeat(3, axis=2).astype(np.int8)
     expected = np.clip(rgb.astype(int) + noise, 0, 255)
-    out = {"new": None, "rgb": rgb.copy(), "other": np.empty_like(rgb)}[into]
+    out = {"new": None, "rgb": rgb.copy(), "other": np.empty_like(rgb), "view": np.zeros((256, 300, 3), np.uint8)[:, 20:276]}[into]
     source = out if into == "rgb" else rgb
     result = sensor.add_rgb_noise(source, noise, out=out)
     assert result.dtype == np.uint8 and result.shape == rgb.shape and (out is None or result is out)
