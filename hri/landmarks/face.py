@@ -15,6 +15,7 @@ import numpy as np
 from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
 from hri.landmarks.quiet import native_quiet, quiet_env
+from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
 
 N_MESH = 468
@@ -109,7 +110,7 @@ class FaceMeshLandmarker:
         self.zoom_retry = zoom_retry and static_image_mode
         quiet_env()
         try:
-            from mediapipe.python.solutions import face_mesh
+            face_mesh = solution("face_mesh")
         except ImportError as err:
             raise InputError(_INSTALL_HINT) from err
         self.max_faces = max_faces

@@ -19,6 +19,7 @@ from hri.errors import InputError
 from hri.interfaces import BODY_LANDMARKERS
 from hri.landmarks.contrast import local_contrast
 from hri.landmarks.quiet import native_quiet, quiet_env
+from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
 from hri.landmarks.types import BodyKeypoints, Keypoint
 
@@ -126,7 +127,7 @@ class PoseLandmarker:
         self.zoom_retry = zoom_retry
         quiet_env()
         try:
-            from mediapipe.python.solutions import pose as mp_pose
+            mp_pose = solution("pose")
         except ImportError as err:
             raise InputError(f"PoseLandmarker: {INSTALL_HINT} ({err})") from None
         with native_quiet():
