@@ -8,12 +8,13 @@ MediaPipe is imported only when a landmarker is built, so `import hri` works wit
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
+from hri.landmarks.contrast import Enhancement, second_look
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -44,6 +45,9 @@ LEFT_IRIS_CENTER = 473  # iris points 473-477: the person's left eye
 # called two of them facing. And 0.3 moved the Grace Hopper photograph's landmarks by under a
 # pixel, enough to read its gaze 19.8 deg off the camera instead of 7.7 (no mutual gaze). Kept at 0.5.
 MIN_DETECTION_CONFIDENCE = 0.5
+# FaceMeshLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`): when the image as
+# given yields no face, one more look at this enhanced image. Frames with a face are untouched.
+FACE_FALLBACK: str | None = None
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.
 INNER_LIP_PAIRS = ((191, 95), (80, 88), (81, 178), (82, 87), (13, 14), (312, 317), (311, 402), (310, 318), (415, 324))
@@ -61,10 +65,12 @@ class FaceLandmarks:
     points_px: (478, 3) float — x, y in pixels (x right, y down); z is MediaPipe's relative depth
         (smaller = nearer the camera, origin near the head centre), scaled like x, i.e. in pixels.
     image_size: (width, height) of the image in pixels.
+    enhanced: found only on the enhanced image of the landmarker's fallback (`FaceMeshLandmarker`).
     """
 
     points_px: np.ndarray
     image_size: tuple[int, int]
+    enhanced: bool = False
 
     @property
     def mesh(self) -> np.ndarray:
@@ -100,14 +106,19 @@ class FaceMeshLandmarker:
     face detector sees the image at 128x128, so a face under ~10% of a wide image's width is
     found only in a window (a full-HD webcam at 1.2 m). Faces are returned sorted left to right
     by their centre in the image.
+    fallback: an `Enhancement` (or its spec, "gamma:0.5", "clahe:2") for a second look: when the
+    image as given yields no face (zoom windows included), the same search runs once on the
+    enhanced image (those faces say `enhanced`); None = no second look. In video mode the tracker
+    then follows a face the second look found.
     """
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
                  min_detection_confidence: float = MIN_DETECTION_CONFIDENCE,
-                 zoom_retry: bool = True):
+                 zoom_retry: bool = True, fallback: str | Enhancement | None = FACE_FALLBACK):
         if max_faces < 1:
             raise InputError(f"max_faces must be >= 1, got {max_faces}")
         self.zoom_retry = zoom_retry and static_image_mode
+        self.fallback = Enhancement.parse(fallback)
         quiet_env()
         try:
             face_mesh = solution("face_mesh")
@@ -135,6 +146,14 @@ class FaceMeshLandmarker:
         rgb = np.asarray(rgb)
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
             raise InputError(f"face mesh needs an RGB uint8 HxWx3 image, got dtype {rgb.dtype} shape {rgb.shape}")
+        faces, enhanced = second_look(self._search, rgb, self.fallback)
+        if enhanced:
+            faces = [replace(f, enhanced=True) for f in faces]
+        faces.sort(key=lambda f: f.center_px[0])
+        return faces
+
+    def _search(self, rgb: np.ndarray) -> list[FaceLandmarks]:
+        """Faces in the whole image, else (zoom_retry) in the first zoom window that has any."""
         h, w = rgb.shape[:2]
         faces = self._run(rgb, 0, 0, (w, h))
         if not faces and self.zoom_retry:
@@ -142,7 +161,6 @@ class FaceMeshLandmarker:
                 faces = self._run(rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h))
                 if faces:
                     break
-        faces.sort(key=lambda f: f.center_px[0])
         return faces
 
     def _run(self, rgb: np.ndarray, x0: int, y0: int, image_size: tuple[int, int]) -> list[FaceLandmarks]:

@@ -17,7 +17,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import BODY_LANDMARKERS
-from hri.landmarks.contrast import local_contrast
+from hri.landmarks.contrast import Enhancement, local_contrast
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -51,6 +51,13 @@ MIRROR_CHECK_VISIBILITY = 0.6
 # 1.0 / 0.979 / 1.0 / 0.990: not better at every distance, and not checked on the whole
 # development population, so off by default.
 POSE_CONTRAST: float | None = None
+# PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`): when the whole search
+# (`search_landmarks`) finds nobody on the image as given, it runs once more on this enhanced image.
+# Frames where someone is found are untouched.
+POSE_FALLBACK: str | None = None
+# PoseLandmarker's default fallback_below: the fallback also gives a second opinion on a person
+# whose least visible elbow or wrist is below this (`arm_confidence`), kept when it is more visible.
+POSE_FALLBACK_BELOW = 0.0
 # MediaPipe landmark index -> its left/right counterpart (the same index on the body's midline).
 MIRROR_INDEX: tuple[int, ...] = (
     (0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9) + tuple(i + 1 if i % 2 else i - 1 for i in range(11, N_LANDMARKS)))
@@ -108,11 +115,18 @@ class PoseLandmarker:
     zoom_retry: when the whole image gives nobody, search half-size windows (see `search`).
     contrast: CLAHE clip limit of the local contrast normalisation applied to every image before
     MediaPipe (`hri.landmarks.contrast.local_contrast`); None = the image as given.
+    fallback: an `Enhancement` (or its spec, "gamma:0.5", "clahe:2") for a second look: when the
+    image as given yields nobody (every retry above included), the same search runs once on the
+    enhanced image (`search_landmarks` then says "+enhanced"); None = no second look.
+    fallback_below: the fallback's search also runs when the person found has an elbow or wrist
+    less visible than this, and its person is kept when its least visible one is more visible
+    (the mirror check's rule, on the enhanced image; 0 = only when nobody is found).
     """
 
     def __init__(self, min_detection_confidence: float = 0.5, crop_margin: float = 0.25,
                  mirror_retry: bool = True, zoom_retry: bool = True,
-                 mirror_check: float = MIRROR_CHECK_VISIBILITY, contrast: float | None = POSE_CONTRAST):
+                 mirror_check: float = MIRROR_CHECK_VISIBILITY, contrast: float | None = POSE_CONTRAST,
+                 fallback: str | Enhancement | None = POSE_FALLBACK, fallback_below: float = POSE_FALLBACK_BELOW):
         if not 0.0 <= min_detection_confidence <= 1.0:
             raise InputError(f"PoseLandmarker: min_detection_confidence={min_detection_confidence} must be in [0, 1]")
         if not 0.0 <= mirror_check <= 1.0:
@@ -120,6 +134,10 @@ class PoseLandmarker:
         if contrast is not None and not contrast > 0:
             raise InputError(f"PoseLandmarker: contrast={contrast} must be > 0 or None")
         self.contrast = contrast
+        if not 0.0 <= fallback_below <= 1.0:
+            raise InputError(f"PoseLandmarker: fallback_below={fallback_below} must be in [0, 1]")
+        self.fallback = Enhancement.parse(fallback)
+        self.fallback_below = fallback_below
         self.mirror_check = mirror_check
         self.min_detection_confidence = min_detection_confidence
         self.crop_margin = crop_margin
@@ -168,7 +186,7 @@ class PoseLandmarker:
             cx1, cy1 = min(w, int(np.ceil(x1 + mx))), min(h, int(np.ceil(y1 + my)))
             if cx1 - cx0 < 8 or cy1 - cy0 < 8:
                 continue
-            found, _ = self._run(np.ascontiguousarray(img[cy0:cy1, cx0:cx1]))
+            found, _ = self._second_opinion(lambda im: (self._run(im)[0], ""), np.ascontiguousarray(img[cy0:cy1, cx0:cx1]))
             if found is not None:
                 out.append(found.shifted(cx0, cy0))
         return out
@@ -181,13 +199,32 @@ class PoseLandmarker:
     def search_landmarks(self, rgb: np.ndarray) -> tuple[PoseLandmarks | None, str]:
         """One person's landmarks in `rgb` and how they were found: "full" (the whole image),
         "mirror" (the mirrored whole image: nobody found otherwise, or kept by the mirror check),
-        "zoom" / "zoom+mirror" (a window), or "none".
+        "zoom" / "zoom+mirror" (a window), each with "+enhanced" when found only by the fallback's
+        second look, or "none".
 
         When the whole image gives nobody and zoom_retry, the 3x3 grid of half-size windows (50%
         overlap, nearest the centre first) is tried, each upsampled 2x by MediaPipe's input
         scaling, until one finds a person: a stand-in for a person detector (top-down pose).
+        When all of that finds nobody (or a person with an arm landmark less visible than
+        `fallback_below`) and `fallback` is set, the same search runs on the enhanced image, and
+        its person is kept when found (more visible arms than the first person's). Any other frame
+        gets exactly the person of the image as given.
         """
-        img = _check_rgb(rgb)
+        return self._second_opinion(self._search, _check_rgb(rgb))
+
+    def _second_opinion(self, search, img: np.ndarray) -> tuple[PoseLandmarks | None, str]:
+        """``search(img)`` -> (landmarks or None, how); with the fallback's rule (the class), the
+        person of ``search`` on the enhanced image instead when it is found and is surer."""
+        first = search(img)
+        if self.fallback is None or (first[0] is not None and arm_confidence(first[0]) >= self.fallback_below):
+            return first
+        found, how = search(self.fallback.apply(img))
+        if found is None or (first[0] is not None and arm_confidence(found) <= arm_confidence(first[0])):
+            return first
+        return found, how + "+enhanced"
+
+    def _search(self, img: np.ndarray) -> tuple[PoseLandmarks | None, str]:
+        """`search_landmarks` on one image, without the fallback."""
         found, mirrored = self._run(img)
         if found is not None:
             return found, "mirror" if mirrored else "full"
