@@ -45,8 +45,13 @@ LEFT_IRIS_CENTER = 473  # iris points 473-477: the person's left eye
 # called two of them facing. And 0.3 moved the Grace Hopper photograph's landmarks by under a
 # pixel, enough to read its gaze 19.8 deg off the camera instead of 7.7 (no mutual gaze). Kept at 0.5.
 MIN_DETECTION_CONFIDENCE = 0.5
-# FaceMeshLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`): when the image as
-# given yields no face, one more look at this enhanced image. Frames with a face are untouched.
+# FaceMeshLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`): off. On development
+# data no frame is without a face: static mode with zoom windows found one in all 252 frames of the
+# uoi suite's Figure 23 scenes (6 frames x 2 seeds) for skin I and VI, blue irises, the dim and the
+# backlit groups, and in all 144 frames of four harder groups made of development colours and
+# lightings (skin VI dim, dim warm, backlit window; skin I blue-eyed backlit); in the uoi suite's
+# video mode on those groups (seed 1) gamma 0.5 as a second look changed no figure. What they miss
+# is the farther of two faces (1.05 m) beside a found one, which a no-face fallback never sees.
 FACE_FALLBACK: str | None = None
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.

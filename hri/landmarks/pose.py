@@ -51,12 +51,18 @@ MIRROR_CHECK_VISIBILITY = 0.6
 # 1.0 / 0.979 / 1.0 / 0.990: not better at every distance, and not checked on the whole
 # development population, so off by default.
 POSE_CONTRAST: float | None = None
-# PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`): when the whole search
-# (`search_landmarks`) finds nobody on the image as given, it runs once more on this enhanced image.
-# Frames where someone is found are untouched.
+# PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`) and fallback_below: off.
+# Measured on development data only, the pointing suite's Table 5 frames (380 per seed) over five
+# groups made of development colours and lightings (skin VI in the warm dim light and in the
+# backlit window, skin V and skin VI in the dim light, skin I with blue irises backlit): MediaPipe
+# found a person in every frame, so a second look only when nobody is found changes nothing. A
+# second opinion below 0.7 with gamma 0.5 (kept when its arms are more visible) moved the worst
+# group at 1.22 / 2.44 / 3.66 / 4.88 m from 0.842 / 0.868 / 0.789 / 0.947 to 0.842 / 0.947 /
+# 0.895 / 1.0 at seed 1 (17 frames better, 2 worse; CLAHE clip 2 instead: worse), but at seed 2
+# from 0.789 / 0.850 / 0.816 / 0.947 to 0.868 / 0.750 / 0.868 / 0.921 (10 better, 7 worse), and
+# over the development population (fusion suite, seed 1) it split one gaze scene's person from
+# its face (end to end 0.917 -> 0.896) and read four people not pointing as pointing across.
 POSE_FALLBACK: str | None = None
-# PoseLandmarker's default fallback_below: the fallback also gives a second opinion on a person
-# whose least visible elbow or wrist is below this (`arm_confidence`), kept when it is more visible.
 POSE_FALLBACK_BELOW = 0.0
 # MediaPipe landmark index -> its left/right counterpart (the same index on the body's midline).
 MIRROR_INDEX: tuple[int, ...] = (
