@@ -18,7 +18,7 @@ conversion, keypoint conversion) and total / features (matching, homography and 
     python -m hri.perception.benchmark [--descriptors sift,orb] [--repeats 15] [--pose paper]
         [--search coarse_to_fine] [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
 
-``--search coarse_to_fine`` times that search (`hri.perception.search`) instead of the whole frame;
+``--search coarse_to_fine`` (or ``depth_roi``) times that search (`hri.perception.search`) instead of the whole frame;
 its features / OpenCV ratio is then below 1 (OpenCV describes the whole frame).
 """
 
@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--descriptors", default="sift", help="comma-separated descriptor names (default sift)")
     parser.add_argument("--matchers", default="per_template,shared")
     parser.add_argument("--pose", default="paper")
-    parser.add_argument("--search", default="full", help="full (default) or coarse_to_fine (hri.perception.search)")
+    parser.add_argument("--search", default="full", help="full (default), coarse_to_fine or depth_roi (hri.perception.search)")
     parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--threads", type=int, default=None, help="cv2.setNumThreads (default: OpenCV's choice)")
     parser.add_argument("--feature-params", default="{}", help='JSON of descriptor parameters, e.g. \'{"nOctaveLayers": 2}\'')

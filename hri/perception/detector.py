@@ -15,6 +15,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import POSE_ESTIMATORS, PoseEstimator
+from hri.perception.depth_regions import DepthRegions
 from hri.perception.describe import make_describer
 from hri.perception.homography import HomographyEstimator
 from hri.perception.matching import FeatureMatcher, parallel_map
@@ -115,9 +116,11 @@ class ObjectDetector:
     ``feature_params``: the extractor's parameters (OpenCV's for the built-ins; asift: ``base``,
     ``tilts``, ``rotation_step_deg``) plus the template pyramid's ``template_max_side``,
     ``template_scales`` and ``template_pad_px`` (`hri.perception.describe`); ``pose_params``:
-    the estimator's parameters. ``search``: ``"full"`` (describe the whole frame) or
+    the estimator's parameters. ``search``: ``"full"`` (describe the whole frame),
     ``"coarse_to_fine"`` (find the templates at reduced resolution first, then describe the frame
-    only around what was found; `hri.perception.search`, its parameters in ``search_params``).
+    only around what was found; `hri.perception.search`) or ``"depth_roi"`` (describe only the
+    depth patches of a template's size; `hri.perception.depth_regions`); their parameters in
+    ``search_params``.
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
     binary_index, float_index, flann_branching, seed; `hri.perception.matching`) and homography
     (homography_method, reproj_threshold_px, min_matches, min_inliers, min_inlier_ratio,
@@ -159,10 +162,12 @@ class ObjectDetector:
         if search not in SEARCHES:
             raise InputError(f"unknown search {search!r}; choose one of: {', '.join(SEARCHES)}")
         if search == "full" and search_params:
-            raise InputError("search_params need search='coarse_to_fine'")
+            raise InputError("search_params need search='coarse_to_fine' or 'depth_roi'")
         self.search = search
-        self.coarse = (CoarseToFine(ObjectDetector, templates, self.features.extractor, matcher, **(search_params or {}))
-                       if search == "coarse_to_fine" else None)
+        if search == "coarse_to_fine":
+            self.regions = CoarseToFine(ObjectDetector, templates, self.features.extractor, matcher, **(search_params or {}))
+        else:
+            self.regions = DepthRegions(templates, **(search_params or {})) if search == "depth_roi" else None
 
     def run(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> DetectionResult:
         """Detections in one frame: RGB uint8 (H, W, 3), depth float32 (H, W) metres (NaN = none),
@@ -174,8 +179,8 @@ class ObjectDetector:
         depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
         result = DetectionResult()
         gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        boxes = None if self.coarse is None else self.coarse.boxes(gray)  # None: the whole frame
-        if boxes is None or (not boxes and self.coarse.params["fallback"]):
+        boxes = None if self.regions is None else self.regions.boxes(gray, depth, K)  # None: the whole frame
+        if boxes is None or (not boxes and self.regions.params["fallback"]):
             frame = self.features.describe(gray)
         else:
             frame = describe_regions(self.features, gray, boxes, self.template_features[0].descriptors.shape[1])

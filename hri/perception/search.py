@@ -11,6 +11,8 @@ coarse pass only localises: the reported corners, inliers and pose come from the
 features. When the coarse pass finds no region at all, the whole frame is described
 (``fallback``, default True): fine textures (brick, small print) give the half-resolution pass no
 matches at all. A frame where the coarse pass finds one object but misses another still misses it.
+``search="depth_roi"`` takes the regions from the RGB-D frame's depth instead
+(`hri.perception.depth_regions`).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import numpy as np
 from hri.errors import InputError
 from hri.perception.features import Features, Rescaled
 
-SEARCHES = ("full", "coarse_to_fine")
+SEARCHES = ("full", "coarse_to_fine", "depth_roi")
 
 # Chosen on the rotation suite, validation seed 1 (frames recognised, beside SIFT's count; CPU per
 # frame against SIFT's). six_objects, 45-55 deg (72 frames, SIFT 45): the coarse homography alone
@@ -40,7 +42,8 @@ COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier
                    "margin": 0.25, "pad_px": 16, "fallback": True,
                    "max_similarity_fraction": 0.25, "max_region_fraction": 0.5}
 
-MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"}}
+MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"},
+         "sift_depth": {"descriptor": "sift", "search": "depth_roi"}}
 """Named detection modes: `ObjectDetector` keyword arguments under a name that suites accept
 beside the descriptors (``hri eval --suite rotation --descriptor sift --descriptor sift_coarse``)."""
 
@@ -83,13 +86,14 @@ class CoarseToFine:
                                      min_inliers=p["min_inliers"], min_inlier_ratio=p["min_inlier_ratio"],
                                      reproj_threshold_px=p["reproj_threshold_px"])
 
-    def boxes(self, gray: np.ndarray) -> list[tuple[int, int, int, int]] | None:
+    def boxes(self, gray: np.ndarray, depth=None, K=None) -> list[tuple[int, int, int, int]] | None:
         """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1) of the grey frame (uint8
         (H, W)), where the coarse pass found a template: its accepted homography's quadrilateral,
         else, with at least ``min_similarity_inliers`` matches agreeing on one similarity
         transform (RANSAC, ``similarity_threshold_px``), the template's corners mapped by it;
         widened, clipped to the frame and merged where they overlap; None when they cover more
-        than ``max_region_fraction`` of the frame."""
+        than ``max_region_fraction`` of the frame. ``depth`` and ``K`` are not used (the
+        signature of `hri.perception.depth_regions.DepthRegions.boxes`)."""
         h, w = gray.shape[:2]
         det, p = self.detector, self.params
         frame = det.features.describe(gray)

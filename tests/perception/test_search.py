@@ -61,8 +61,63 @@ def test_regions_covering_much_of_the_frame_give_the_whole_frame(six_templates, 
     import cv2
 
     det = ObjectDetector(six_templates, search="coarse_to_fine", search_params={"max_region_fraction": 0.05})
-    assert det.coarse.boxes(cv2.cvtColor(six_scene.rgb, cv2.COLOR_RGB2GRAY)) is None
+    assert det.regions.boxes(cv2.cvtColor(six_scene.rgb, cv2.COLOR_RGB2GRAY)) is None
     full = ObjectDetector(six_templates).run(six_scene.rgb, six_scene.depth, K)
     got = det.run(six_scene.rgb, six_scene.depth, K)
     assert sorted(d.name for d in got.detections) == sorted(d.name for d in full.detections)
     assert len(got.detections) >= 5
+
+
+def test_depth_patches_split_at_depth_jumps():
+    """A 1 m square in front of a 2 m wall: two patches (wall, square), the square's box exact;
+    NaN holes belong to no patch; a smooth slope is one patch."""
+    from hri.perception.depth_regions import patches
+
+    depth = np.full((120, 160), 2.0, np.float32)
+    depth[30:70, 40:100] = 1.0
+    depth[0:5, 0:5] = np.nan
+    stats, z = patches(depth, 0.03)
+    square = [i for i, s in enumerate(stats) if tuple(s[:4]) == (40, 30, 60, 40)]
+    assert len(stats) == 2 and len(square) == 1 and abs(z[square[0]] - 1.0) < 1e-6
+    slope = np.tile(np.linspace(1.0, 1.5, 160, dtype=np.float32), (120, 1))
+    assert len(patches(slope, 0.03)[0]) == 1
+
+
+def test_depth_roi_finds_what_the_full_search_finds(astronaut, K, background):
+    """Depth regions: one box around the face (in front of a 2 m background), the same detection
+    as the full search; no depth or no K: the whole frame is described, the object still found."""
+    import cv2
+
+    mild_scene = render_planes([(astronaut, facing_pose(0.05, 0.02, 1.0, (20, 10, 5)))], K, background=background,
+                               background_depth_m=2.0)
+    det = ObjectDetector([astronaut], **detector_options("sift_depth"))
+    gray = cv2.cvtColor(mild_scene.rgb, cv2.COLOR_RGB2GRAY)
+    boxes = det.regions.boxes(gray, mild_scene.depth, K)
+    quad = mild_scene.corners_px["astronaut"]
+    assert len(boxes) == 1
+    x0, y0, x1, y1 = boxes[0]
+    assert x0 <= quad[:, 0].min() and y0 <= quad[:, 1].min() and x1 >= quad[:, 0].max() and y1 >= quad[:, 1].max()
+    assert (x1 - x0) * (y1 - y0) < 0.5 * gray.size
+    full = ObjectDetector([astronaut]).run(mild_scene.rgb, mild_scene.depth, K)
+    got = det.run(mild_scene.rgb, mild_scene.depth, K)
+    assert [d.name for d in got.detections] == [d.name for d in full.detections] == ["astronaut"]
+    assert np.abs(got.detections[0].corners_px - full.detections[0].corners_px).max() < 1.0
+    assert det.regions.boxes(gray, None, K) is None and det.regions.boxes(gray, mild_scene.depth, None) is None
+    assert [d.name for d in det.run(mild_scene.rgb).detections] == ["astronaut"]
+
+
+def test_depth_roi_ignores_patches_of_no_template_size(astronaut, K, background):
+    """A face far larger than any template allows (a wall-sized patch): no region, so with the
+    fallback the whole frame is described, without it nothing is."""
+    import cv2
+
+    depth = np.full((480, 640), 3.0, np.float32)
+    depth[100:400, 100:600] = 1.0  # 500 px at 1 m: ~1 m wide, the template is 0.3 m
+    gray = cv2.cvtColor(background, cv2.COLOR_RGB2GRAY)
+    assert ObjectDetector([astronaut], search="depth_roi").regions.boxes(gray, depth, K) == []
+    with pytest.raises(InputError, match="unknown parameter"):
+        ObjectDetector([astronaut], search="depth_roi", search_params={"scale": 0.5})
+    with pytest.raises(InputError, match="step"):
+        ObjectDetector([astronaut], search="depth_roi", search_params={"step": 0})
+    with pytest.raises(InputError, match="min_extent"):
+        ObjectDetector([astronaut], search="depth_roi", search_params={"min_extent": 2.0})

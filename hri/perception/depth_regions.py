@@ -1,0 +1,98 @@
+"""Depth-guided regions of interest (`ObjectDetector(search="depth_roi")`, issue 19, item 2).
+
+A planar object standing free of what is behind it is a patch of smooth depth bounded by depth
+jumps. `DepthRegions.boxes` cuts the RGB-D frame's depth map (subsampled by ``step``, a 5x5
+median against the sensor's speckle) wherever two neighbouring pixels differ by more than
+``jump`` of the nearer depth, labels the remaining 4-connected patches, and keeps the patches of
+at least ``min_area_px`` frame pixels whose metric extent (the larger side of the bounding box,
+``pixels * mean depth / f``) is between ``min_extent`` times the smallest template's longer side
+and ``max_extent`` times the largest template's diagonal: the wall, floor and table are metres
+wide, a face turned by 80 deg is still as tall as the template. The kept boxes, widened by
+``margin`` of their size and ``pad_px`` pixels (descriptor support), clipped and merged, are
+described at full resolution (`hri.perception.search.describe_regions`); matching, homography and
+pose are the full search's. The whole frame is described when the frame has no depth or K, when
+no patch fits (``fallback``), or when the boxes cover more than ``max_region_fraction`` of it.
+
+Limits: an object touching something at its own depth (standing on a table with its lower edge
+on it, or against another object) merges with it, and a merged patch too large for any template
+is dropped; when nothing else fits, the whole frame is described.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from hri.errors import InputError
+
+# Chosen on the rotation suite's validation seeds 1 and 2 (six_objects and hard_textures, see
+# `hri.perception.search`): every object alone at 1 m is one patch from 0 to 85 deg, the wall,
+# floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, above kinect_v1's noise there
+# (a few mm) and below the face's 20+ cm step to the table behind it.
+DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
+                  "margin": 0.1, "pad_px": 24, "fallback": True, "max_region_fraction": 0.5}
+
+
+class DepthRegions:
+    """Regions of the frame to describe, from its depth (module docstring). ``templates``: the
+    detector's (their metric sizes bound a patch's); parameters as `DEPTH_DEFAULTS`."""
+
+    def __init__(self, templates, **params) -> None:
+        unknown = set(params) - set(DEPTH_DEFAULTS)
+        if unknown:
+            raise InputError(f"depth_roi: unknown parameter(s) {sorted(unknown)}; known: {sorted(DEPTH_DEFAULTS)}")
+        p = {**DEPTH_DEFAULTS, **params}
+        if isinstance(p["step"], bool) or not isinstance(p["step"], int) or p["step"] < 1:
+            raise InputError(f"depth_roi: step must be an integer >= 1, got {p['step']!r}")
+        if not p["jump"] > 0 or not 0 <= p["min_extent"] < p["max_extent"]:
+            raise InputError(f"depth_roi: need jump > 0 and 0 <= min_extent < max_extent, got {p['jump']}, "
+                             f"{p['min_extent']}, {p['max_extent']}")
+        if p["margin"] < 0 or p["pad_px"] < 0:
+            raise InputError(f"depth_roi: margin and pad_px must be >= 0, got {p['margin']}, {p['pad_px']}")
+        self.params = p
+        self.extent_m = (p["min_extent"] * min(max(t.width_m, t.height_m) for t in templates),
+                         p["max_extent"] * max(float(np.hypot(t.width_m, t.height_m)) for t in templates))
+
+    def boxes(self, gray: np.ndarray, depth: np.ndarray | None, K: np.ndarray | None
+              ) -> list[tuple[int, int, int, int]] | None:
+        """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1) of the frame, around every
+        depth patch of a template's size; None (the whole frame) without depth or K, or when they
+        cover more than ``max_region_fraction`` of the frame."""
+        if depth is None or K is None:
+            return None
+        from hri.perception.search import merge_boxes
+
+        p, s = self.params, self.params["step"]
+        h, w = gray.shape[:2]
+        stats, z_mean = patches(depth[::s, ::s], p["jump"])
+        boxes = []
+        for (x, y, bw, bh, area), z in zip(stats, z_mean):
+            size_m = max(bw * s * z / K[0, 0], bh * s * z / K[1, 1])
+            if area * s * s < p["min_area_px"] or not self.extent_m[0] <= size_m <= self.extent_m[1]:
+                continue
+            lo, hi = np.array([x, y]) * s, np.array([x + bw, y + bh]) * s
+            grow = p["margin"] * (hi - lo) + p["pad_px"]
+            x0, y0 = np.clip(lo - grow, 0, [w, h]).astype(int)
+            x1, y1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
+            boxes.append((int(x0), int(y0), int(x1), int(y1)))
+        boxes = merge_boxes(boxes)
+        return None if sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in boxes) > p["max_region_fraction"] * w * h else boxes
+
+
+def patches(depth: np.ndarray, jump: float) -> tuple[np.ndarray, np.ndarray]:
+    """The smooth-depth patches of a depth map (H, W) metres (NaN or <= 0: none): per patch its
+    bounding box and pixel count (M, 5) int (x, y, w, h, area, as OpenCV's component stats) and
+    mean depth (M,) metres. Neighbours (4-connected) more than ``jump`` x the nearer depth apart
+    belong to different patches: the farther pixel of each such pair is left out of every patch,
+    so a patch in front of its surroundings keeps all its pixels."""
+    z = cv2.medianBlur(np.where(depth > 0, depth, 0).astype(np.float32), 5)
+    keep = z > 0
+    for a, b in ((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1], np.s_[1:])):  # right and lower neighbours
+        za, zb = z[a], z[b]
+        cut = np.abs(za - zb) > jump * np.minimum(za, zb)
+        keep[a] &= ~(cut & (za > zb))
+        keep[b] &= ~(cut & (zb > za))
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(keep.view(np.uint8), connectivity=4)
+    area = np.maximum(stats[:, 4], 1)
+    z_mean = np.bincount(labels.ravel(), weights=z.ravel(), minlength=n) / area
+    return stats[1:], z_mean[1:]
