@@ -87,14 +87,21 @@ def parallel_map(fn, items: list) -> list:
     return list(_thread_pool(threads).map(fn, items))
 
 
+# Pieces of rows per thread in `_parallel_rows`: with one piece per thread, a thread the OS
+# deschedules (a busy machine) keeps the other waiting; with three, the idle one takes the next
+# piece. Benchmark 6-in-6 frame (1633 queries), matching stage median at load average ~20 on
+# 2 cores, interleaved: 82 ms with 2 pieces, 75 with 4, 70 with 6 (the same matches).
+PIECES_PER_THREAD = 3
+
+
 def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
-    """``search(q)`` -> (indices, distances), with the rows split over cv2.getNumThreads() threads
-    (`parallel_map`; each row's search is independent of the others, so the result is the same
-    as one call's)."""
+    """``search(q)`` -> (indices, distances), with the rows split into up to `PIECES_PER_THREAD`
+    pieces of at least ``min_rows`` rows per cv2.getNumThreads() thread (`parallel_map`; each
+    row's search is independent of the others, so the result is the same as one call's)."""
     threads = max(1, cv2.getNumThreads())
     if threads == 1 or len(q) < min_rows * 2:
         return search(q)
-    parts = parallel_map(search, np.array_split(q, min(threads, len(q) // min_rows)))
+    parts = parallel_map(search, np.array_split(q, min(PIECES_PER_THREAD * threads, len(q) // min_rows)))
     return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
 
 

@@ -128,3 +128,26 @@ def test_float_indexes_find_near_copies_and_are_reproducible(float_index, rng):
         FeatureMatcher(float_index="hnsw")
     with pytest.raises(InputError, match="flann_branching"):
         FeatureMatcher(flann_branching=1)
+
+
+def test_rows_split_over_threads_give_one_call_s_result():
+    """`_parallel_rows` with 2 threads (several pieces per thread) returns the rows in order, as one call."""
+    import cv2
+
+    from hri.perception.matching import _parallel_rows
+
+    q = np.arange(3000 * 4, dtype=np.float32).reshape(3000, 4)
+    calls = []
+
+    def search(part):
+        calls.append(len(part))
+        return part[:, :2].astype(np.int64), part[:, 2:] * 2
+
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(2)
+    try:
+        idx, dist = _parallel_rows(search, q)
+    finally:
+        cv2.setNumThreads(threads)
+    assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= 256
+    assert np.array_equal(idx, q[:, :2].astype(np.int64)) and np.array_equal(dist, q[:, 2:] * 2)
