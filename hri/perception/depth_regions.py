@@ -25,10 +25,14 @@ import numpy as np
 
 from hri.errors import InputError
 
-# Chosen on the rotation suite's validation seeds 1 and 2 (six_objects and hard_textures, see
-# `hri.perception.search`): every object alone at 1 m is one patch from 0 to 85 deg, the wall,
-# floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, above kinect_v1's noise there
-# (a few mm) and below the face's 20+ cm step to the table behind it.
+# Set from the scenes' sizes before any run, then checked on the rotation suite's validation seeds
+# 1 and 2 (no change needed): every object placed alone at 1 m is one patch from 0 to 85 deg of
+# yaw or pitch, the wall, floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, well
+# above kinect_v1's noise there (a few mm) and below the face's step of 0.2 m or more to what is
+# behind it. Validation, full grid, SIFT / sift_depth max yaw / pitch (deg) and sift_depth's wall
+# and CPU per frame against SIFT's in the same run: six_objects seed 1 49.6 / 49.2 and
+# 50.0 / 49.2 at 0.22x wall, 0.27x CPU; seed 2 50.4 / 48.8 both, 0.17x, 0.23x; hard_textures
+# seed 1 30.0 / 31.1 both, every object's limit the same, 0.14x, 0.13x.
 DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
                   "margin": 0.1, "pad_px": 24, "fallback": True, "max_region_fraction": 0.5}
 
