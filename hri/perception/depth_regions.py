@@ -8,8 +8,8 @@ at least ``min_area_px`` frame pixels whose metric extent (the larger side of th
 ``pixels * mean depth / f``) is between ``min_extent`` times the smallest template's longer side
 and ``max_extent`` times the largest template's diagonal: the wall, floor and table are metres
 wide, a face turned by 80 deg is still as tall as the template. The kept boxes, widened by
-``margin`` of their size and ``pad_px`` pixels (descriptor support), clipped and merged, are
-described at full resolution (`hri.perception.search.describe_regions`); matching, homography and
+``margin`` of their size and ``pad_px`` pixels (descriptor support), their top-left corners
+moved to a multiple of `ALIGN_PX` pixels, clipped and merged, are described at full resolution (`hri.perception.search.describe_regions`); matching, homography and
 pose are the full search's. The whole frame is described when the frame has no depth or K, when
 no patch fits (``fallback``), or when the boxes cover more than ``max_region_fraction`` of it.
 
@@ -33,6 +33,13 @@ from hri.errors import InputError
 # and CPU per frame against SIFT's in the same run: six_objects seed 1 49.6 / 49.2 and
 # 50.0 / 49.2 at 0.22x wall, 0.27x CPU; seed 2 50.4 / 48.8 both, 0.17x, 0.23x; hard_textures
 # seed 1 30.0 / 31.1 both, every object's limit the same, 0.14x, 0.13x.
+# A box's top-left corner is moved up and left to a multiple of ALIGN_PX frame pixels: each SIFT
+# octave keeps every second pixel of the one before, so a crop starting at an odd pixel samples
+# other pixels than the whole frame's pyramid from the second octave on, and finds other coarse
+# keypoints. On validation seed 2, hard_textures, two low-texture frames kept 9 of the whole
+# frame's 10 inliers from unaligned crops (whatever the margin and pad: 24-64 px, 0.1-0.25) and
+# all 10 from aligned ones (32 keeps the first six octaves on the frame's grid).
+ALIGN_PX = 32
 DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
                   "margin": 0.1, "pad_px": 24, "fallback": True, "max_region_fraction": 0.5}
 
@@ -76,7 +83,7 @@ class DepthRegions:
                 continue
             lo, hi = np.array([x, y]) * s, np.array([x + bw, y + bh]) * s
             grow = p["margin"] * (hi - lo) + p["pad_px"]
-            x0, y0 = np.clip(lo - grow, 0, [w, h]).astype(int)
+            x0, y0 = (np.clip(lo - grow, 0, [w, h]).astype(int) // ALIGN_PX) * ALIGN_PX
             x1, y1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
             boxes.append((int(x0), int(y0), int(x1), int(y1)))
         boxes = merge_boxes(boxes)

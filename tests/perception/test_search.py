@@ -84,9 +84,12 @@ def test_depth_patches_split_at_depth_jumps():
 
 
 def test_depth_roi_finds_what_the_full_search_finds(astronaut, K, background):
-    """Depth regions: one box around the face (in front of a 2 m background), the same detection
-    as the full search; no depth or no K: the whole frame is described, the object still found."""
+    """Depth regions: one box around the face (in front of a 2 m background), its corner on the
+    ALIGN_PX grid, the same detection as the full search; no depth or no K: the whole frame is
+    described, the object still found."""
     import cv2
+
+    from hri.perception.depth_regions import ALIGN_PX
 
     mild_scene = render_planes([(astronaut, facing_pose(0.05, 0.02, 1.0, (20, 10, 5)))], K, background=background,
                                background_depth_m=2.0)
@@ -97,7 +100,7 @@ def test_depth_roi_finds_what_the_full_search_finds(astronaut, K, background):
     assert len(boxes) == 1
     x0, y0, x1, y1 = boxes[0]
     assert x0 <= quad[:, 0].min() and y0 <= quad[:, 1].min() and x1 >= quad[:, 0].max() and y1 >= quad[:, 1].max()
-    assert (x1 - x0) * (y1 - y0) < 0.5 * gray.size
+    assert (x1 - x0) * (y1 - y0) < 0.5 * gray.size and x0 % ALIGN_PX == 0 and y0 % ALIGN_PX == 0
     full = ObjectDetector([astronaut]).run(mild_scene.rgb, mild_scene.depth, K)
     got = det.run(mild_scene.rgb, mild_scene.depth, K)
     assert [d.name for d in got.detections] == [d.name for d in full.detections] == ["astronaut"]
@@ -121,3 +124,20 @@ def test_depth_roi_ignores_patches_of_no_template_size(astronaut, K, background)
         ObjectDetector([astronaut], search="depth_roi", search_params={"step": 0})
     with pytest.raises(InputError, match="min_extent"):
         ObjectDetector([astronaut], search="depth_roi", search_params={"min_extent": 2.0})
+
+
+def test_an_aligned_crop_has_the_whole_frame_s_keypoints(mild_scene):
+    """A crop whose corner is on the ALIGN_PX grid samples the frame's own SIFT pyramid: every
+    keypoint well inside it (the descriptor support inside the crop) is one of the frame's."""
+    import cv2
+
+    from hri.perception.depth_regions import ALIGN_PX
+
+    gray = cv2.cvtColor(mild_scene.rgb, cv2.COLOR_RGB2GRAY)
+    sift = make_describer("sift")
+    full = sift.describe(gray)
+    x0, y0 = 3 * ALIGN_PX, 2 * ALIGN_PX
+    part = describe_regions(sift, gray, [(x0, y0, x0 + 320, y0 + 256)], 128)
+    inner = (part.xy[:, 0] > x0 + 60) & (part.xy[:, 0] < x0 + 260) & (part.xy[:, 1] > y0 + 60) & (part.xy[:, 1] < y0 + 196)
+    dist = np.linalg.norm(part.xy[inner][:, None] - full.xy[None], axis=2).min(axis=1)
+    assert inner.sum() > 50 and np.mean(dist < 0.01) > 0.98
