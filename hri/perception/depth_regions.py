@@ -27,12 +27,13 @@ from hri.errors import InputError
 
 # Set from the scenes' sizes before any run, then checked on the rotation suite's validation seeds
 # 1 and 2 (no change needed): every object placed alone at 1 m is one patch from 0 to 85 deg of
-# yaw or pitch, the wall, floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, well
+# yaw or pitch (one box holding the true corners on all 540 frames of both scenes, one sign), the wall, floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, well
 # above kinect_v1's noise there (a few mm) and below the face's step of 0.2 m or more to what is
-# behind it. Validation, full grid, SIFT / sift_depth max yaw / pitch (deg) and sift_depth's wall
-# and CPU per frame against SIFT's in the same run: six_objects seed 1 49.6 / 49.2 and
-# 50.0 / 49.2 at 0.22x wall, 0.27x CPU; seed 2 50.4 / 48.8 both, 0.17x, 0.23x; hard_textures
-# seed 1 30.0 / 31.1 both, every object's limit the same, 0.14x, 0.13x.
+# behind it. Validation, full grid, crops aligned (`ALIGN_PX`): sift_depth's max yaw / pitch and
+# every object's limits equal SIFT's, six_objects seed 1 49.6 / 49.2 deg, seed 2 50.4 / 48.8,
+# hard_textures seed 1 30.0 / 31.1, seed 2 32.8 / 29.7; side by side with SIFT in one run (crops
+# not yet aligned, load average ~20): per-frame CPU 0.27x and 0.23x SIFT's on six_objects, 0.13x
+# on hard_textures (wall 0.13-0.22x).
 # A box's top-left corner is moved up and left to a multiple of ALIGN_PX frame pixels: each SIFT
 # octave keeps every second pixel of the one before, so a crop starting at an odd pixel samples
 # other pixels than the whole frame's pyramid from the second octave on, and finds other coarse
