@@ -9,8 +9,8 @@ at least ``min_area_px`` frame pixels whose metric extent (the larger side of th
 and ``max_extent`` times the largest template's diagonal: the wall, floor and table are metres
 wide, a face turned by 80 deg is still as tall as the template. The kept boxes, widened by
 ``margin`` of their size and ``pad_px`` pixels (descriptor support), their top-left corners
-moved to a multiple of `ALIGN_PX` pixels, clipped and merged, are described at full resolution (`hri.perception.search.describe_regions`); matching, homography and
-pose are the full search's. The whole frame is described when the frame has no depth or K, when
+moved to a multiple of `ALIGN_PX` pixels, clipped and merged, are described at full resolution
+(`hri.perception.search.describe_regions`); matching, homography and pose are the full search's. The whole frame is described when the frame has no depth or K, when
 no patch fits (``fallback``), or when the boxes cover more than ``max_region_fraction`` of it.
 
 Limits: an object touching something at its own depth (standing on a table with its lower edge
