@@ -126,12 +126,14 @@ class FaceMotion:
         person.set_head(float(np.clip(yaw + script.yaw_deg + jy, -90.0, 90.0)),
                         float(np.clip(pitch + script.pitch_deg + jp, -50.0, 50.0)))
 
-    def play(self, scripts: dict[str, FaceScript], n_frames: int, seed: int, noise: bool = True
-             ) -> Iterator[tuple[Frame, dict[str, FaceTruth]]]:
+    def play(self, scripts: dict[str, FaceScript], n_frames: int, seed: int, noise: bool = True,
+             depth_and_masks: bool = False) -> Iterator[tuple[Frame, dict[str, FaceTruth]]]:
         """Yield (frame, {name: FaceTruth}) for `n_frames` frames; deterministic for `seed`.
 
-        noise: the sensor's RGB noise; the depth stays noise-free (faces are read from RGB, and
-        the depth noise model would triple the cost of a frame).
+        noise: the sensor's RGB noise. Faces are read from RGB, so by default a frame is the colour
+        pass only (`sim.world.World.render` with ``depth_and_masks=False``: depth None, no masks);
+        depth_and_masks: also render the segmentation pass (noise-free depth and the masks; the
+        depth noise model would triple the cost of a frame). The RGB is the same either way.
         """
         unknown = set(scripts) - set(self.people)
         if unknown:
@@ -147,7 +149,7 @@ class FaceMotion:
                 else:
                     person.set_eyes(0.0, 0.0)
                 person.set_jaw(float(jaws[name][i]))
-            frame = self.world.render(seed=0, noise=False)
+            frame = self.world.render(seed=0, noise=False, depth_and_masks=depth_and_masks)
             if noise:
                 frame.rgb = apply_rgb_noise(frame.rgb, self.world.sensor.rgb_noise_sigma, rng)
             truths = {}

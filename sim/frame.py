@@ -32,10 +32,12 @@ class Frame:
     """One RGB-D frame. rgb: (H, W, 3) uint8; depth: (H, W) float32 metres along the optical axis,
     NaN = no reading; masks: per object, (H, W) bool of its visible pixels (any part of the box);
     face_masks: per object, visible pixels of its textured face only; K: 3x3; T_world_cam: 4x4
-    (OpenCV camera frame: x right, y down, z forward)."""
+    (OpenCV camera frame: x right, y down, z forward). A colour-only render
+    (`sim.world.World.render` with ``depth_and_masks=False``) has depth None, no masks and NaN
+    visible fractions."""
 
     rgb: np.ndarray
-    depth: np.ndarray
+    depth: np.ndarray | None
     masks: dict[str, np.ndarray]
     K: np.ndarray
     T_world_cam: np.ndarray

@@ -301,22 +301,42 @@ class World:
 
     # -- rendering --------------------------------------------------------------------------
 
-    def render(self, seed: int = 0, noise: bool = True) -> Frame:
+    def render(self, seed: int = 0, noise: bool = True, depth_and_masks: bool = True) -> Frame:
         """Render the head camera: RGB, depth, instance masks and ground truth.
 
         ``noise``: apply the sensor profile's seeded depth and RGB noise (same seed, same frame);
         False gives the noise-free frame, whose depth is NaN only where nothing was hit. With the
         camera's ``antialias_samples``, RGB comes from the multisampled pass; with auto-exposure,
         at the gain metered for the current lighting (`meter_exposure`).
+
+        ``depth_and_masks=False``: the colour pass only, for a caller that reads nothing but the RGB
+        and the geometric ground truth (poses, corners). No segmentation pass is rendered, so the
+        frame's ``depth`` is None, its ``masks`` and ``face_masks`` are empty and every object's
+        ``visible_fraction`` is NaN; the RGB is the full render's, pixel for pixel, noise included.
+        SceneError for ``noise`` on a sensor with depth noise (its RGB noise is drawn after the
+        depth noise, from the same generator).
         """
+        if not depth_and_masks and noise and self.sensor.depth_noise:
+            raise SceneError(f"World.render: depth_and_masks=False with noise on the {self.sensor.name!r} sensor, whose "
+                             "RGB noise follows its depth noise; render with noise=False and add the RGB noise")
         if not self._metered:
             self.meter_exposure()
         self._forward()
         r = self._renderer
-        r.update_scene(self.data, camera=self._cam_id)
         colour = self._rgb_renderer or r
+        if depth_and_masks or colour is r:
+            r.update_scene(self.data, camera=self._cam_id)
         if colour is not r:
             colour.update_scene(self.data, camera=self._cam_id)
+        T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
+        T_cam_world = np.linalg.inv(T_world_cam)
+        if not depth_and_masks:
+            self._start_colour_pass(colour)
+            rng = np.random.default_rng(seed)
+            rgb_noise = self._rgb_noise(colour, rng) if noise else None
+            truths = {obj.name: self._truth(obj, T_cam_world, None) for obj in self.scene.objects}
+            return Frame(rgb=self._finish_colour_pass(colour, rgb_noise), depth=None, masks={}, K=self.K.copy(),
+                         T_world_cam=T_world_cam, objects=truths, profile=self.sensor.name, seed=seed)
         # The segmentation pass first, then the colour pass is only started: the GL driver (llvmpipe
         # here) rasterises it in its own threads while this one converts the segmentation buffers,
         # adds the depth noise, draws the RGB noise and builds the masks (issue 19).
@@ -328,13 +348,10 @@ class World:
         if noise:
             rng = np.random.default_rng(seed)
             depth = apply_depth_noise(depth, self.K, self.sensor, rng)
-            rgb_noise = sensor_rgb_noise((colour.height, colour.width, 3),
-                                         self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
+            rgb_noise = self._rgb_noise(colour, rng)
         if not self.sensor.has_depth:
             depth = np.full_like(depth, np.nan)
         owner, face = np.take(self._geom_object, geom, mode="clip"), np.take(self._geom_face, geom, mode="clip")
-        T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
-        T_cam_world = np.linalg.inv(T_world_cam)
         masks, face_masks, truths = {}, {}, {}
         for i, obj in enumerate(self.scene.objects):
             masks[obj.name] = owner == i + 1
@@ -343,6 +360,10 @@ class World:
         rgb = self._finish_colour_pass(colour, rgb_noise)
         return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
                      profile=self.sensor.name, seed=seed, face_masks=face_masks)
+
+    def _rgb_noise(self, colour: mujoco.Renderer, rng: np.random.Generator) -> np.ndarray:
+        """The frame's RGB noise (`sim.sensor.rgb_noise`): the sensor's sigma x sqrt(exposure gain)."""
+        return sensor_rgb_noise((colour.height, colour.width, 3), self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
 
     def _start_colour_pass(self, colour: mujoco.Renderer) -> None:
         """Submit the colour pass of ``colour`` (the exact or the anti-aliasing renderer, its scene
@@ -422,11 +443,14 @@ class World:
                 lut[g.segid + 1] = g.objid + 1
         return np.take(lut, segid, mode="clip"), depth
 
-    def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int) -> ObjectTruth:
+    def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int | None) -> ObjectTruth:
+        """``obj``'s truth; ``visible_px``: its face's visible pixels (None: not rendered, fraction NaN)."""
         T_cam_obj = T_cam_world @ self.T_world_obj(obj.name)
         corners_cam = transform(T_cam_obj, planar_object.face_corners(obj.width_m, obj.height_m))
         corners_px = project(self.K, corners_cam)
-        if np.all(corners_cam[:, 2] > 1e-6):
+        if visible_px is None:
+            fraction = math.nan
+        elif np.all(corners_cam[:, 2] > 1e-6):
             x, y = corners_px[:, 0], corners_px[:, 1]
             area = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
             fraction = min(1.0, visible_px / area) if area > 0 else 0.0

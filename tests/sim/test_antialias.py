@@ -92,3 +92,11 @@ def test_noise_is_the_same_draw_and_samples_are_validated(worlds):
     assert np.array_equal(exact.depth, aa.depth, equal_nan=True)
     with pytest.raises(SceneError, match="camera.antialias_samples: must be one of"):
         CameraConfig(antialias_samples=3)
+
+
+def test_colour_only_render_reads_the_multisampled_pass(worlds):
+    """depth_and_masks=False renders only the anti-aliasing renderer's pass: the full render's RGB."""
+    _, aa = worlds
+    full = render_both(worlds, 30.0, -15.0, -11.0)[1]
+    only = aa.render(seed=0, noise=False, depth_and_masks=False)
+    assert np.array_equal(only.rgb, full.rgb) and only.depth is None and only.masks == {}

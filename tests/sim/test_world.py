@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -94,3 +95,41 @@ def test_single_pass_depth_and_ids_equal_mujoco_renderers_modes(single_world):
     np.testing.assert_allclose(frame.depth[hit], depth[hit], rtol=1e-6)
     face_id = world.model.geom("object/astronaut/face").id
     assert np.array_equal(frame.face_masks["astronaut"], (seg[..., 0] == face_id) & (seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)))
+
+
+@pytest.fixture(scope="module")
+def noisy_exposed_world():
+    """A board before a free camera with RGB noise and auto-exposure (gain != 1), no depth noise."""
+    from tests.sim.conftest import plane_scene
+
+    scene = plane_scene("ideal")
+    scene = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, rgb_noise_sigma=3.0, auto_exposure=True))
+    world = World(scene)
+    yield world
+    world.close()
+
+
+@pytest.mark.parametrize("noise", [False, True])
+def test_colour_only_render_is_the_full_renders_rgb(noisy_exposed_world, noise):
+    """depth_and_masks=False skips the segmentation pass: same RGB (noise included) and poses, no
+    depth, no masks, visible fractions NaN; in either order."""
+    world = noisy_exposed_world
+    world.place_in_front_of_camera("board", 1.2, yaw_deg=25.0, offset_m=(0.1, 0.0))
+    only = world.render(seed=5, noise=noise, depth_and_masks=False)
+    full = world.render(seed=5, noise=noise)
+    again = world.render(seed=5, noise=noise, depth_and_masks=False)
+    assert world.exposure_gain != 1.0
+    assert np.array_equal(only.rgb, full.rgb) and np.array_equal(again.rgb, full.rgb)
+    assert only.depth is None and only.masks == {} and only.face_masks == {}
+    assert math.isnan(only.objects["board"].visible_fraction) and full.objects["board"].visible_fraction > 0.5
+    np.testing.assert_array_equal(only.objects["board"].corners_px, full.objects["board"].corners_px)
+    np.testing.assert_array_equal(only.objects["board"].T_cam_obj, full.objects["board"].T_cam_obj)
+    np.testing.assert_array_equal(only.T_world_cam, full.T_world_cam)
+    assert (only.seed, only.profile) == (full.seed, full.profile)
+
+
+def test_colour_only_render_refuses_noise_after_depth_noise(kinect_plane_world):
+    with pytest.raises(SceneError, match="depth_and_masks=False with noise"):
+        kinect_plane_world.render(seed=0, depth_and_masks=False)
+    frame = kinect_plane_world.render(seed=0, noise=False, depth_and_masks=False)
+    assert np.array_equal(frame.rgb, kinect_plane_world.render(seed=0, noise=False).rgb)

@@ -76,14 +76,17 @@ def person_height(appearance: dict) -> float:
 
 
 def _world(case: dict, ctx: Context):
-    """The case's person (one world per appearance, the previous one closed) under its lighting."""
+    """The case's person (one world per appearance, the previous one closed) under its lighting
+    (set, and so metered, only when it changes: a group's cases share it)."""
     from sim.appearance import Lighting
 
     key = ("world", json.dumps(case.get("appearance") or {}, sort_keys=True))
     if key not in ctx:
         ctx.forget("world")
     world, person, motion = ctx.memo(key, lambda: _build_world(case.get("appearance") or {}))
-    world.set_lighting(None if not case.get("lighting") else Lighting.from_dict(case["lighting"]))
+    lighting = None if not case.get("lighting") else Lighting.from_dict(case["lighting"])
+    if world.lighting != lighting:
+        world.set_lighting(lighting)
     return world, person, motion
 
 
