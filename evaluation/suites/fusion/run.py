@@ -139,16 +139,16 @@ def observe(case: dict, ctx: Context):
     layout = "gaze" if case["cue"] == "gaze" else "pointing"
     world, person = e2e_world(layout, ctx, case)
     person.set_arm_preset("not_pointing")
-    frame0 = world.render(seed=case["seed"], noise=False)
+    frame0 = world.render(seed=case["seed"], noise=False, depth_and_masks=False)  # for the objects' poses
     pipe = _e2e_pipeline(layout, frame0.K, ctx)
     pipe.reset()
     if case["cue"] == "gaze":  # the user faces and looks at the robot, as at the start of an interaction
         person.set_head(0.0, 0.0)
         person.look_at(frame0.T_world_cam[:3, 3])
-        pipe.calibrate_gaze(world.render(seed=case["seed"] + 1).rgb)
+        pipe.calibrate_gaze(world.render(seed=case["seed"] + 1, depth_and_masks=False).rgb)  # the C920: RGB only
     _pose_person(person, world, frame0, case)
     t = time.perf_counter()
-    frame = world.render(seed=case["seed"])
+    frame = world.render(seed=case["seed"], depth_and_masks=world.sensor.has_depth)  # the RGB-only C920: depth None
     render_ms = 1000 * (time.perf_counter() - t)
     t = time.perf_counter()
     audio = synthesize(case["command"], voice=case["voice"], seed=case["seed"])
