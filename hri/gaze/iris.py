@@ -120,7 +120,13 @@ def pupil_contrast(gray: np.ndarray, centre_px: np.ndarray, radius_px: float) ->
     (RING_SCALE radii): mean brightness of the ring less that of the disc. gray: (H, W)."""
     h, w = gray.shape
     outer = RING_SCALE[1] * radius_px
-    x, y = np.meshgrid(np.arange(w), np.arange(h), sparse=True)
+    if not (np.all(np.isfinite(centre_px)) and np.isfinite(outer)):
+        return -np.inf
+    # only the box around the outer circle (every pixel within `outer` of the centre, in the same order)
+    x0, y0 = (max(0, min(n, int(np.floor(c - outer)) - 1)) for c, n in zip(centre_px, (w, h)))
+    x1, y1 = (max(0, min(n, int(np.ceil(c + outer)) + 2)) for c, n in zip(centre_px, (w, h)))
+    gray = gray[y0:y1, x0:x1]
+    x, y = np.meshgrid(np.arange(x0, x1), np.arange(y0, y1), sparse=True)
     d = np.hypot(x - centre_px[0], y - centre_px[1])
     disc, ring = d <= radius_px, (d >= RING_SCALE[0] * radius_px) & (d <= outer)
     if not disc.any() or not ring.any():

@@ -7,7 +7,7 @@ import pytest
 from hri.errors import InputError
 from hri.gaze import refine_iris
 from hri.gaze.eye_pixels import eye_reference
-from hri.gaze.iris import LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR, darkest_disc, pupil_blob
+from hri.gaze.iris import LEFT_EYE_CONTOUR, RING_SCALE, RIGHT_EYE_CONTOUR, darkest_disc, pupil_blob, pupil_contrast
 from hri.landmarks.face import LEFT_IRIS_CENTER, N_WITH_IRIS, RIGHT_IRIS_CENTER, FaceLandmarks
 
 
@@ -106,3 +106,16 @@ def test_an_eye_too_small_to_resolve_its_pupil_keeps_mediapipes_centre():
     assert np.allclose(small.points_px[[RIGHT_IRIS_CENTER, LEFT_IRIS_CENTER], :2], guess)
     large = refine_iris(_face(guess, radius=MIN_IRIS_RADIUS_PX + 1), _eye_image(true, radius=6))
     assert np.linalg.norm(large.points_px[RIGHT_IRIS_CENTER, :2] - true[0]) < 1.0
+
+
+def test_pupil_contrast_reads_the_ring_and_disc_of_the_whole_image():
+    """Ring mean less disc mean over every pixel of the image, centres anywhere (also off the image)."""
+    rng = np.random.default_rng(3)
+    gray = rng.integers(0, 256, (90, 160), dtype=np.uint8)
+    x, y = np.meshgrid(np.arange(160), np.arange(90), sparse=True)
+    for centre, r in [((80.3, 45.6), 4.2), ((1.5, 88.0), 6.0), ((159.9, 0.2), 2.7), ((-8.0, 40.0), 5.0), ((300.0, 40.0), 5.0)]:
+        d = np.hypot(x - centre[0], y - centre[1])
+        disc, ring = d <= r, (d >= RING_SCALE[0] * r) & (d <= RING_SCALE[1] * r)
+        expected = gray[ring].mean() - gray[disc].mean() if disc.any() and ring.any() else -np.inf
+        assert pupil_contrast(gray, np.array(centre), r) == expected
+    assert pupil_contrast(gray, np.array([np.nan, 3.0]), 4.0) == -np.inf
