@@ -20,6 +20,7 @@ from sim.camera import (AUTO_EXPOSURE, AutoExposure, T_world_cvcam, intrinsics, 
 from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame, ObjectTruth  # noqa: E402
 from sim.human import Person, add_person  # noqa: E402
+from sim.renderer import Renderer  # noqa: E402
 from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
 from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile  # noqa: E402
 from sim.sensor import rgb_noise as sensor_rgb_noise  # noqa: E402
@@ -155,13 +156,13 @@ class World:
             self._place_initial(obj)
         # the scene's people, placed as their configs say (arms down); pose them through these
         self.people = {p.name: Person(self, p.name) for p in scene.people}
-        self._renderer = mujoco.Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
+        self._renderer = Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
         # Anti-aliased RGB: a second renderer whose offscreen buffer is multisampled (MuJoCo reads
         # vis.quality.offsamples when it makes a context); the first stays exact for depth and ids.
         self._rgb_renderer = None
         if scene.camera.antialias_samples:
             self.model.vis.quality.offsamples = scene.camera.antialias_samples
-            self._rgb_renderer = mujoco.Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
+            self._rgb_renderer = Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
             self.model.vis.quality.offsamples = 0
         # the metering state: data as built (scene people placed), extra-builder people placed below
         self._initial = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
