@@ -98,9 +98,10 @@ def _timing_case(case: dict, ctx: Context) -> dict:
     cost of the live pipeline, without the ground-truth passes `World.render` adds."""
     import mujoco
 
+    from sim.renderer import Renderer
+
     world, person = default_world(False, ctx)
-    renderer = ctx.memo(("rgb_renderer", False),
-                        lambda: mujoco.Renderer(world.model, CAMERA["height_px"], CAMERA["width_px"]))
+    renderer = ctx.memo(("rgb_renderer", False), lambda: Renderer(world.model, CAMERA["height_px"], CAMERA["width_px"]))
     person.place(case["distance_m"])
     person.set_arm_preset(case["preset"], case["hand"])
     from sim.builders.robot import CAMERA_NAME
