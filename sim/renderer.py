@@ -6,12 +6,13 @@ compilation); in a context that has held one before, 0.02-0.05 s. A person suite
 per population group, so `Renderer` takes its GL context from this process's idle ones and hands
 it back on `close`. MuJoCo sets every GL state it renders with, so the pixels do not depend on what
 the context rendered before (tests/sim/test_renderer.py). The idle contexts belong to the process
-that made them: a forked child starts with none.
+and thread that used them: a forked child starts with none.
 """
 
 from __future__ import annotations
 
 import os
+import threading
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -20,19 +21,21 @@ from mujoco.rendering.classic import gl_context  # noqa: E402
 
 
 class _IdleContexts:
-    """The process's idle GL contexts (`take` one, `give` it back)."""
+    """The process's idle GL contexts, per thread (`take` one, `give` it back): a context stays
+    current in the thread that last used it, so only that thread takes it again."""
 
     def __init__(self) -> None:
-        self._pid, self._idle = os.getpid(), []
+        self._pid, self._idle = os.getpid(), {}
 
     def take(self, width: int, height: int):
         if self._pid != os.getpid():  # a forked child: the parent's contexts are not its own
-            self._pid, self._idle = os.getpid(), []
-        return self._idle.pop() if self._idle else gl_context.GLContext(width, height)
+            self._pid, self._idle = os.getpid(), {}
+        idle = self._idle.get(threading.get_ident())
+        return idle.pop() if idle else gl_context.GLContext(width, height)
 
     def give(self, context) -> None:
         if self._pid == os.getpid():
-            self._idle.append(context)
+            self._idle.setdefault(threading.get_ident(), []).append(context)
 
 
 _IDLE = _IdleContexts()
