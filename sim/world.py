@@ -364,7 +364,8 @@ class World:
 
     def _rgb_noise(self, colour: mujoco.Renderer, rng: np.random.Generator) -> np.ndarray:
         """The frame's RGB noise (`sim.sensor.rgb_noise`): the sensor's sigma x sqrt(exposure gain)."""
-        return sensor_rgb_noise((colour.height, colour.width, 3), self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain), rng)
+        sigma = self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain)
+        return sensor_rgb_noise((colour.height, colour.width, 3), sigma, rng)
 
     def _start_colour_pass(self, colour: mujoco.Renderer) -> None:
         """Submit the colour pass of ``colour`` (the exact or the anti-aliasing renderer, its scene

@@ -113,7 +113,8 @@ def test_pupil_contrast_reads_the_ring_and_disc_of_the_whole_image():
     rng = np.random.default_rng(3)
     gray = rng.integers(0, 256, (90, 160), dtype=np.uint8)
     x, y = np.meshgrid(np.arange(160), np.arange(90), sparse=True)
-    for centre, r in [((80.3, 45.6), 4.2), ((1.5, 88.0), 6.0), ((159.9, 0.2), 2.7), ((-8.0, 40.0), 5.0), ((300.0, 40.0), 5.0)]:
+    cases = [((80.3, 45.6), 4.2), ((1.5, 88.0), 6.0), ((159.9, 0.2), 2.7), ((-8.0, 40.0), 5.0), ((300.0, 40.0), 5.0)]
+    for centre, r in cases:
         d = np.hypot(x - centre[0], y - centre[1])
         disc, ring = d <= r, (d >= RING_SCALE[0] * r) & (d <= RING_SCALE[1] * r)
         expected = gray[ring].mean() - gray[disc].mean() if disc.any() and ring.any() else -np.inf

@@ -86,7 +86,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     lines += ["", f"Timing (shared 2-core machine, noisy), medians: an RGB-only {CAMERA['width_px']}x"
               f"{CAMERA['height_px']} render + MediaPipe search {_f(t['rgb_render_pose_ms_median'], 1)} ms (p95 "
               f"{_f(t['rgb_render_pose_ms_p95'], 1)} ms; render alone {_f(t['rgb_render_ms_median'], 1)} ms); "
-              f"the suite's colour-only `World.render` (RGB + noise + ground truth, no segmentation pass) {_f(t['render_ms_median'], 1)} ms "
+              "the suite's colour-only `World.render` (RGB + noise + ground truth, no segmentation pass) "
+              f"{_f(t['render_ms_median'], 1)} ms "
               f"+ MediaPipe {_f(t['pose_ms_median'], 1)} ms; classification {_f(t['classify_ms_median'], 3)} ms.",
               "", f"![pointing accuracy by distance]({plot})", ""]
     lines += ["### Per population group", "",

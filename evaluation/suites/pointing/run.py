@@ -49,7 +49,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     else:
         person.set_arm_preset(case["preset"], case["hand"] or "right", jitter_deg=JITTER_DEG, seed=case["seed"])
     t0 = time.perf_counter()
-    frame = world.render(seed=case["seed"], noise=True, depth_and_masks=False)  # the webcam: RGB (and the objects' corners)
+    frame = world.render(seed=case["seed"], noise=True, depth_and_masks=False)  # RGB and the objects' corners
     t1 = time.perf_counter()
     body, found_by = find_body(frame.rgb, ctx)
     found = [] if body is None else [body]
