@@ -38,7 +38,10 @@ def solution(name: str):
         stand_ins["matplotlib"].pyplot = stand_ins["matplotlib.pyplot"]
     sys.modules.update(stand_ins)
     try:
-        return importlib.import_module(f"mediapipe.python.solutions.{name}")
+        # the package first: a blocked or missing package (sys.modules entry None) is an ImportError even
+        # when the solution's own module was imported before
+        package = importlib.import_module("mediapipe.python.solutions")
+        return importlib.import_module(f"{package.__name__}.{name}")
     finally:
         for m, stand_in in stand_ins.items():
             if sys.modules.get(m) is stand_in:
