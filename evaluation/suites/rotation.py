@@ -7,8 +7,11 @@ it upright, and turned about its vertical axis (yaw) or its horizontal axis (pit
 their templates stay in the detector, so recognising the wrong object is possible.
 
 One case = one rendered frame x one descriptor. The frame is rendered once per group (all
-descriptors of that frame run in the same worker, one after the other) and each descriptor's
-detection is scored with all three pose estimators from the same homography. A case is
+descriptors of that frame run in the same worker, one after the other), and described once per
+extractor configuration: asift describes frames with its base SIFT, so the `sift` case's frame
+features serve the `asift` case (`hri.perception.describe.FrameShare`; the asift row's times still
+include them). Each descriptor's detection is scored with all three pose estimators from the same
+homography. A case is
 recognised when the right object is detected with a mean corner error <= 5 px.
 
 The maximum out-of-plane rotation follows the paper's Table 1: per (object, axis, sign, seed)
@@ -118,9 +121,13 @@ class RotationSuite(ContextSuite):
             export_frame(Path(bop) / "dataset", case, frame)
         detector, templates, thickness = _detector(case["scene"], case["descriptor"], ctx)
         truth = frame.objects[case["object"]]
+        share = _frame_share(ctx)
+        share.reused_s()
         t0, c0 = time.perf_counter(), time.process_time()
         result = detector.run(frame.rgb, frame.depth, frame.K)
-        time_ms, cpu_ms = (time.perf_counter() - t0) * 1000.0, (time.process_time() - c0) * 1000.0
+        wall_s, cpu_s = time.perf_counter() - t0, time.process_time() - c0
+        reused_wall_s, reused_cpu_s = share.reused_s()  # the frame's features another descriptor computed
+        time_ms, cpu_ms = (wall_s + reused_wall_s) * 1000.0, (cpu_s + reused_cpu_s) * 1000.0
         ours = [d for d in result.detections if d.name == case["object"]]
         det = max(ours, key=lambda d: d.inliers) if ours else None
         row = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
@@ -287,21 +294,34 @@ def _render_frame(case: dict, ctx: Context):
     return world.render(seed=case["seed"], noise=True)
 
 
-def detector_for(scene_path: str, descriptor: str):
-    """(ObjectDetector, templates by name, thickness by name) for a scene's objects."""
+def detector_for(scene_path: str, descriptor: str, frame_share=None):
+    """(ObjectDetector, templates by name, thickness by name) for a scene's objects; ``frame_share``:
+    a `hri.perception.describe.FrameShare` its frames are described through, or None."""
     from hri.perception import ObjectDetector
     from hri.perception.search import detector_options
 
     scene = scoring.load(Path(scene_path))
     templates = scoring.templates_for(scene.objects)
     # A detection mode's name (`hri.perception.search.MODES`) stands for its detector options.
-    detector = ObjectDetector(templates, matcher="shared", pose="paper", **detector_options(descriptor))
+    options = detector_options(descriptor)
+    if frame_share is not None:
+        options["feature_params"] = {**options.get("feature_params", {}), "frame_share": frame_share}
+    detector = ObjectDetector(templates, matcher="shared", pose="paper", **options)
     return detector, {t.name: t for t in templates}, {o.name: o.thickness_m for o in scene.objects}
 
 
 def _detector(scene_path: str, descriptor: str, ctx: Context):
-    """`detector_for`, built once per worker."""
-    return ctx.memo(("detector", scene_path, descriptor), lambda: detector_for(scene_path, descriptor))
+    """`detector_for`, built once per worker, describing frames through the worker's `_frame_share`."""
+    return ctx.memo(("detector", scene_path, descriptor), lambda: detector_for(scene_path, descriptor, _frame_share(ctx)))
+
+
+def _frame_share(ctx: Context):
+    """The worker's one `FrameShare`: the descriptors of a frame whose extractors describe frames
+    alike (sift, and asift over the same SIFT) compute its features once; the case that reuses
+    them still reports their time (`run_case`)."""
+    from hri.perception.describe import FrameShare
+
+    return ctx.memo(("frame_share",), FrameShare)
 
 
 def pose_methods(options: SuiteOptions) -> tuple[str, ...]:

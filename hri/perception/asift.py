@@ -67,6 +67,12 @@ class Asift:
         """Frames: the base extractor's keypoints (see `hri.interfaces.FeatureExtractor`)."""
         return self.base.detect_and_compute(gray, mask)
 
+    def frame_key(self) -> tuple | None:
+        """A frame is described by the base extractor alone, so its key is the base's
+        (`hri.perception.features.OpenCvExtractor.frame_key`; None if it has none)."""
+        base = getattr(self.base, "frame_key", None)
+        return base() if callable(base) else None
+
     def views(self) -> list[tuple[float, float]]:
         """The simulated (tilt, phi_deg) pairs, the identity view first."""
         out = []

@@ -20,9 +20,16 @@ A `Describer` wraps one extractor, built-in or a user's, and gives it what Algor
 
 Every array an extractor returns is checked once per call (shapes, dtypes, one descriptor width):
 a plugin that breaks the protocol gets one InputError line naming it and what is wrong.
+
+Frames shared between describers (``frame_share``, a `FrameShare`): describers given the same
+share describe a frame once per extractor configuration (the extractor's optional
+``frame_key()``; e.g. ``sift`` and ``asift`` over the same SIFT, whose frames are plain SIFT), so
+several detectors run on one frame, as in the rotation suite, pay for it once.
 """
 
 from __future__ import annotations
+
+import time
 
 import cv2
 import numpy as np
@@ -31,16 +38,60 @@ from hri.errors import InputError
 from hri.interfaces import FEATURE_EXTRACTORS, FeatureExtractor
 from hri.perception.features import SURF_MESSAGE, Features
 
-TEMPLATE_PARAMS = ("template_max_side", "template_scales", "template_pad_px")
+DESCRIBER_PARAMS = ("template_max_side", "template_scales", "template_pad_px", "frame_share")
 """The `Describer`'s own parameters; every other one goes to the extractor."""
+
+
+class FrameShare:
+    """The extractor outputs of the latest frame, for every `Describer` given this share.
+
+    Keyed by the extractor's ``frame_key()`` (a hashable naming exactly what its
+    ``detect_and_compute`` computes; an extractor without one, or returning None, is never
+    shared) and by the frame itself: a different image or mask, compared pixel for pixel, starts
+    afresh, so the share holds one frame. Each describer gets its own copies of the arrays.
+    ``reused_s()``: wall and CPU seconds the first computation of every output served again since
+    the last call took (what the reusing calls would have cost), so a caller timing one detector
+    can still report its whole cost."""
+
+    def __init__(self) -> None:
+        self._gray: np.ndarray | None = None
+        self._mask: np.ndarray | None = None
+        self._outputs: dict = {}
+        self._reused = [0.0, 0.0]
+
+    def get(self, key, gray: np.ndarray, mask: np.ndarray | None, compute):
+        """``compute()``'s (points, descriptors) for ``gray`` and ``mask``, computed once per ``key``."""
+        if self._gray is None or not (_same(gray, self._gray) and _same(mask, self._mask)):
+            self._gray, self._mask, self._outputs = gray.copy(), None if mask is None else mask.copy(), {}
+        if key in self._outputs:
+            out, wall, cpu = self._outputs[key]
+            self._reused[0] += wall
+            self._reused[1] += cpu
+        else:
+            t0, c0 = time.perf_counter(), time.process_time()
+            out = compute()
+            self._outputs[key] = (out, time.perf_counter() - t0, time.process_time() - c0)
+        return tuple(a.copy() for a in out)
+
+    def reused_s(self) -> tuple[float, float]:
+        """(wall, CPU) seconds of the outputs served again since the previous call (class docstring)."""
+        out, self._reused = tuple(self._reused), [0.0, 0.0]
+        return out
+
+
+def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is b
+    return a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a, b)
 
 
 class Describer:
     """``extractor`` (an object following `hri.interfaces.FeatureExtractor`) with the template
-    pyramid and output checks of the module docstring. ``binary``: Hamming-compared descriptors."""
+    pyramid and output checks of the module docstring. ``binary``: Hamming-compared descriptors.
+    ``frame_share``: a `FrameShare` to describe frames through, or None."""
 
     def __init__(self, extractor, template_max_side: int = 384, template_scales: tuple[float, ...] | None = None,
-                 template_pad_px: int = 32) -> None:
+                 template_pad_px: int = 32, frame_share: FrameShare | None = None) -> None:
         self.label = _label(extractor)
         if not isinstance(extractor, FeatureExtractor):
             missing = [a for a in ("name", "norm", "detect_and_compute") if not hasattr(extractor, a)]
@@ -59,6 +110,8 @@ class Describer:
             raise InputError(f"template_scales must be a non-empty list of numbers in (0, 1], got {template_scales!r}")
         if isinstance(template_pad_px, bool) or not isinstance(template_pad_px, int) or template_pad_px < 0:
             raise InputError(f"template_pad_px must be an integer >= 0, got {template_pad_px!r}")
+        if frame_share is not None and not isinstance(frame_share, FrameShare):
+            raise InputError(f"frame_share must be a FrameShare or None, got {type(frame_share).__name__}")
         self.extractor = extractor
         self.name = extractor.name
         self.binary = extractor.norm == "hamming"
@@ -67,10 +120,16 @@ class Describer:
         self.template_pad_px = template_pad_px
         self._dtype = np.uint8 if self.binary else np.float32
         self._dim: int | None = None  # descriptor width, fixed by the first non-empty result
+        frame_key = getattr(extractor, "frame_key", None)
+        self._frame_key = frame_key() if frame_share is not None and callable(frame_key) else None
+        self.frame_share = frame_share if self._frame_key is not None else None
 
     def describe(self, gray: np.ndarray, mask: np.ndarray | None = None) -> Features:
         """Features of a grey uint8 image (H, W), optionally restricted to ``mask`` (uint8, non-zero = use)."""
-        points, descriptors = self._detect(gray, mask)
+        if self.frame_share is None:
+            points, descriptors = self._detect(gray, mask)
+        else:
+            points, descriptors = self.frame_share.get(self._frame_key, gray, mask, lambda: self._detect(gray, mask))
         return Features(points.astype(np.float64), descriptors, self.binary)
 
     def describe_template(self, gray: np.ndarray) -> Features:
@@ -139,8 +198,8 @@ class Describer:
 
 def make_describer(spec="sift", **params) -> Describer:
     """A `Describer` of ``spec``: a registered name (`hri list`), a ``module:attr`` reference or an
-    extractor instance. ``params``: `TEMPLATE_PARAMS` for the `Describer`, the rest for the extractor."""
-    own = {k: params.pop(k) for k in TEMPLATE_PARAMS if k in params}
+    extractor instance. ``params``: `DESCRIBER_PARAMS` for the `Describer`, the rest for the extractor."""
+    own = {k: params.pop(k) for k in DESCRIBER_PARAMS if k in params}
     if isinstance(spec, str) and spec.lower() == "surf" and "surf" not in FEATURE_EXTRACTORS.names():
         raise InputError(SURF_MESSAGE)
     return Describer(FEATURE_EXTRACTORS.create(spec, **params), **own)

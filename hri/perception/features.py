@@ -92,6 +92,14 @@ class OpenCvExtractor:
             raise InputError(f"descriptor {self.name!r}: invalid parameters {params}: {err}") from None
         self._empty = np.zeros((0, int(self.opencv.descriptorSize())), np.uint8 if self.norm == "hamming" else np.float32)
 
+    def frame_key(self) -> tuple | None:
+        """What `detect_and_compute` computes, as a hashable key: the OpenCV factory and its
+        parameters (two extractors with equal keys return the same arrays for the same image;
+        `hri.perception.describe.FrameShare`); None for a subclass with its own ``detect_and_compute``."""
+        if type(self).detect_and_compute is not OpenCvExtractor.detect_and_compute:
+            return None
+        return ("opencv", type(self).factory.__name__, tuple(sorted(self.params.items())))
+
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """See `hri.interfaces.FeatureExtractor`."""
@@ -170,6 +178,12 @@ class Rescaled:
         self.base, self.scale = base, float(scale)
         self.name, self.norm = f"{base.name}_x{scale:g}", base.norm
         self.default_template_scales = getattr(base, "default_template_scales", (1.0,))
+
+    def frame_key(self) -> tuple | None:
+        """See `OpenCvExtractor.frame_key`: the scale and the base extractor's key (None if it has none)."""
+        base = getattr(self.base, "frame_key", None)
+        key = base() if callable(base) else None
+        return None if key is None else ("rescaled", self.scale, key)
 
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None):
         """See `hri.interfaces.FeatureExtractor`."""

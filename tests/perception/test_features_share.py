@@ -1,0 +1,66 @@
+"""`FrameShare`: describers of one frame with extractors that describe frames alike compute it once."""
+
+import numpy as np
+import pytest
+
+from hri.errors import InputError
+from hri.perception.asift import Asift
+from hri.perception.describe import FrameShare, make_describer
+from hri.perception.features import Kaze, Rescaled, Sift
+
+
+class Counting(Sift):
+    """SIFT that counts its frame descriptions (its own detect_and_compute: no frame_key)."""
+
+    calls = 0
+
+    def detect_and_compute(self, gray, mask=None):
+        Counting.calls += 1
+        return super().detect_and_compute(gray, mask)
+
+
+def test_frame_keys_name_exactly_what_a_frame_costs():
+    assert Asift().frame_key() == Sift().frame_key()  # asift describes frames with its base SIFT
+    assert Asift(contrastThreshold=0.03).frame_key() == Sift(contrastThreshold=0.03).frame_key() != Sift().frame_key()
+    assert Asift(base="orb").frame_key() != Sift().frame_key()
+    assert Kaze(nOctaves=3).frame_key() != Kaze().frame_key()
+    assert Rescaled(Sift(), 0.5).frame_key() not in (Sift().frame_key(), Rescaled(Sift(), 0.6).frame_key())
+    assert Counting().frame_key() is None and Asift(base=Counting()).frame_key() is None
+
+
+def test_sift_and_asift_share_a_frame_and_get_the_same_features(astronaut):
+    share = FrameShare()
+    sift, asift = (make_describer(d, frame_share=share) for d in ("sift", "asift"))
+    gray = astronaut.gray
+    alone = make_describer("asift").describe(gray)
+    first, second = sift.describe(gray), asift.describe(gray)
+    for f in (first, second):
+        np.testing.assert_array_equal(f.xy, alone.xy)
+        np.testing.assert_array_equal(f.descriptors, alone.descriptors)
+    assert first.descriptors is not second.descriptors  # each describer gets its own arrays
+    wall, cpu = share.reused_s()  # the asift call was served: what SIFT's description cost
+    assert wall > 0 and cpu >= 0 and share.reused_s() == (0.0, 0.0)
+
+
+def test_a_new_frame_a_mask_or_another_configuration_is_described_again(astronaut):
+    share = FrameShare()
+    base = Counting()
+    one, two = (make_describer(Asift(base=base), frame_share=share) for _ in range(2))
+    one.describe(astronaut.gray)
+    two.describe(astronaut.gray)
+    assert Counting.calls == 2  # no frame_key: never shared
+    sift, few = make_describer("sift", frame_share=share), make_describer("sift", nfeatures=20, frame_share=share)
+    gray = astronaut.gray.copy()
+    n = len(sift.describe(gray))
+    assert len(few.describe(gray)) == 20 < n  # another configuration
+    gray[:40] = 0
+    assert len(sift.describe(gray)) != n  # another frame, same array object
+    mask = np.zeros_like(gray)
+    mask[100:300, 100:300] = 255
+    masked = sift.describe(gray, mask)
+    assert len(masked) < n and (masked.xy >= 99).all() and (masked.xy <= 301).all()
+
+
+def test_frame_share_must_be_a_frame_share():
+    with pytest.raises(InputError, match="frame_share must be a FrameShare"):
+        make_describer("sift", frame_share={})
