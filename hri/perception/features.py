@@ -98,7 +98,8 @@ class OpenCvExtractor:
         `hri.perception.describe.FrameShare`); None for a subclass with its own ``detect_and_compute``."""
         if type(self).detect_and_compute is not OpenCvExtractor.detect_and_compute:
             return None
-        return ("opencv", type(self).factory.__name__, tuple(sorted(self.params.items())))
+        factory = type(self).factory
+        return ("opencv", factory.__module__, factory.__qualname__, tuple(sorted(self.params.items())))
 
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
