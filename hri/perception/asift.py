@@ -22,6 +22,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import FEATURE_EXTRACTORS
+from hri.perception.features import template_detector
 
 
 @dataclass
@@ -66,6 +67,11 @@ class Asift:
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None):
         """Frames: the base extractor's keypoints (see `hri.interfaces.FeatureExtractor`)."""
         return self.base.detect_and_compute(gray, mask)
+
+    def detect_and_compute_template(self, gray: np.ndarray, mask: np.ndarray | None = None):
+        """Template views: the base extractor's template description
+        (`hri.perception.features.template_detector`)."""
+        return template_detector(self.base)(gray, mask)
 
     def frame_key(self) -> tuple | None:
         """A frame is described by the base extractor alone, so its key is the base's

@@ -16,7 +16,9 @@ A `Describer` wraps one extractor, built-in or a user's, and gives it what Algor
   edgeThreshold, AKAZE's and BRISK's pattern radius), which on a 100-150 px level loses most of
   the template, while in a frame the same face lies inside background and keeps them; only
   keypoints on the template itself are kept. An extractor with a ``template_views(gray)`` method
-  (asift) has each padded level described in each of its simulated views.
+  (asift) has each padded level described in each of its simulated views, and one with a
+  ``detect_and_compute_template`` method describes templates with it (kaze: a deeper scale space
+  than on frames, `hri.perception.features.Kaze`).
 
 Every array an extractor returns is checked once per call (shapes, dtypes, one descriptor width):
 a plugin that breaks the protocol gets one InputError line naming it and what is wrong.
@@ -36,7 +38,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import FEATURE_EXTRACTORS, FeatureExtractor
-from hri.perception.features import SURF_MESSAGE, Features
+from hri.perception.features import SURF_MESSAGE, Features, template_detector
 
 DESCRIBER_PARAMS = ("template_max_side", "template_scales", "template_pad_px", "frame_share")
 """The `Describer`'s own parameters; every other one goes to the extractor."""
@@ -158,10 +160,10 @@ class Describer:
         parts = []
         for v, view in enumerate(views or [None]):
             if view is None:
-                points, descriptors = self._detect(padded, None)
+                points, descriptors = self._detect(padded, None, template=True)
                 xy, tilt = points.astype(np.float64), 1.0
             else:
-                points, descriptors = self._detect(view.image, view.mask)
+                points, descriptors = self._detect(view.image, view.mask, template=True)
                 xy, tilt = points.astype(np.float64) @ view.A_inv[:, :2].T + view.A_inv[:, 2], view.tilt
             xy -= pad
             keep = (xy[:, 0] >= -0.5) & (xy[:, 1] >= -0.5) & (xy[:, 0] <= w - 0.5) & (xy[:, 1] <= h - 0.5)
@@ -169,9 +171,10 @@ class Describer:
                                   np.full(int(keep.sum()), level / tilt), np.full(int(keep.sum()), v)))
         return parts
 
-    def _detect(self, gray: np.ndarray, mask: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-        """(points (N, 2) float32, descriptors (N, D)) from the extractor, checked."""
-        out = self.extractor.detect_and_compute(gray, mask)
+    def _detect(self, gray: np.ndarray, mask: np.ndarray | None, template: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(points (N, 2) float32, descriptors (N, D)) from the extractor, checked; ``template``:
+        with its template description (`hri.perception.features.template_detector`)."""
+        out = (template_detector(self.extractor) if template else self.extractor.detect_and_compute)(gray, mask)
         if not isinstance(out, tuple) or len(out) != 3:
             raise InputError(f"{self.label}: detect_and_compute must return a tuple (points, sizes, descriptors), "
                              f"got {type(out).__name__}")

@@ -68,43 +68,61 @@ class Features:
 
 class OpenCvExtractor:
     """One OpenCV Feature2D detector/descriptor pair; subclasses set ``name``, ``norm``,
-    ``defaults`` (constructor parameters), ``factory`` and ``default_template_scales``.
+    ``defaults`` (constructor parameters), ``factory`` and ``default_template_scales``, and may set
+    ``frame_defaults``: OpenCV parameters that frames take a value of their own for, given as
+    ``frame_<name>`` (None: the template's value; kaze's ``frame_nOctaves``).
 
-    ``opencv`` is the OpenCV object (its ``detectAndCompute`` is what the benchmark compares with).
+    ``opencv`` is the OpenCV object that describes frames (`detect_and_compute`; its
+    ``detectAndCompute`` is what the benchmark compares with), ``opencv_template`` the one that
+    describes templates (`detect_and_compute_template`; the same object unless a frame parameter
+    differs).
     """
 
     name: str
     norm: str
     defaults: dict
+    frame_defaults: dict = {}
     factory = None
     default_template_scales: tuple[float, ...] = (1.0,)
 
     def __init__(self, **params) -> None:
-        unknown = set(params) - set(self.defaults)
+        own = {f"frame_{k}": v for k, v in self.frame_defaults.items()}
+        unknown = set(params) - set(self.defaults) - set(own)
         if unknown:
-            raise InputError(
-                f"descriptor {self.name!r}: unknown parameter(s) {sorted(unknown)}; known: {sorted(self.defaults)}"
-            )
-        self.params = {**self.defaults, **params}
+            raise InputError(f"descriptor {self.name!r}: unknown parameter(s) {sorted(unknown)}; "
+                             f"known: {sorted({*self.defaults, *own})}")
+        self.params = {**self.defaults, **own, **params}
+        template = {k: self.params[k] for k in self.defaults}
+        self._frame_params = {**template, **{k: self.params[f"frame_{k}"] for k in self.frame_defaults
+                                              if self.params[f"frame_{k}"] is not None}}
         try:
-            self.opencv = type(self).factory(**self.params)
+            self.opencv = type(self).factory(**self._frame_params)
+            self.opencv_template = self.opencv if self._frame_params == template else type(self).factory(**template)
         except (cv2.error, TypeError) as err:
             raise InputError(f"descriptor {self.name!r}: invalid parameters {params}: {err}") from None
         self._empty = np.zeros((0, int(self.opencv.descriptorSize())), np.uint8 if self.norm == "hamming" else np.float32)
 
     def frame_key(self) -> tuple | None:
-        """What `detect_and_compute` computes, as a hashable key: the OpenCV factory and its
+        """What `detect_and_compute` computes, as a hashable key: the OpenCV factory and the frame's
         parameters (two extractors with equal keys return the same arrays for the same image;
         `hri.perception.describe.FrameShare`); None for a subclass with its own ``detect_and_compute``."""
         if type(self).detect_and_compute is not OpenCvExtractor.detect_and_compute:
             return None
         factory = type(self).factory
-        return ("opencv", factory.__module__, factory.__qualname__, tuple(sorted(self.params.items())))
+        return ("opencv", factory.__module__, factory.__qualname__, tuple(sorted(self._frame_params.items())))
 
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None
                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """See `hri.interfaces.FeatureExtractor`."""
-        keypoints, descriptors = self.opencv.detectAndCompute(gray, mask)
+        """A frame's keypoints (``opencv``); see `hri.interfaces.FeatureExtractor`."""
+        return self._detect(self.opencv, gray, mask)
+
+    def detect_and_compute_template(self, gray: np.ndarray, mask: np.ndarray | None = None
+                                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A template's (its pyramid levels' and views') keypoints (``opencv_template``), as `detect_and_compute`."""
+        return self._detect(self.opencv_template, gray, mask)
+
+    def _detect(self, opencv, gray: np.ndarray, mask: np.ndarray | None):
+        keypoints, descriptors = opencv.detectAndCompute(gray, mask)
         if descriptors is None or len(keypoints) == 0:
             return np.zeros((0, 2), np.float32), np.zeros(0, np.float32), self._empty
         points = cv2.KeyPoint_convert(keypoints).reshape(-1, 2)
@@ -160,12 +178,31 @@ class Orb(OpenCvExtractor):
 
 @FEATURE_EXTRACTORS.register("kaze")
 class Kaze(OpenCvExtractor):
-    """KAZE (Alcantarilla et al. 2012): nonlinear scale space, float descriptors."""
+    """KAZE (Alcantarilla et al. 2012): nonlinear scale space, float descriptors.
+
+    OpenCV builds every level of KAZE's scale space at full resolution, and the coarsest octave
+    costs most (its diffusion steps grow with the scale), so frames use ``frame_nOctaves`` (3) and
+    templates ``nOctaves`` (4): the coarse scales a template needs come from its own 4th octave and
+    pyramid levels, while a face 100-130 px wide in the frame gains nothing from a 4th frame octave.
+    Chosen on the rotation suite, validation seeds 1 and 2 (six_objects, full grid; max yaw / pitch
+    in deg at seed 1; seed 2; median CPU per frame in jobs-1 runs on the loaded shared machine):
+    4 octaves on both 46.2 / 43.3; 45.8 / 42.9; 301 ms. 3 on frames, 4 on templates (this)
+    45.8 / 44.2; 46.7 / 42.9; 192 ms. 3 on both 45.8 / 41.7; 46.2 / 41.7; 196 ms (coffee pitch 35 ->
+    27.5 at seed 1). 3 octaves of 3 layers on both 40.8 / 40.0; 44.6 / 34.2; 149 ms."""
 
     name, norm = "kaze", "l2"
     defaults = {"threshold": 0.001, "nOctaves": 4, "nOctaveLayers": 4, "extended": False, "upright": False}
+    frame_defaults = {"nOctaves": 3}
     factory = staticmethod(cv2.KAZE_create)
     default_template_scales = (1.0, 0.5, 0.25)
+
+
+def template_detector(extractor):
+    """The function that describes templates with ``extractor``: its ``detect_and_compute_template``
+    when it has one (built-ins whose frames and templates differ, `OpenCvExtractor`), else its
+    ``detect_and_compute``."""
+    fn = getattr(extractor, "detect_and_compute_template", None)
+    return fn if callable(fn) else extractor.detect_and_compute
 
 
 class Rescaled:
@@ -188,11 +225,18 @@ class Rescaled:
 
     def detect_and_compute(self, gray: np.ndarray, mask: np.ndarray | None = None):
         """See `hri.interfaces.FeatureExtractor`."""
+        return self._rescaled(self.base.detect_and_compute, gray, mask)
+
+    def detect_and_compute_template(self, gray: np.ndarray, mask: np.ndarray | None = None):
+        """Templates: the base extractor's template description (if it has one) on the resized image."""
+        return self._rescaled(template_detector(self.base), gray, mask)
+
+    def _rescaled(self, detect, gray: np.ndarray, mask: np.ndarray | None):
         h, w = gray.shape[:2]
         size = (max(1, round(w * self.scale)), max(1, round(h * self.scale)))
         small = cv2.resize(gray, size, interpolation=cv2.INTER_AREA)
         small_mask = None if mask is None else cv2.resize(mask, size, interpolation=cv2.INTER_NEAREST)
-        points, sizes, descriptors = self.base.detect_and_compute(small, small_mask)
+        points, sizes, descriptors = detect(small, small_mask)
         sx, sy = size[0] / w, size[1] / h
         points = ((points + np.float32(0.5)) / np.array([sx, sy], np.float32) - np.float32(0.5)).astype(np.float32)
         return points, (sizes / np.float32(sx)).astype(np.float32), descriptors

@@ -1,4 +1,5 @@
-"""`FrameShare`: describers of one frame with extractors that describe frames alike compute it once."""
+"""`FrameShare`: describers of one frame with extractors that describe frames alike compute it once;
+kaze's frames and templates."""
 
 import numpy as np
 import pytest
@@ -23,7 +24,7 @@ def test_frame_keys_name_exactly_what_a_frame_costs():
     assert Asift().frame_key() == Sift().frame_key()  # asift describes frames with its base SIFT
     assert Asift(contrastThreshold=0.03).frame_key() == Sift(contrastThreshold=0.03).frame_key() != Sift().frame_key()
     assert Asift(base="orb").frame_key() != Sift().frame_key()
-    assert Kaze(nOctaves=3).frame_key() != Kaze().frame_key()
+    assert Kaze(threshold=0.002).frame_key() != Kaze().frame_key()
     assert Rescaled(Sift(), 0.5).frame_key() not in (Sift().frame_key(), Rescaled(Sift(), 0.6).frame_key())
     assert Counting().frame_key() is None and Asift(base=Counting()).frame_key() is None
 
@@ -64,3 +65,27 @@ def test_a_new_frame_a_mask_or_another_configuration_is_described_again(astronau
 def test_frame_share_must_be_a_frame_share():
     with pytest.raises(InputError, match="frame_share must be a FrameShare"):
         make_describer("sift", frame_share={})
+
+
+def test_kaze_describes_frames_with_three_octaves_and_templates_with_four(astronaut, monkeypatch):
+    monkeypatch.setenv("HRI_CACHE_DIR", "off")
+    kaze = Kaze()
+    assert (kaze.opencv.getNOctaves(), kaze.opencv_template.getNOctaves()) == (3, 4)
+    same = Kaze(frame_nOctaves=None)
+    assert same.opencv is same.opencv_template and same.opencv.getNOctaves() == 4
+    assert Kaze(nOctaves=3, frame_nOctaves=None).frame_key() == kaze.frame_key() != same.frame_key()
+    with pytest.raises(InputError, match="unknown parameter.*frame_nOctaves"):
+        Kaze(frame_octaves=3)
+    with pytest.raises(InputError, match="invalid parameters"):
+        Kaze(frame_nOctaves="three")
+    gray = astronaut.gray
+    ours = make_describer("kaze", template_max_side=192)
+    four = make_describer(Kaze(frame_nOctaves=None), template_max_side=192)
+    three = make_describer(Kaze(nOctaves=3, frame_nOctaves=None), template_max_side=192)
+    np.testing.assert_array_equal(ours.describe_template(gray).descriptors, four.describe_template(gray).descriptors)
+    np.testing.assert_array_equal(ours.describe(gray).descriptors, three.describe(gray).descriptors)
+    assert len(ours.describe(gray)) != len(four.describe(gray))
+    # asift over kaze describes its template views with kaze's template side too
+    views = make_describer("asift", base=Kaze(), tilts=(1.0,), template_max_side=192).describe_template(gray)
+    np.testing.assert_array_equal(views.descriptors, make_describer(Kaze(frame_nOctaves=None), template_max_side=192,
+                                                                    template_scales=(1.0,)).describe_template(gray).descriptors)
