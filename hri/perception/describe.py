@@ -31,14 +31,20 @@ several detectors run on one frame, as in the rotation suite, pay for it once.
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import os
+import tempfile
 import time
+from pathlib import Path
 
 import cv2
 import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import FEATURE_EXTRACTORS, FeatureExtractor
-from hri.perception.features import SURF_MESSAGE, Features, template_detector
+from hri.perception.asift import Asift
+from hri.perception.features import SURF_MESSAGE, Akaze, Brisk, Features, Kaze, Orb, Rescaled, Sift, template_detector
 
 DESCRIBER_PARAMS = ("template_max_side", "template_scales", "template_pad_px", "frame_share")
 """The `Describer`'s own parameters; every other one goes to the extractor."""
@@ -135,7 +141,11 @@ class Describer:
         return Features(points.astype(np.float64), descriptors, self.binary)
 
     def describe_template(self, gray: np.ndarray) -> Features:
-        """Features of a template over the scale pyramid (and views), positions in full-size template pixels."""
+        """Features of a template over the scale pyramid (and views), positions in full-size template
+        pixels; for a built-in extractor kept in the on-disk cache (`TemplateCache`)."""
+        return _TEMPLATE_CACHE.features(self, gray, self._describe_template)
+
+    def _describe_template(self, gray: np.ndarray) -> Features:
         small, scale = _limit_size(gray, self.template_max_side)
         parts = []
         for img, s in _pyramid(small, self.template_scales):
@@ -197,6 +207,82 @@ class Describer:
             elif descriptors.shape[1] != self._dim:
                 raise InputError(f"{self.label}: descriptors are {descriptors.shape[1]} wide, earlier ones {self._dim}")
         return points, np.ascontiguousarray(descriptors)
+
+
+class TemplateCache:
+    """Template `Features` on disk (``<cache dir>/template-features/<key>.npz``, the directory and
+    ``HRI_CACHE_DIR=off`` of `hri.verbal.cache`): every worker of every suite describes the same
+    templates, asift's six in 3-4 s. Only for the built-in extractors (`CACHED_EXTRACTORS`, whose
+    parameters, asift's views and a rescale name the configuration completely); the key is the sha256 of
+    that configuration, the describer's own parameters, the template's pixels, the OpenCV and
+    numpy versions and the bytes of the code that describes (features.py, asift.py, describe.py),
+    so an edited extractor never reads an old entry. Arrays only (``allow_pickle=False``), written
+    atomically; an unreadable entry is described again and replaced. A cold and a warm cache give
+    the same arrays."""
+
+    def features(self, describer: Describer, gray: np.ndarray, describe) -> Features:
+        path = self._path(describer, gray)
+        if path is None:
+            return describe(gray)
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                return Features(z["xy"], z["descriptors"], describer.binary, z["level"], z["view"])
+        except (OSError, ValueError, KeyError):
+            pass
+        out = describe(gray)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".npz")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                np.savez(f, xy=out.xy, descriptors=out.descriptors, level=out.level, view=out.view)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        return out
+
+    @staticmethod
+    def _path(describer: Describer, gray: np.ndarray) -> Path | None:
+        from hri.verbal import cache
+
+        root = cache.directory()
+        extractor = describer.extractor
+        if root is None or type(extractor) not in CACHED_EXTRACTORS:
+            return None
+        config = _configuration(extractor)
+        if config is None:  # a base extractor of the user's
+            return None
+        gray = np.ascontiguousarray(gray)
+        inputs = {"extractor": repr(config), "max_side": describer.template_max_side,
+                  "scales": describer.template_scales, "pad": describer.template_pad_px,
+                  "image": [list(gray.shape), str(gray.dtype), hashlib.sha256(gray.tobytes()).hexdigest()],
+                  "cv2": cv2.__version__, "numpy": np.__version__, "code": _code_digest()}
+        return root / "template-features" / f"{cache.key('template-features', inputs)}.npz"
+
+
+def _configuration(extractor):
+    """Everything a built-in extractor's template description depends on, or None (a user's base)."""
+    if type(extractor) in (Sift, Akaze, Brisk, Orb, Kaze):
+        return type(extractor).__name__, tuple(sorted(extractor.params.items()))
+    if type(extractor) in (Rescaled, Asift):
+        base = _configuration(extractor.base)
+        extra = extractor.scale if isinstance(extractor, Rescaled) else tuple(extractor.views())
+        return None if base is None else (type(extractor).__name__, extra, base)
+    return None
+
+
+CACHED_EXTRACTORS = (Sift, Akaze, Brisk, Orb, Kaze, Asift, Rescaled)
+"""Extractors whose template features `TemplateCache` keeps (exactly these classes, not subclasses)."""
+
+_TEMPLATE_CACHE = TemplateCache()
+
+
+@functools.lru_cache(maxsize=1)
+def _code_digest() -> str:
+    from hri.verbal import cache
+
+    here = Path(__file__).parent
+    return cache.file_digest(here / "features.py", here / "asift.py", here / "describe.py")
 
 
 def make_describer(spec="sift", **params) -> Describer:

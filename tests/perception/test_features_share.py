@@ -1,5 +1,5 @@
 """`FrameShare`: describers of one frame with extractors that describe frames alike compute it once;
-kaze's frames and templates."""
+`TemplateCache`: template features on disk."""
 
 import numpy as np
 import pytest
@@ -65,6 +65,38 @@ def test_a_new_frame_a_mask_or_another_configuration_is_described_again(astronau
 def test_frame_share_must_be_a_frame_share():
     with pytest.raises(InputError, match="frame_share must be a FrameShare"):
         make_describer("sift", frame_share={})
+
+
+def test_template_features_come_back_from_the_disk_cache_bit_for_bit(astronaut, tmp_path, monkeypatch):
+    from hri.perception import describe
+
+    monkeypatch.setenv("HRI_CACHE_DIR", "off")
+    fresh = make_describer("asift", tilts=(1.0, 2.0), template_max_side=128).describe_template(astronaut.gray)
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
+    calls = []
+    real = describe.Describer._describe_template
+    monkeypatch.setattr(describe.Describer, "_describe_template", lambda self, g: calls.append(1) or real(self, g))
+    cold, warm = (make_describer("asift", tilts=(1.0, 2.0), template_max_side=128).describe_template(astronaut.gray)
+                  for _ in range(2))
+    assert len(calls) == 1 and len(list((tmp_path / "template-features").glob("*.npz"))) == 1
+    for f in ("xy", "descriptors", "level", "view"):
+        for got in (cold, warm):
+            assert getattr(got, f).dtype == getattr(fresh, f).dtype
+            np.testing.assert_array_equal(getattr(got, f), getattr(fresh, f))
+    make_describer("asift", tilts=(1.0, 2.0), template_max_side=160).describe_template(astronaut.gray)
+    make_describer("asift", tilts=(1.0, 2.0), template_max_side=128).describe_template(astronaut.gray[::-1].copy())
+    assert len(calls) == 3  # another describer parameter, another image: new entries
+    for path in (tmp_path / "template-features").glob("*.npz"):
+        path.write_bytes(b"broken")
+    again = make_describer("asift", tilts=(1.0, 2.0), template_max_side=128).describe_template(astronaut.gray)
+    assert len(calls) == 4 and np.array_equal(again.descriptors, fresh.descriptors)
+
+
+def test_a_users_extractor_is_never_cached(astronaut, tmp_path, monkeypatch):
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
+    make_describer(Counting()).describe_template(astronaut.gray)
+    make_describer(Asift(base=Counting(), tilts=(1.0,))).describe_template(astronaut.gray)
+    assert not (tmp_path / "template-features").exists()
 
 
 def test_kaze_describes_frames_with_three_octaves_and_templates_with_four(astronaut, monkeypatch):
