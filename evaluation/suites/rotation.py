@@ -42,7 +42,7 @@ from hri.errors import InputError
 from hri.interfaces import call_pose_estimator
 from sim.world import World
 
-DESCRIPTORS = ("sift", "akaze", "brisk", "orb", "kaze", "asift")
+DESCRIPTORS = ("sift", "akaze", "brisk", "orb", "kaze", "asift", "sift_depth")  # sift_depth: a detection mode (issue 19, item 2), beside SIFT in one run
 QUICK_DESCRIPTORS = ("sift", "brisk")
 POSE_METHODS = ("paper", "ippe", "depth_plane")
 ANGLES = tuple(range(0, 90, 5))
