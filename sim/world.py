@@ -333,8 +333,7 @@ class World:
         T_cam_world = np.linalg.inv(T_world_cam)
         if not depth_and_masks:
             self._start_colour_pass(colour)
-            rng = np.random.default_rng(seed)
-            rgb_noise = self._rgb_noise(colour, rng) if noise else None
+            rgb_noise = self._rgb_noise(colour, np.random.default_rng(seed)) if noise else None
             truths = {obj.name: self._truth(obj, T_cam_world, None) for obj in self.scene.objects}
             return Frame(rgb=self._finish_colour_pass(colour, rgb_noise), depth=None, masks={}, K=self.K.copy(),
                          T_world_cam=T_world_cam, objects=truths, profile=self.sensor.name, seed=seed)

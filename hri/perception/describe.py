@@ -212,9 +212,9 @@ class Describer:
 class TemplateCache:
     """Template `Features` on disk (``<cache dir>/template-features/<key>.npz``, the directory and
     ``HRI_CACHE_DIR=off`` of `hri.verbal.cache`): every worker of every suite describes the same
-    templates, asift's six in 3-4 s. Only for the built-in extractors (`CACHED_EXTRACTORS`, whose
-    parameters, asift's views and a rescale name the configuration completely); the key is the sha256 of
-    that configuration, the describer's own parameters, the template's pixels, the OpenCV and
+    templates, asift's six in 3-4 s. Only for the built-in extractors, exactly their classes
+    (`_configuration`: their parameters, asift's views and a rescale name the configuration
+    completely); the key is the sha256 of that configuration, the describer's own parameters, the template's pixels, the OpenCV and
     numpy versions and the bytes of the code that describes (features.py, asift.py, describe.py),
     so an edited extractor never reads an old entry. Arrays only (``allow_pickle=False``), written
     atomically; an unreadable entry is described again and replaced. A cold and a warm cache give
@@ -246,11 +246,8 @@ class TemplateCache:
         from hri.verbal import cache
 
         root = cache.directory()
-        extractor = describer.extractor
-        if root is None or type(extractor) not in CACHED_EXTRACTORS:
-            return None
-        config = _configuration(extractor)
-        if config is None:  # a base extractor of the user's
+        config = None if root is None else _configuration(describer.extractor)
+        if config is None:  # no cache, or not (only) built-in extractors
             return None
         gray = np.ascontiguousarray(gray)
         inputs = {"extractor": repr(config), "max_side": describer.template_max_side,
@@ -261,7 +258,8 @@ class TemplateCache:
 
 
 def _configuration(extractor):
-    """Everything a built-in extractor's template description depends on, or None (a user's base)."""
+    """Everything a built-in extractor's template description depends on, or None (any other
+    extractor, a subclass or a built-in wrapper over a user's base)."""
     if type(extractor) in (Sift, Akaze, Brisk, Orb, Kaze):
         return type(extractor).__name__, tuple(sorted(extractor.params.items()))
     if type(extractor) in (Rescaled, Asift):
@@ -270,9 +268,6 @@ def _configuration(extractor):
         return None if base is None else (type(extractor).__name__, extra, base)
     return None
 
-
-CACHED_EXTRACTORS = (Sift, Akaze, Brisk, Orb, Kaze, Asift, Rescaled)
-"""Extractors whose template features `TemplateCache` keeps (exactly these classes, not subclasses)."""
 
 _TEMPLATE_CACHE = TemplateCache()
 

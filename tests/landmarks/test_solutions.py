@@ -8,6 +8,12 @@ import pytest
 pytest.importorskip("mediapipe")
 
 
+def _run_python(code: str) -> None:
+    """Run ``code`` in a fresh interpreter (nothing imported yet); it must print ok at the end."""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip().endswith("ok"), out.stderr[-2000:]
+
+
 def test_building_both_landmarkers_does_not_import_matplotlib_and_pyplot_still_works():
     code = (
         "import sys\n"
@@ -22,8 +28,7 @@ def test_building_both_landmarkers_does_not_import_matplotlib_and_pyplot_still_w
         "assert type(plt).__name__ == 'module' and matplotlib.pyplot is plt and drawing_utils.plt.figure is plt.figure\n"
         "print('ok')\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0 and out.stdout.strip().endswith("ok"), out.stderr[-2000:]
+    _run_python(code)
 
 
 def test_matplotlib_imported_first_is_left_alone():
@@ -35,5 +40,4 @@ def test_matplotlib_imported_first_is_left_alone():
         "assert drawing_utils.plt is plt\n"
         "print('ok')\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0 and out.stdout.strip().endswith("ok"), out.stderr[-2000:]
+    _run_python(code)
