@@ -284,6 +284,9 @@ def test_the_next_suite_starts_while_the_last_group_of_one_finishes(tmp_path, mo
     work = [Work(name, TINY_REF, g) for name in ("a", "b") for g in runner._groups(TINY.cases(options))]
     pool = LocalExecutor(2)
     try:
+        for _ in range(10):  # both workers spawned and ready first: one that starts late takes no group of a
+            if len({r.worker for _, r in pool.run(work[:4], options)}) == 2:
+                break
         results = list(pool.run(work, options))
     finally:
         pool.close()
