@@ -45,7 +45,7 @@ def run_pointing(case: dict, ctx) -> dict:
     preset, hand = case["gesture"]
     person.set_arm_preset(preset, hand or "right", jitter_deg=JITTER_DEG, seed=case["seed"])
     lighting.apply(world, c, any(n in lighting.NAMES for n in case["values"]), case_lighting(case))
-    frame = world.render(seed=case["seed"], noise=True)
+    frame = world.render(seed=case["seed"], noise=True, depth_and_masks=False)  # the webcam: RGB and the ground truth
     rgb = camera.apply_image(frame.rgb, c)
     t0 = time.perf_counter()
     body, _ = find_body(rgb, ctx)  # the chosen body landmarker (evaluation.modules), MediaPipe by default
