@@ -184,6 +184,9 @@ class RotationSuite(ContextSuite):
                 s["max_out_of_plane_deg"][axis] = float(np.mean(vals)) if vals else math.nan
                 s["max_out_of_plane_sd_deg"][axis] = float(np.std(vals, ddof=1)) if len(vals) > 1 else 0.0
             s.update(_per_object(mine, _object_labels(rows)))
+            if d != "sift" and "sift" in out:
+                s["worst_object"]["margin_over_sift_deg"], s["worst_object_name"]["margin_over_sift_deg"] = \
+                    _margin_over(s["by_object"], out["sift"]["by_object"])
             rec = [r for r in mine if r["recognised"]]
             s["recognition_rate"] = len(rec) / len(mine) if mine else math.nan
             s["false_detections"] = int(sum(r["false_detections"] for r in mine))
@@ -268,6 +271,20 @@ def _per_object(rows: list[dict], labels: dict[tuple[str, str], str]) -> dict:
         worst[axis], worst_name[axis] = (values[name], name) if name is not None else (math.nan, None)
     return {"by_object": by_object, "worst_object": {"max_out_of_plane_deg": worst},
             "worst_object_name": {"max_out_of_plane_deg": worst_name}}
+
+
+def _margin_over(by_object: dict, base: dict) -> tuple[dict, dict]:
+    """({axis: smallest limit minus the base descriptor's over the objects both have}, {axis: that
+    object}) from two `by_object` tables: below 0, some object is recognised less far than by the
+    base (asift over sift must never be; issue 14). NaN and None when no object has both limits."""
+    margin, name = {}, {}
+    for axis in AXES:
+        gaps = {o: v["max_out_of_plane_deg"][axis] - base[o]["max_out_of_plane_deg"][axis]
+                for o, v in by_object.items() if o in base}
+        gaps = {o: g for o, g in gaps.items() if math.isfinite(g)}
+        o = min(gaps, key=gaps.get, default=None)
+        margin[axis], name[axis] = (gaps[o], o) if o is not None else (math.nan, None)
+    return margin, name
 
 
 def place(world, scene, name: str, axis: str, signed_angle: float) -> None:

@@ -125,6 +125,11 @@ def _per_object_table(summary: dict, descriptors: list[str]) -> list[str]:
              for d in descriptors]
     lines.append("| **worst object** | " + " | ".join(
         f"{_fmt(w['yaw'])} ({n['yaw']}) / {_fmt(w['pitch'])} ({n['pitch']})" for w, n in worst) + " |")
+    margins = [(summary[d]["worst_object"].get("margin_over_sift_deg"), summary[d]["worst_object_name"].get("margin_over_sift_deg"))
+               for d in descriptors]
+    if any(m for m, _ in margins):
+        lines.append("| **smallest margin over SIFT** | " + " | ".join(
+            "" if not m else f"{_fmt(m['yaw'])} ({n['yaw']}) / {_fmt(m['pitch'])} ({n['pitch']})" for m, n in margins) + " |")
     return lines
 
 

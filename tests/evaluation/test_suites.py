@@ -49,6 +49,20 @@ def test_rotation_summary_max_angle_mean_sd_and_45_deg_filter():
     assert s["worst_object_name"]["max_out_of_plane_deg"] == {"yaw": "a", "pitch": "a"}
 
 
+def test_rotation_summary_margin_over_sift_names_the_object_another_descriptor_loses():
+    rows = []
+    limits = {("sift", "a"): 40, ("sift", "b"): 30, ("asift", "a"): 35, ("asift", "b"): 50}
+    for (d, obj), lim in limits.items():
+        for sign in (1, -1):
+            for angle in range(0, 90, 5):
+                rows.append(synthetic_row(obj, "yaw", sign, angle, angle <= lim, descriptor=d))
+                rows.append(synthetic_row(obj, "pitch", sign, angle, angle <= 20, descriptor=d))
+    s = ROTATION.summarize(rows, SuiteOptions())
+    assert "margin_over_sift_deg" not in s["sift"]["worst_object"]
+    assert s["asift"]["worst_object"]["margin_over_sift_deg"] == {"yaw": -5.0, "pitch": 0.0}
+    assert s["asift"]["worst_object_name"]["margin_over_sift_deg"] == {"yaw": "a", "pitch": "a"}
+
+
 def test_unknown_or_patented_descriptor_is_an_input_error():
     with pytest.raises(InputError, match="patented"):
         ROTATION.cases(SuiteOptions(descriptors=("surf",)))
