@@ -138,22 +138,44 @@ def _ray_grids(h: int, w: int, fx: float, fy: float, cx: float, cy: float):
 # 1.5e-5 in cos, changes sigma by < 0.01 % below 80 deg.
 COS_STEPS = 65535
 _THETA = np.arccos(np.linspace(0.0, 1.0, COS_STEPS + 1))
-_AXIAL_ANGLE_TERM = axial_angle_term(_THETA).astype(np.float32)
+_AXIAL_ANGLE_TERM = (0.0001 * axial_angle_term(_THETA)).astype(np.float32)  # with its factor 0.0001 m
 _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 
 # Implementation notes (issue 19): element-wise work goes through OpenCV (about half numpy's time
 # on 640x480 float32, numpy being slowest on the strided interior views), fused where OpenCV has
-# the operation (magnitude, scaleAdd, a division straight into uint16 with rounding and
-# saturation); table look-ups use np.take(mode="clip") (no per-index bounds check: ~0.6x the
-# default "raise"; every index is in range by construction). The lateral jitter's discontinuity
-# test and the axial sigma keep their float32 operations (OpenCV multiplies by a scalar through
-# float64): the pixels the test selects set how many samples are drawn before the axial noise's.
+# the operation (scaleAdd, accumulateProduct, a division straight into uint16 with rounding and
+# saturation). Only operations whose rounding does not depend on where an element falls in memory:
+# scaleAdd and accumulateProduct round once (a fused multiply-add) everywhere; magnitude rounds
+# differently at some elements with the array's alignment (1 in 10^6 pixels of `incidence_index`
+# then changed by one step from one process to the next: the heap's state chose the index) and
+# addWeighted in its tail. So a seed gives the same frame in every process, and the sparse and
+# the dense path of `axial_noise` agree bit for bit. Table look-ups use np.take(mode="wrap"): every index is in range
+# by construction, so it is the plain gather, and numpy's wrap loop is its fastest (0.8x "clip",
+# 0.6x the default "raise" for 640x480 uint16 indices into 65536 entries). The lateral jitter's
+# discontinuity test keeps its float32 numpy operations (OpenCV multiplies by a scalar through
+# float64): the pixels it selects set how many samples are drawn before the axial noise's.
 
 
-def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
+def neighbour_differences(depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """z(u+1) - z(u-1) and z(v+1) - z(v-1) per pixel of a depth image (H, W), float32 (H, W): twice
+    the central-difference slopes; on the image border the pixel itself stands for its missing
+    neighbour (one-sided differences). NaN next to a missing reading."""
+    import cv2
+
+    z = depth.astype(np.float32, copy=False)
+    du, dv = np.empty_like(z), np.empty_like(z)
+    cv2.subtract(z[:, 2:], z[:, :-2], dst=du[:, 1:-1])
+    du[:, 0], du[:, -1] = z[:, 1] - z[:, 0], z[:, -1] - z[:, -2]
+    cv2.subtract(z[2:], z[:-2], dst=dv[1:-1])
+    dv[0], dv[-1] = z[1] - z[0], z[-1] - z[-2]
+    return du, dv
+
+
+def incidence_index(depth: np.ndarray, K: np.ndarray, differences: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """rint(65535 cos theta) (uint16, (H, W)) of the angle theta between the surface normal and the
     viewing ray, from a noise-free depth image (H, W) in metres (NaN = nothing); pixels on the
-    image border or next to a missing reading get 0 (theta = 90 deg).
+    image border or next to a missing reading get 0 (theta = 90 deg). ``differences``: the
+    image's `neighbour_differences`, if the caller has them.
 
     With rays r = (a, b, 1), a = (u - cx) / f, b = (v - cy) / f, and central differences z_u,
     z_v (per pixel), the normal of the back-projected surface is n = (-z_u, -z_v, a z_u + b z_v
@@ -166,10 +188,14 @@ def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
     a, b, scale = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
     z = depth.astype(np.float32, copy=False)
     zi = z[1:-1, 1:-1]
-    zu = cv2.subtract(z[1:-1, 2:], z[1:-1, :-2])
-    zv = cv2.subtract(z[2:, 1:-1], z[:-2, 1:-1])
-    nz = cv2.scaleAdd(zi, 2.0 / K[0, 0], cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)))
-    norm = cv2.magnitude(cv2.magnitude(zu, zv), nz)
+    zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
+    nz = cv2.multiply(a, zu)
+    cv2.accumulateProduct(b, zv, nz)
+    cv2.scaleAdd(zi, 2.0 / K[0, 0], nz, dst=nz)
+    norm = cv2.multiply(zu, zu)  # |n|^2 by fused multiply-adds, then |n|
+    cv2.accumulateProduct(zv, zv, norm)
+    cv2.accumulateProduct(nz, nz, norm)
+    cv2.sqrt(norm, dst=norm)
     out = np.zeros((h, w), np.uint16)
     # rint(COS_STEPS cos theta), saturated to 0..COS_STEPS; NaN (no reading) -> 0
     cv2.divide(cv2.multiply(zi, scale), norm, dst=out[1:-1, 1:-1], dtype=cv2.CV_16U)
@@ -191,43 +217,50 @@ def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gene
     return depth, cos_index
 
 
-def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> None:
-    """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16."""
+def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator,
+                    differences: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+    """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16;
+    ``differences``: the `neighbour_differences` of ``depth`` as it comes in, if the caller has them."""
     import cv2
 
     h, w = depth.shape
-    # Missing readings as 1e6 m: a jump from any reading, none between two missing ones.
-    z = cv2.patchNaNs(depth.copy(), 1e6)
-    threshold = z * np.float32(0.02)
+    threshold = depth * np.float32(0.02)
     threshold += np.float32(0.01)
+    ju = cv2.compare(cv2.absdiff(depth[:, 1:], depth[:, :-1]), threshold[:, 1:], cv2.CMP_GT)  # NaN: no
+    jv = cv2.compare(cv2.absdiff(depth[1:], depth[:-1]), threshold[1:], cv2.CMP_GT)
+    missing = cv2.compare(depth, depth, cv2.CMP_NE)  # 255 at NaN
+    if cv2.countNonZero(missing):  # a jump between a reading and none, none between two missing ones
+        cv2.bitwise_or(ju, cv2.bitwise_xor(missing[:, 1:], missing[:, :-1]), dst=ju)
+        cv2.bitwise_or(jv, cv2.bitwise_xor(missing[1:], missing[:-1]), dst=jv)
     jump = np.zeros((h, w), np.uint8)
-    ju = cv2.compare(cv2.absdiff(z[:, 1:], z[:, :-1]), threshold[:, 1:], cv2.CMP_GT)
-    jv = cv2.compare(cv2.absdiff(z[1:], z[:-1]), threshold[1:], cv2.CMP_GT)
     for both, pairs in ((jump[:, 1:], ju), (jump[:, :-1], ju), (jump[1:], jv), (jump[:-1], jv)):
         cv2.bitwise_or(both, pairs, dst=both)  # both pixels of a pair
     near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
     at = np.flatnonzero(near.view(bool))  # row-major, the order the draws below pair with
     if len(at) == 0:
         return
-    vs, us = np.divmod(at, w)
-    flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
-    sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at), mode="clip")
-    # du, dv: N(0, 1) through `_NORMAL_TABLE` of two draws of n uniform uint16 each, made as one: a
-    # draw of odd n leaves the second half of its last 32-bit word unused
     n, half = len(at), len(at) + len(at) % 2
-    normal = np.take(_NORMAL_TABLE, uniform_uint16(rng, 2 * half), mode="clip")
-    du = np.rint(sigma * normal[:n]).astype(np.int64)
-    dv = np.rint(sigma * normal[half:half + n]).astype(np.int64)
-    source_at = np.clip(vs + dv, 0, h - 1) * w + np.clip(us + du, 0, w - 1)
-    own, source = np.take(flat_depth, at), np.take(flat_depth, source_at)
-    # central differences, one-sided at the image border
-    gu = (np.take(flat_depth, at + (us < w - 1)) - np.take(flat_depth, at - (us > 0))) * 0.5
-    gv = (np.take(flat_depth, at + w * (vs < h - 1)) - np.take(flat_depth, at - w * (vs > 0))) * 0.5
+    flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
+    sigma = _LATERAL_SIGMA.take(flat_cos.take(at, mode="wrap"), mode="wrap")
+    # (du, dv): N(0, 1) through `_NORMAL_TABLE` of two draws of n uniform uint16 each, made as one
+    # (a draw of odd n leaves the second half of its last 32-bit word unused), times sigma_L
+    normal = _NORMAL_TABLE.take(uniform_uint16(rng, 2 * half), mode="wrap").reshape(2, half)[:, :n]
+    step = np.rint(normal * sigma).astype(np.int64)
+    du, dv = step
+    source_uv = np.empty((2, n), np.int64)  # (v, u) of the pixel, then of its source
+    np.divmod(at, w, out=(source_uv[0], source_uv[1]))
+    source_uv += step[::-1]
+    np.clip(source_uv, 0, [[h - 1], [w - 1]], out=source_uv)
+    source_at = source_uv[0] * w + source_uv[1]
+    own, source = flat_depth.take(at, mode="wrap"), flat_depth.take(source_at, mode="wrap")
+    # 2 dz/du, 2 dz/dv: central differences, one-sided at the image border
+    diff_u, diff_v = (d.reshape(-1).take(at, mode="wrap") for d in (differences or neighbour_differences(depth)))
+    expected = own + (diff_u * 0.5) * du + (diff_v * 0.5) * dv  # float64 (float32 times int64)
     with np.errstate(invalid="ignore"):
-        same_surface = (np.abs(source - (own + gu * du + gv * dv)) <= 0.01 + 0.02 * own) | ((du == 0) & (dv == 0))
-    take = ~same_surface
+        take = ~(np.abs(source - expected) <= 0.01 + 0.02 * own)  # NaN: across
+    take &= np.logical_or(du, dv)  # a pixel displaced by (0, 0) stays
     moved, moved_from = at[take], source_at[take]
-    moved_cos = np.take(flat_cos, moved_from)  # every read before the first write
+    moved_cos = flat_cos.take(moved_from, mode="wrap")  # every read before the first write
     flat_depth[moved] = source[take]
     flat_cos[moved] = moved_cos
 
@@ -260,20 +293,17 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
         z, angle, normal = depth.reshape(-1)[valid], cos_index.reshape(-1)[valid], normal[valid]
     else:
         z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
-    # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module docstring)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))  # OpenCV gives a 1-D array back as a column
-        cv2.multiply(sigma, np.take(_axial_angle_table(min_cos_index), angle, mode="clip"), dst=sigma)
-        quad = cv2.subtract(z, 0.4)
-        cv2.multiply(quad, quad, dst=quad)
-        quad *= np.float32(0.0019)
-        cv2.add(sigma, quad, dst=sigma)
-        sigma += np.float32(0.0012)
-        cv2.multiply(sigma, np.take(_NORMAL_TABLE, normal, mode="clip"), dst=sigma)
+    # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module
+    # docstring), the angle term with its factor 0.0001 from the table; OpenCV gives a 1-D array
+    # back as a column
+    sigma = cv2.divide(_axial_angle_table(min_cos_index).take(angle, mode="wrap"), cv2.sqrt(z))
+    sigma += np.float32(0.0012)
+    quad = cv2.subtract(z, 0.4)
+    cv2.multiply(quad, quad, dst=quad)
+    cv2.scaleAdd(quad, 0.0019, sigma, dst=sigma)
+    cv2.accumulateProduct(sigma, _NORMAL_TABLE.take(normal, mode="wrap"), z)  # z += sigma N, in place
     if sparse:
-        depth.reshape(-1)[valid] += sigma.reshape(-1)
-    else:
-        cv2.add(depth, sigma, dst=depth)
+        depth.reshape(-1)[valid] = z
     return depth
 
 
@@ -292,10 +322,11 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
     if depth.ndim != 2 or min(depth.shape) < 3:
         raise SceneError(f"apply_depth_noise: a depth image (H, W) of at least 3 x 3 pixels, got shape {depth.shape}")
     depth = depth.astype(np.float32)  # the output; the caller's image is not changed
-    cos_index = incidence_index(depth, K)
+    differences = neighbour_differences(depth)
+    cos_index = incidence_index(depth, K, differences)
     cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg))) if grazing_limit else 0
     if profile.depth_noise:
-        jitter_in_place(depth, cos_index, rng)
+        jitter_in_place(depth, cos_index, rng, differences)
         axial_noise(depth, cos_index, rng, cos_limit)  # NaN beyond the grazing limit
     if profile.disparity_quantisation:
         fb = K[0, 0] * profile.baseline_m
