@@ -12,11 +12,16 @@ of a 7.5 cm baseline.
 
 Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
 ``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
-gathered at depth edges only, element-wise work through OpenCV; the RGB noise from one byte a
-sample through a 256-entry table (`rgb_noise`). The byte table changed every frame's RGB noise
-(not its distribution) and the fused incidence arithmetic a noisy depth by one float32 step at
-~0.02 % of the pixels; `python -m sim.benchmark` prints the noise's ms per frame. `rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that
-`sim.world.World.render` draws the RGB noise while the GL driver still rasterises the image.
+gathered at depth edges only, element-wise work through OpenCV in bands of rows that stay in
+the cache (`in_bands`); the RGB noise from one byte a sample through a 256-entry table
+(`rgb_noise`). The byte table changed every frame's RGB noise (not its distribution). Rounding
+changed a noisy depth by a float32 step or two at a few pixels in 1000, twice: the fused
+incidence arithmetic (~0.02 %), then the axial sigma by fused multiply-adds and |n| without
+``cv2.magnitude`` (0.24 % of the pixels of 18 frames: the two bundled scenes and the plane at
+six poses; no reading gained or lost, the same pixels jitter; `incidence_index` one step off at
+0.17 %). ``python -m sim.benchmark`` prints the noise's ms per frame.
+`rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that `sim.world.World.render` draws
+the RGB noise while the GL driver still rasterises the image.
 """
 
 from __future__ import annotations
@@ -147,13 +152,33 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # saturation). Only operations whose rounding does not depend on where an element falls in memory:
 # scaleAdd and accumulateProduct round once (a fused multiply-add) everywhere; magnitude rounds
 # differently at some elements with the array's alignment (1 in 10^6 pixels of `incidence_index`
-# then changed by one step from one process to the next: the heap's state chose the index) and
-# addWeighted in its tail. So a seed gives the same frame in every process, and the sparse and
-# the dense path of `axial_noise` agree bit for bit. Table look-ups use np.take(mode="wrap"): every index is in range
-# by construction, so it is the plain gather, and numpy's wrap loop is its fastest (0.8x "clip",
-# 0.6x the default "raise" for 640x480 uint16 indices into 65536 entries). The lateral jitter's
+# then changed by one step from one process to the next: the heap's state chose the index),
+# addWeighted in its tail, and compare's CMP_NE is false at NaN in its vector loop, true in its
+# tail (tests/sim/test_sensor.py checks the ones used). So a seed gives the same frame in every
+# process, bands change no bit, and the sparse and the dense path of `axial_noise` agree. Table look-ups use np.take(mode="wrap"):
+# every index is in range by construction, so it is the plain gather, and numpy's wrap loop is
+# its fastest (0.8x "clip", 0.6x the default "raise" for 640x480 uint16 indices into 65536
+# entries, CPU medians of 150 on a loaded machine). The lateral jitter's
 # discontinuity test keeps its float32 numpy operations (OpenCV multiplies by a scalar through
 # float64): the pixels it selects set how many samples are drawn before the axial noise's.
+
+
+# Element-wise work on 640x480 float32 images runs in bands of rows whose temporaries stay in the
+# core's cache and are recycled by the allocator: `axial_noise` 1.46 ms a frame in one pass, 1.25
+# in 2 bands, 1.23 in 4, 1.23 in 8, 1.34 in 16 (CPU, medians of 200, single_object, a loaded
+# machine); in a process whose heap was not warmed up by other work, one pass also page-faults its
+# 1.2 MB temporaries in every call (4.3 ms, 750 faults; 0 from 4 bands on). Every operation used
+# rounds an element the same wherever it falls (above), so banding changes no bit.
+_BAND_ELEMENTS = 40_000  # ~60 rows of 640: 8 bands of 640x480 (the figures above)
+
+
+def in_bands(fn, *arrays: np.ndarray) -> None:
+    """``fn(*arrays)`` for an ``fn`` that works element by element in place: ``fn`` on successive
+    bands along axis 0 of all the arrays (the same rows of each) of about `_BAND_ELEMENTS` elements."""
+    rows = len(arrays[0])
+    step = max(1, _BAND_ELEMENTS * rows // max(arrays[0].size, 1))
+    for start in range(0, rows, step):
+        fn(*(a[start:start + step] for a in arrays))
 
 
 def neighbour_differences(depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -182,24 +207,29 @@ def incidence_index(depth: np.ndarray, K: np.ndarray, differences: tuple[np.ndar
     + z / f) and n . r = z / f, so cos(theta) = (z / f) / (|n| |r|) (square pixels); computed
     with 2 z_u, 2 z_v and 2 z / f (the factor cancels).
     """
+    h, w = depth.shape
+    z = depth.astype(np.float32, copy=False)
+    zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
+    out = np.zeros((h, w), np.uint16)
+    rows = functools.partial(_cos_index_rows, 2.0 / K[0, 0])
+    in_bands(rows, out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *_ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2])))
+    return out
+
+
+def _cos_index_rows(two_over_f: float, out, z, zu, zv, a, b, scale) -> None:
+    """`incidence_index` into ``out`` (uint16) of the interior pixels with depth ``z``, doubled
+    slopes ``zu``, ``zv`` and the `_ray_grids` ``a``, ``b``, ``scale`` (the same rows of each)."""
     import cv2
 
-    h, w = depth.shape
-    a, b, scale = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
-    z = depth.astype(np.float32, copy=False)
-    zi = z[1:-1, 1:-1]
-    zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
     nz = cv2.multiply(a, zu)
     cv2.accumulateProduct(b, zv, nz)
-    cv2.scaleAdd(zi, 2.0 / K[0, 0], nz, dst=nz)
+    cv2.scaleAdd(z, two_over_f, nz, dst=nz)
     norm = cv2.multiply(zu, zu)  # |n|^2 by fused multiply-adds, then |n|
     cv2.accumulateProduct(zv, zv, norm)
     cv2.accumulateProduct(nz, nz, norm)
     cv2.sqrt(norm, dst=norm)
-    out = np.zeros((h, w), np.uint16)
     # rint(COS_STEPS cos theta), saturated to 0..COS_STEPS; NaN (no reading) -> 0
-    cv2.divide(cv2.multiply(zi, scale), norm, dst=out[1:-1, 1:-1], dtype=cv2.CV_16U)
-    return out
+    cv2.divide(cv2.multiply(z, scale), norm, dst=out, dtype=cv2.CV_16U)
 
 
 _NEAR_KERNEL = np.ones((9, 9), np.uint8)  # pixels up to 4 px from a discontinuity jitter
@@ -221,24 +251,10 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
                     differences: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16;
     ``differences``: the `neighbour_differences` of ``depth`` as it comes in, if the caller has them."""
-    import cv2
-
-    h, w = depth.shape
-    threshold = depth * np.float32(0.02)
-    threshold += np.float32(0.01)
-    ju = cv2.compare(cv2.absdiff(depth[:, 1:], depth[:, :-1]), threshold[:, 1:], cv2.CMP_GT)  # NaN: no
-    jv = cv2.compare(cv2.absdiff(depth[1:], depth[:-1]), threshold[1:], cv2.CMP_GT)
-    missing = cv2.compare(depth, depth, cv2.CMP_NE)  # 255 at NaN
-    if cv2.countNonZero(missing):  # a jump between a reading and none, none between two missing ones
-        cv2.bitwise_or(ju, cv2.bitwise_xor(missing[:, 1:], missing[:, :-1]), dst=ju)
-        cv2.bitwise_or(jv, cv2.bitwise_xor(missing[1:], missing[:-1]), dst=jv)
-    jump = np.zeros((h, w), np.uint8)
-    for both, pairs in ((jump[:, 1:], ju), (jump[:, :-1], ju), (jump[1:], jv), (jump[:-1], jv)):
-        cv2.bitwise_or(both, pairs, dst=both)  # both pixels of a pair
-    near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
-    at = np.flatnonzero(near.view(bool))  # row-major, the order the draws below pair with
+    at = near_discontinuities(depth)  # row-major, the order the draws below pair with
     if len(at) == 0:
         return
+    h, w = depth.shape
     n, half = len(at), len(at) + len(at) % 2
     flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
     sigma = _LATERAL_SIGMA.take(flat_cos.take(at, mode="wrap"), mode="wrap")
@@ -265,6 +281,29 @@ def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gen
     flat_cos[moved] = moved_cos
 
 
+def near_discontinuities(depth: np.ndarray) -> np.ndarray:
+    """Flat indices (row-major, int64) of the pixels of a depth image (H, W) float32 up to 4 px
+    (Chebyshev) from a depth discontinuity of `lateral_jitter`: the pixels that jitter."""
+    import cv2
+
+    h, w = depth.shape
+    threshold = depth * np.float32(0.02)
+    threshold += np.float32(0.01)
+    ju = cv2.compare(cv2.absdiff(depth[:, 1:], depth[:, :-1]), threshold[:, 1:], cv2.CMP_GT)  # NaN: no
+    jv = cv2.compare(cv2.absdiff(depth[1:], depth[:-1]), threshold[1:], cv2.CMP_GT)
+    # a jump between a reading and none, none between two missing ones (CMP_EQ: CMP_NE is false at
+    # NaN in OpenCV's vector loop and true in its scalar tail)
+    reading = cv2.compare(depth, depth, cv2.CMP_EQ)  # 255 but at NaN
+    if cv2.countNonZero(reading) < depth.size:
+        cv2.bitwise_or(ju, cv2.bitwise_xor(reading[:, 1:], reading[:, :-1]), dst=ju)
+        cv2.bitwise_or(jv, cv2.bitwise_xor(reading[1:], reading[:-1]), dst=jv)
+    jump = np.zeros((h, w), np.uint8)
+    for both, pairs in ((jump[:, 1:], ju), (jump[:, :-1], ju), (jump[1:], jv), (jump[:-1], jv)):
+        cv2.bitwise_or(both, pairs, dst=both)  # both pixels of a pair
+    near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
+    return np.flatnonzero(near.view(bool))
+
+
 @functools.lru_cache(maxsize=8)
 def _axial_angle_table(min_cos_index: int) -> np.ndarray:
     """`_AXIAL_ANGLE_TERM`, NaN below ``min_cos_index``: there sigma_z, so the reading, is NaN."""
@@ -280,31 +319,38 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
     """``depth`` plus N(0, sigma_z^2) per pixel (`axial_sigma` at the incidence ``cos_index`` of
     `incidence_index`), in place; float32. One N(0, 1) sample is drawn for every pixel (the random
     stream does not depend on the scene) but only pixels with a reading are computed. Pixels whose
-    ``cos_index`` is below ``min_cos_index`` (a grazing-incidence limit) lose their reading (NaN)."""
-    import cv2
-
+    ``cos_index`` is below ``min_cos_index`` (a grazing-incidence limit) lose their reading (NaN).
+    Computed in bands of rows (`in_bands`)."""
     normal = uniform_uint16(rng, depth.size)
     finite = np.isfinite(depth)
     sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
-    if sparse:
-        valid = np.flatnonzero(finite)
-        if len(valid) == 0:
-            return depth
-        z, angle, normal = depth.reshape(-1)[valid], cos_index.reshape(-1)[valid], normal[valid]
-    else:
-        z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
+    table = _axial_angle_table(min_cos_index)
+    if not sparse:
+        in_bands(functools.partial(_add_axial_noise, table), depth, cos_index, normal.reshape(depth.shape))
+        return depth
+    valid = np.flatnonzero(finite)
+    if len(valid) == 0:
+        return depth
+    z = depth.reshape(-1)[valid]
+    in_bands(functools.partial(_add_axial_noise, table), z, cos_index.reshape(-1)[valid], normal[valid])
+    depth.reshape(-1)[valid] = z
+    return depth
+
+
+def _add_axial_noise(table: np.ndarray, z: np.ndarray, cos_index: np.ndarray, normal: np.ndarray) -> None:
+    """``z`` (float32, 1-D or 2-D) plus sigma_z times N(0, 1) of the uniform uint16 ``normal``
+    (`_NORMAL_TABLE`), in place; the angle term looked up in ``table`` (`_axial_angle_table`)."""
+    import cv2
+
     # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module
     # docstring), the angle term with its factor 0.0001 from the table; OpenCV gives a 1-D array
     # back as a column
-    sigma = cv2.divide(_axial_angle_table(min_cos_index).take(angle, mode="wrap"), cv2.sqrt(z))
+    sigma = cv2.divide(table.take(cos_index, mode="wrap"), cv2.sqrt(z))
     sigma += np.float32(0.0012)
     quad = cv2.subtract(z, 0.4)
     cv2.multiply(quad, quad, dst=quad)
     cv2.scaleAdd(quad, 0.0019, sigma, dst=sigma)
-    cv2.accumulateProduct(sigma, _NORMAL_TABLE.take(normal, mode="wrap"), z)  # z += sigma N, in place
-    if sparse:
-        depth.reshape(-1)[valid] = z
-    return depth
+    cv2.accumulateProduct(sigma, _NORMAL_TABLE.take(normal, mode="wrap"), z)  # z += sigma N
 
 
 def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, rng: np.random.Generator) -> np.ndarray:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import mujoco
 import numpy as np
@@ -263,3 +264,130 @@ def test_a_world_without_depth_still_draws_its_rgb_noise():
     sensor.apply_depth_noise(np.full(clean.rgb.shape[:2], np.nan, np.float32), world.K, world.sensor, rng)
     np.testing.assert_array_equal(noisy.rgb, sensor.apply_rgb_noise(clean.rgb, 2.0, rng))
     assert np.isnan(noisy.depth).all()
+
+
+def holed_board_depth(world: World) -> np.ndarray:
+    """The board at 1.3 m, 40 deg, with a hole, a missing column and missing pixels on the border."""
+    depth = plane_depth(world, 1.3, 40.0)
+    depth[200:230, 300:340] = np.nan
+    depth[:, 500] = np.nan
+    depth[0, 10:20] = depth[-1, 600:] = depth[50:60, 0] = np.nan
+    return depth
+
+
+def test_neighbour_differences_are_central_and_one_sided_on_the_border(kinect_plane_world):
+    z = holed_board_depth(kinect_plane_world)
+    du, dv = sensor.neighbour_differences(z)
+    right, left = np.concatenate([z[:, 1:], z[:, -1:]], axis=1), np.concatenate([z[:, :1], z[:, :-1]], axis=1)
+    down, up = np.concatenate([z[1:], z[-1:]]), np.concatenate([z[:1], z[:-1]])
+    np.testing.assert_array_equal(du, right - left)  # float32, NaN where a neighbour is missing
+    np.testing.assert_array_equal(dv, down - up)
+    assert du.dtype == dv.dtype == np.float32 and np.isnan(du[:, 499]).all() and np.isfinite(du[100:180, 100:180]).all()
+
+
+def test_near_discontinuities_are_the_pixels_within_4_px_of_a_jump(kinect_plane_world):
+    """Against the rule with missing readings as 1e6 m: a jump |z - z'| > 0.01 + 0.02 z' (float32)
+    between neighbours, both pixels of the pair, dilated by 4 px."""
+    z = holed_board_depth(kinect_plane_world)
+    z[300:310, 100:110] = np.nan  # next to the board's edge or not, two missing neighbours are no jump
+    patched = np.nan_to_num(z, nan=1e6)
+    threshold = patched * np.float32(0.02) + np.float32(0.01)
+    jump = np.zeros(z.shape, bool)
+    pairs_u = np.abs(patched[:, 1:] - patched[:, :-1]) > threshold[:, 1:]
+    pairs_v = np.abs(patched[1:] - patched[:-1]) > threshold[1:]
+    jump[:, 1:] |= pairs_u
+    jump[:, :-1] |= pairs_u
+    jump[1:] |= pairs_v
+    jump[:-1] |= pairs_v
+    expected = np.flatnonzero(ndimage.binary_dilation(jump, np.ones((9, 9), bool)))
+    at = sensor.near_discontinuities(z)
+    np.testing.assert_array_equal(at, expected)
+    assert 10_000 < len(at) < z.size / 2
+    assert len(sensor.near_discontinuities(np.full((40, 50), 2.0, np.float32))) == 0
+
+
+def _placed(values: np.ndarray, offset: int) -> np.ndarray:
+    """A copy of 1-D ``values`` starting ``offset`` elements into a fresh buffer (another alignment)."""
+    buffer = np.empty(values.size + 16, values.dtype)
+    buffer[offset:offset + values.size] = values
+    return buffer[offset:offset + values.size]
+
+
+@pytest.mark.parametrize("name", ["multiply", "divide", "subtract", "sqrt", "scaleAdd", "accumulateProduct", "absdiff",
+                                  "compare EQ", "compare GT", "divide to uint16"])
+def test_the_opencv_operations_round_an_element_the_same_anywhere(name):
+    """The noise's determinism (a seed, the same frame in every process) and its bands rest on
+    this: an element's result does not depend on its place in the array or the array's alignment
+    (not so for cv2.magnitude, nor for compare CMP_NE at NaN)."""
+    import cv2
+
+    rng = np.random.default_rng(0)
+    a, b, c = ((rng.random(5000) + 0.5) * 3).astype(np.float32), rng.standard_normal(5000).astype(np.float32), \
+        rng.random(5000).astype(np.float32)
+    a[::97] = np.nan
+
+    def accumulate(x, y, z):
+        z = z.copy()
+        cv2.accumulateProduct(x, y, z)
+        return z
+
+    op = {"multiply": lambda x, y, z: cv2.multiply(x, y), "divide": lambda x, y, z: cv2.divide(y, x),
+          "subtract": lambda x, y, z: cv2.subtract(x, 0.4), "sqrt": lambda x, y, z: cv2.sqrt(x),
+          "scaleAdd": lambda x, y, z: cv2.scaleAdd(x, 0.0019, z), "accumulateProduct": accumulate,
+          "absdiff": lambda x, y, z: cv2.absdiff(x, z), "compare EQ": lambda x, y, z: cv2.compare(x, x, cv2.CMP_EQ),
+          "compare GT": lambda x, y, z: cv2.compare(x, z, cv2.CMP_GT),
+          "divide to uint16": lambda x, y, z: cv2.divide(z * np.float32(60000), x, dtype=cv2.CV_16U)}[name]
+    whole = op(a, b, c).reshape(-1)
+    for start, length in [(0, 5000), (1, 4999), (3, 40), (7, 13), (11, 3000)]:
+        for offset in (0, 1, 2, 3, 5):
+            part = op(*(_placed(x[start:start + length], offset) for x in (a, b, c))).reshape(-1)
+            np.testing.assert_array_equal(part, whole[start:start + length])
+
+
+def test_axial_noise_is_the_model_sigma_times_the_tabled_normal(kinect_plane_world):
+    """Each pixel: z + sigma_z(z, theta) N in float64 (`axial_sigma`, theta of the pixel's index, N
+    the `_NORMAL_TABLE` entry of its uniform draw) to within float32 rounding; NaN exactly below
+    the grazing limit."""
+    clean = holed_board_depth(kinect_plane_world)
+    cos_index = sensor.incidence_index(clean, kinect_plane_world.K)
+    limit = 30_000  # 63 deg: some of the board beyond
+    noisy = sensor.axial_noise(clean.copy(), cos_index, np.random.default_rng(7), limit)
+    normal = sensor._NORMAL_TABLE[sensor.uniform_uint16(np.random.default_rng(7), clean.size)].reshape(clean.shape)
+    z = clean.astype(float)
+    expected = z + sensor.axial_sigma(z, np.arccos(cos_index / sensor.COS_STEPS)) * normal
+    steep = cos_index < limit
+    kept = np.isfinite(clean) & ~steep
+    assert kept.sum() > 100_000 and (steep & np.isfinite(clean)).sum() > 1000
+    np.testing.assert_array_equal(np.isnan(noisy), ~kept)
+    # the output's rounding (half a float32 step) plus sigma's own in float32 (measured: 1.4e-7 of sigma N)
+    error = np.abs(noisy[kept] - expected[kept])
+    assert np.all(error <= 0.5 * np.spacing(noisy[kept]) + 1e-6 * np.abs(expected[kept] - z[kept]))
+
+
+def test_bands_change_no_bit(kinect_plane_world, monkeypatch):
+    """The noise in bands of rows (`in_bands`) equals it in one pass, dense and sparse."""
+    K = kinect_plane_world.K
+    dense = plane_depth(kinect_plane_world, 1.3, 40.0)
+    sparse = dense.copy()
+    sparse[:, 100:600] = np.nan  # 78 % missing: the sparse path of the axial noise
+    banded = [sensor.apply_depth_noise(d, K, KINECT, np.random.default_rng(3)) for d in (dense, sparse)]
+    monkeypatch.setattr(sensor, "_BAND_ELEMENTS", 10**9)
+    whole = [sensor.apply_depth_noise(d, K, KINECT, np.random.default_rng(3)) for d in (dense, sparse)]
+    for a, b in zip(banded, whole):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("shape", [(480, 640), (100_003,), (3, 3), (0, 4)])
+def test_in_bands_visits_every_row_once(shape):
+    visits, other = np.zeros(shape, np.int32), np.arange(math.prod(shape)).reshape(shape)
+    seen = []
+
+    def count(a, b):
+        a += 1
+        seen.append(int(b.reshape(-1)[0]) if b.size else None)
+
+    sensor.in_bands(count, visits, other)
+    assert (visits == 1).all()
+    rows = shape[0]
+    expected_bands = -(-rows // max(1, sensor._BAND_ELEMENTS * rows // max(math.prod(shape), 1))) if rows else 0
+    assert len(seen) == expected_bands and (math.prod(shape) < 2 * sensor._BAND_ELEMENTS or len(seen) > 1)
