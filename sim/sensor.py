@@ -155,12 +155,12 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # then changed by one step from one process to the next: the heap's state chose the index),
 # addWeighted in its tail, and compare's CMP_NE is false at NaN in its vector loop, true in its
 # tail (tests/sim/test_sensor.py checks the ones used). So a seed gives the same frame in every
-# process, bands change no bit, and the sparse and the dense path of `axial_noise` agree. Table look-ups use np.take(mode="wrap"):
-# every index is in range by construction, so it is the plain gather, and numpy's wrap loop is
-# its fastest (0.8x "clip", 0.6x the default "raise" for 640x480 uint16 indices into 65536
-# entries, CPU medians of 150 on a loaded machine). The lateral jitter's
-# discontinuity test keeps its float32 numpy operations (OpenCV multiplies by a scalar through
-# float64): the pixels it selects set how many samples are drawn before the axial noise's.
+# process, bands change no bit, and the sparse and the dense path of `axial_noise` agree.
+# Table look-ups use np.take(mode="wrap"): every index is in range by construction, so it is the
+# plain gather, and numpy's wrap loop is its fastest (0.8x "clip", 0.6x the default "raise" for
+# 640x480 uint16 indices into 65536 entries, CPU medians of 150 on a loaded machine). The lateral
+# jitter's discontinuity test keeps its float32 numpy operations (OpenCV multiplies by a scalar
+# through float64): the pixels it selects set how many samples are drawn before the axial noise's.
 
 
 # Element-wise work on 640x480 float32 images runs in bands of rows whose temporaries stay in the
@@ -211,8 +211,8 @@ def incidence_index(depth: np.ndarray, K: np.ndarray, differences: tuple[np.ndar
     z = depth.astype(np.float32, copy=False)
     zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
     out = np.zeros((h, w), np.uint16)
-    rows = functools.partial(_cos_index_rows, 2.0 / K[0, 0])
-    in_bands(rows, out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *_ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2])))
+    grids = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
+    in_bands(functools.partial(_cos_index_rows, 2.0 / K[0, 0]), out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *grids)
     return out
 
 
