@@ -164,11 +164,13 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 
 
 # Element-wise work on 640x480 float32 images runs in bands of rows whose temporaries stay in the
-# core's cache and are recycled by the allocator: `axial_noise` 1.46 ms a frame in one pass, 1.25
-# in 2 bands, 1.23 in 4, 1.23 in 8, 1.34 in 16 (CPU, medians of 200, single_object, a loaded
-# machine); in a process whose heap was not warmed up by other work, one pass also page-faults its
-# 1.2 MB temporaries in every call (4.3 ms, 750 faults; 0 from 4 bands on). Every operation used
-# rounds an element the same wherever it falls (above), so banding changes no bit.
+# core's cache and are recycled by the allocator. Alone, on a heap that does not page-fault
+# (mallopt): `axial_noise` 1.46 ms a frame in one pass, 1.25 in 2 bands, 1.23 in 4, 1.23 in 8,
+# 1.34 in 16 (CPU, medians of 200, single_object, a loaded machine); on a fresh heap one pass
+# page-faults its 1.2 MB temporaries in every call (4.3 ms, 750 faults; none from 4 bands on).
+# In a process that renders (as `sim.benchmark`'s), whose heap stays mapped, `apply_depth_noise`
+# costs the same either way (5.99 against 6.08 ms, 5.89 against 5.79, medians of 60, load 15).
+# Every operation used rounds an element the same wherever it falls (above): bands change no bit.
 _BAND_ELEMENTS = 40_000  # ~60 rows of 640: 8 bands of 640x480 (the figures above)
 
 

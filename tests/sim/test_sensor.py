@@ -378,16 +378,20 @@ def test_bands_change_no_bit(kinect_plane_world, monkeypatch):
 
 
 @pytest.mark.parametrize("shape", [(480, 640), (100_003,), (3, 3), (0, 4)])
-def test_in_bands_visits_every_row_once(shape):
-    visits, other = np.zeros(shape, np.int32), np.arange(math.prod(shape)).reshape(shape)
-    seen = []
+def test_in_bands_visits_every_element_once_in_bands_of_rows(shape):
+    visits, index = np.zeros(shape, np.int32), np.arange(math.prod(shape)).reshape(shape)
+    bands = []
 
-    def count(a, b):
-        a += 1
-        seen.append(int(b.reshape(-1)[0]) if b.size else None)
+    def visit(v, i):
+        v += 1
+        bands.append(i.reshape(-1))
 
-    sensor.in_bands(count, visits, other)
+    sensor.in_bands(visit, visits, index)
     assert (visits == 1).all()
-    rows = shape[0]
-    expected_bands = -(-rows // max(1, sensor._BAND_ELEMENTS * rows // max(math.prod(shape), 1))) if rows else 0
-    assert len(seen) == expected_bands and (math.prod(shape) < 2 * sensor._BAND_ELEMENTS or len(seen) > 1)
+    assert np.array_equal(np.concatenate(bands) if bands else [], index.reshape(-1))  # the same rows, in order
+    row = math.prod(shape[1:])
+    assert all(len(b) <= max(sensor._BAND_ELEMENTS, row) for b in bands)
+    if index.size <= sensor._BAND_ELEMENTS:
+        assert len(bands) == min(1, shape[0])  # one call, none for no rows
+    else:
+        assert len(bands) >= index.size // sensor._BAND_ELEMENTS
