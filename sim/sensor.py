@@ -12,11 +12,16 @@ of a 7.5 cm baseline.
 
 Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
 ``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
-gathered at depth edges only, element-wise work through OpenCV; the RGB noise from one byte a
-sample through a 256-entry table (`rgb_noise`). The byte table changed every frame's RGB noise
-(not its distribution) and the fused incidence arithmetic a noisy depth by one float32 step at
-~0.02 % of the pixels; `python -m sim.benchmark` prints the noise's ms per frame. `rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that
-`sim.world.World.render` draws the RGB noise while the GL driver still rasterises the image.
+gathered at depth edges only, element-wise work through OpenCV in bands of rows that stay in
+the cache (`in_bands`); the RGB noise from one byte a sample through a 256-entry table
+(`rgb_noise`). The byte table changed every frame's RGB noise (not its distribution). Rounding
+changed a noisy depth by a float32 step or two at a few pixels in 1000, twice: the fused
+incidence arithmetic (~0.02 %), then the axial sigma by fused multiply-adds and |n| without
+``cv2.magnitude`` (0.24 % of the pixels of 18 frames: the two bundled scenes and the plane at
+six poses; no reading gained or lost, the same pixels jitter; `incidence_index` one step off at
+0.17 %). ``python -m sim.benchmark`` prints the noise's ms per frame.
+`rgb_noise` and `add_rgb_noise` split `apply_rgb_noise` so that `sim.world.World.render` draws
+the RGB noise while the GL driver still rasterises the image.
 """
 
 from __future__ import annotations
@@ -138,42 +143,95 @@ def _ray_grids(h: int, w: int, fx: float, fy: float, cx: float, cy: float):
 # 1.5e-5 in cos, changes sigma by < 0.01 % below 80 deg.
 COS_STEPS = 65535
 _THETA = np.arccos(np.linspace(0.0, 1.0, COS_STEPS + 1))
-_AXIAL_ANGLE_TERM = axial_angle_term(_THETA).astype(np.float32)
+_AXIAL_ANGLE_TERM = (0.0001 * axial_angle_term(_THETA)).astype(np.float32)  # with its factor 0.0001 m
 _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 
 # Implementation notes (issue 19): element-wise work goes through OpenCV (about half numpy's time
 # on 640x480 float32, numpy being slowest on the strided interior views), fused where OpenCV has
-# the operation (magnitude, scaleAdd, a division straight into uint16 with rounding and
-# saturation); table look-ups use np.take(mode="clip") (no per-index bounds check: ~0.6x the
-# default "raise"; every index is in range by construction). The lateral jitter's discontinuity
-# test and the axial sigma keep their float32 operations (OpenCV multiplies by a scalar through
-# float64): the pixels the test selects set how many samples are drawn before the axial noise's.
+# the operation (scaleAdd, accumulateProduct, a division straight into uint16 with rounding and
+# saturation). Only operations whose rounding does not depend on where an element falls in memory:
+# scaleAdd and accumulateProduct round once (a fused multiply-add) everywhere; magnitude rounds
+# differently at some elements with the array's alignment (1 in 10^6 pixels of `incidence_index`
+# then changed by one step from one process to the next: the heap's state chose the index),
+# addWeighted in its tail, and compare's CMP_NE is false at NaN in its vector loop, true in its
+# tail (tests/sim/test_sensor.py checks the ones used). So a seed gives the same frame in every
+# process, bands change no bit, and the sparse and the dense path of `axial_noise` agree.
+# Table look-ups use np.take(mode="wrap"): every index is in range by construction, so it is the
+# plain gather, and numpy's wrap loop is its fastest (0.8x "clip", 0.6x the default "raise" for
+# 640x480 uint16 indices into 65536 entries, CPU medians of 150 on a loaded machine). The lateral
+# jitter's discontinuity test keeps its float32 numpy operations (OpenCV multiplies by a scalar
+# through float64): the pixels it selects set how many samples are drawn before the axial noise's.
 
 
-def incidence_index(depth: np.ndarray, K: np.ndarray) -> np.ndarray:
+# Element-wise work on 640x480 float32 images runs in bands of rows whose temporaries stay in the
+# core's cache and are recycled by the allocator. Alone, on a heap that does not page-fault
+# (mallopt): `axial_noise` 1.46 ms a frame in one pass, 1.25 in 2 bands, 1.23 in 4, 1.23 in 8,
+# 1.34 in 16 (CPU, medians of 200, single_object, a loaded machine); on a fresh heap one pass
+# page-faults its 1.2 MB temporaries in every call (4.3 ms, 750 faults; none from 4 bands on).
+# In a process that renders (as `sim.benchmark`'s), whose heap stays mapped, `apply_depth_noise`
+# costs the same either way (5.99 against 6.08 ms, 5.89 against 5.79, medians of 60, load 15).
+# Every operation used rounds an element the same wherever it falls (above): bands change no bit.
+_BAND_ELEMENTS = 40_000  # ~60 rows of 640: 8 bands of 640x480 (the figures above)
+
+
+def in_bands(fn, *arrays: np.ndarray) -> None:
+    """``fn(*arrays)`` for an ``fn`` that works element by element in place: ``fn`` on successive
+    bands along axis 0 of all the arrays (the same rows of each) of about `_BAND_ELEMENTS` elements."""
+    rows = len(arrays[0])
+    step = max(1, _BAND_ELEMENTS * rows // max(arrays[0].size, 1))
+    for start in range(0, rows, step):
+        fn(*(a[start:start + step] for a in arrays))
+
+
+def neighbour_differences(depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """z(u+1) - z(u-1) and z(v+1) - z(v-1) per pixel of a depth image (H, W), float32 (H, W): twice
+    the central-difference slopes; on the image border the pixel itself stands for its missing
+    neighbour (one-sided differences). NaN next to a missing reading."""
+    import cv2
+
+    z = depth.astype(np.float32, copy=False)
+    du, dv = np.empty_like(z), np.empty_like(z)
+    cv2.subtract(z[:, 2:], z[:, :-2], dst=du[:, 1:-1])
+    du[:, 0], du[:, -1] = z[:, 1] - z[:, 0], z[:, -1] - z[:, -2]
+    cv2.subtract(z[2:], z[:-2], dst=dv[1:-1])
+    dv[0], dv[-1] = z[1] - z[0], z[-1] - z[-2]
+    return du, dv
+
+
+def incidence_index(depth: np.ndarray, K: np.ndarray, differences: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """rint(65535 cos theta) (uint16, (H, W)) of the angle theta between the surface normal and the
     viewing ray, from a noise-free depth image (H, W) in metres (NaN = nothing); pixels on the
-    image border or next to a missing reading get 0 (theta = 90 deg).
+    image border or next to a missing reading get 0 (theta = 90 deg). ``differences``: the
+    image's `neighbour_differences`, if the caller has them.
 
     With rays r = (a, b, 1), a = (u - cx) / f, b = (v - cy) / f, and central differences z_u,
     z_v (per pixel), the normal of the back-projected surface is n = (-z_u, -z_v, a z_u + b z_v
     + z / f) and n . r = z / f, so cos(theta) = (z / f) / (|n| |r|) (square pixels); computed
     with 2 z_u, 2 z_v and 2 z / f (the factor cancels).
     """
+    h, w = depth.shape
+    z = depth.astype(np.float32, copy=False)
+    zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
+    out = np.zeros((h, w), np.uint16)
+    grids = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
+    in_bands(functools.partial(_cos_index_rows, 2.0 / K[0, 0]), out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *grids)
+    return out
+
+
+def _cos_index_rows(two_over_f: float, out, z, zu, zv, a, b, scale) -> None:
+    """`incidence_index` into ``out`` (uint16) of the interior pixels with depth ``z``, doubled
+    slopes ``zu``, ``zv`` and the `_ray_grids` ``a``, ``b``, ``scale`` (the same rows of each)."""
     import cv2
 
-    h, w = depth.shape
-    a, b, scale = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
-    z = depth.astype(np.float32, copy=False)
-    zi = z[1:-1, 1:-1]
-    zu = cv2.subtract(z[1:-1, 2:], z[1:-1, :-2])
-    zv = cv2.subtract(z[2:, 1:-1], z[:-2, 1:-1])
-    nz = cv2.scaleAdd(zi, 2.0 / K[0, 0], cv2.add(cv2.multiply(a, zu), cv2.multiply(b, zv)))
-    norm = cv2.magnitude(cv2.magnitude(zu, zv), nz)
-    out = np.zeros((h, w), np.uint16)
+    nz = cv2.multiply(a, zu)
+    cv2.accumulateProduct(b, zv, nz)
+    cv2.scaleAdd(z, two_over_f, nz, dst=nz)
+    norm = cv2.multiply(zu, zu)  # |n|^2 by fused multiply-adds, then |n|
+    cv2.accumulateProduct(zv, zv, norm)
+    cv2.accumulateProduct(nz, nz, norm)
+    cv2.sqrt(norm, dst=norm)
     # rint(COS_STEPS cos theta), saturated to 0..COS_STEPS; NaN (no reading) -> 0
-    cv2.divide(cv2.multiply(zi, scale), norm, dst=out[1:-1, 1:-1], dtype=cv2.CV_16U)
-    return out
+    cv2.divide(cv2.multiply(z, scale), norm, dst=out, dtype=cv2.CV_16U)
 
 
 _NEAR_KERNEL = np.ones((9, 9), np.uint8)  # pixels up to 4 px from a discontinuity jitter
@@ -191,45 +249,61 @@ def lateral_jitter(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Gene
     return depth, cos_index
 
 
-def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator) -> None:
-    """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16."""
+def jitter_in_place(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generator,
+                    differences: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+    """`lateral_jitter` writing into ``depth`` (H, W) float32 and ``cos_index`` (H, W) uint16;
+    ``differences``: the `neighbour_differences` of ``depth`` as it comes in, if the caller has them."""
+    at = near_discontinuities(depth)  # row-major, the order the draws below pair with
+    if len(at) == 0:
+        return
+    h, w = depth.shape
+    n, half = len(at), len(at) + len(at) % 2
+    flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
+    sigma = _LATERAL_SIGMA.take(flat_cos.take(at, mode="wrap"), mode="wrap")
+    # (du, dv): N(0, 1) through `_NORMAL_TABLE` of two draws of n uniform uint16 each, made as one
+    # (a draw of odd n leaves the second half of its last 32-bit word unused), times sigma_L
+    normal = _NORMAL_TABLE.take(uniform_uint16(rng, 2 * half), mode="wrap").reshape(2, half)[:, :n]
+    step = np.rint(normal * sigma).astype(np.int64)
+    du, dv = step
+    source_uv = np.empty((2, n), np.int64)  # (v, u) of the pixel, then of its source
+    np.divmod(at, w, out=(source_uv[0], source_uv[1]))
+    source_uv += step[::-1]
+    np.clip(source_uv, 0, [[h - 1], [w - 1]], out=source_uv)
+    source_at = source_uv[0] * w + source_uv[1]
+    own, source = flat_depth.take(at, mode="wrap"), flat_depth.take(source_at, mode="wrap")
+    # 2 dz/du, 2 dz/dv: central differences, one-sided at the image border
+    diff_u, diff_v = (d.reshape(-1).take(at, mode="wrap") for d in (differences or neighbour_differences(depth)))
+    expected = own + (diff_u * 0.5) * du + (diff_v * 0.5) * dv  # float64 (float32 times int64)
+    with np.errstate(invalid="ignore"):
+        take = ~(np.abs(source - expected) <= 0.01 + 0.02 * own)  # NaN: across
+    take &= np.logical_or(du, dv)  # a pixel displaced by (0, 0) stays
+    moved, moved_from = at[take], source_at[take]
+    moved_cos = flat_cos.take(moved_from, mode="wrap")  # every read before the first write
+    flat_depth[moved] = source[take]
+    flat_cos[moved] = moved_cos
+
+
+def near_discontinuities(depth: np.ndarray) -> np.ndarray:
+    """Flat indices (row-major, int64) of the pixels of a depth image (H, W) float32 up to 4 px
+    (Chebyshev) from a depth discontinuity of `lateral_jitter`: the pixels that jitter."""
     import cv2
 
     h, w = depth.shape
-    # Missing readings as 1e6 m: a jump from any reading, none between two missing ones.
-    z = cv2.patchNaNs(depth.copy(), 1e6)
-    threshold = z * np.float32(0.02)
+    threshold = depth * np.float32(0.02)
     threshold += np.float32(0.01)
+    ju = cv2.compare(cv2.absdiff(depth[:, 1:], depth[:, :-1]), threshold[:, 1:], cv2.CMP_GT)  # NaN: no
+    jv = cv2.compare(cv2.absdiff(depth[1:], depth[:-1]), threshold[1:], cv2.CMP_GT)
+    # a jump between a reading and none, none between two missing ones (CMP_EQ: CMP_NE is false at
+    # NaN in OpenCV's vector loop and true in its scalar tail)
+    reading = cv2.compare(depth, depth, cv2.CMP_EQ)  # 255 but at NaN
+    if cv2.countNonZero(reading) < depth.size:
+        cv2.bitwise_or(ju, cv2.bitwise_xor(reading[:, 1:], reading[:, :-1]), dst=ju)
+        cv2.bitwise_or(jv, cv2.bitwise_xor(reading[1:], reading[:-1]), dst=jv)
     jump = np.zeros((h, w), np.uint8)
-    ju = cv2.compare(cv2.absdiff(z[:, 1:], z[:, :-1]), threshold[:, 1:], cv2.CMP_GT)
-    jv = cv2.compare(cv2.absdiff(z[1:], z[:-1]), threshold[1:], cv2.CMP_GT)
     for both, pairs in ((jump[:, 1:], ju), (jump[:, :-1], ju), (jump[1:], jv), (jump[:-1], jv)):
         cv2.bitwise_or(both, pairs, dst=both)  # both pixels of a pair
     near = cv2.min(cv2.dilate(jump, _NEAR_KERNEL), 1)  # 0/1, so that numpy reads it as bool
-    at = np.flatnonzero(near.view(bool))  # row-major, the order the draws below pair with
-    if len(at) == 0:
-        return
-    vs, us = np.divmod(at, w)
-    flat_depth, flat_cos = depth.reshape(-1), cos_index.reshape(-1)
-    sigma = np.take(_LATERAL_SIGMA, np.take(flat_cos, at), mode="clip")
-    # du, dv: N(0, 1) through `_NORMAL_TABLE` of two draws of n uniform uint16 each, made as one: a
-    # draw of odd n leaves the second half of its last 32-bit word unused
-    n, half = len(at), len(at) + len(at) % 2
-    normal = np.take(_NORMAL_TABLE, uniform_uint16(rng, 2 * half), mode="clip")
-    du = np.rint(sigma * normal[:n]).astype(np.int64)
-    dv = np.rint(sigma * normal[half:half + n]).astype(np.int64)
-    source_at = np.clip(vs + dv, 0, h - 1) * w + np.clip(us + du, 0, w - 1)
-    own, source = np.take(flat_depth, at), np.take(flat_depth, source_at)
-    # central differences, one-sided at the image border
-    gu = (np.take(flat_depth, at + (us < w - 1)) - np.take(flat_depth, at - (us > 0))) * 0.5
-    gv = (np.take(flat_depth, at + w * (vs < h - 1)) - np.take(flat_depth, at - w * (vs > 0))) * 0.5
-    with np.errstate(invalid="ignore"):
-        same_surface = (np.abs(source - (own + gu * du + gv * dv)) <= 0.01 + 0.02 * own) | ((du == 0) & (dv == 0))
-    take = ~same_surface
-    moved, moved_from = at[take], source_at[take]
-    moved_cos = np.take(flat_cos, moved_from)  # every read before the first write
-    flat_depth[moved] = source[take]
-    flat_cos[moved] = moved_cos
+    return np.flatnonzero(near.view(bool))
 
 
 @functools.lru_cache(maxsize=8)
@@ -247,34 +321,38 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
     """``depth`` plus N(0, sigma_z^2) per pixel (`axial_sigma` at the incidence ``cos_index`` of
     `incidence_index`), in place; float32. One N(0, 1) sample is drawn for every pixel (the random
     stream does not depend on the scene) but only pixels with a reading are computed. Pixels whose
-    ``cos_index`` is below ``min_cos_index`` (a grazing-incidence limit) lose their reading (NaN)."""
-    import cv2
-
+    ``cos_index`` is below ``min_cos_index`` (a grazing-incidence limit) lose their reading (NaN).
+    Computed in bands of rows (`in_bands`)."""
     normal = uniform_uint16(rng, depth.size)
     finite = np.isfinite(depth)
     sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
-    if sparse:
-        valid = np.flatnonzero(finite)
-        if len(valid) == 0:
-            return depth
-        z, angle, normal = depth.reshape(-1)[valid], cos_index.reshape(-1)[valid], normal[valid]
-    else:
-        z, angle, normal = depth, cos_index, normal.reshape(depth.shape)
-    # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module docstring)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sigma = np.divide(np.float32(0.0001), cv2.sqrt(z))  # OpenCV gives a 1-D array back as a column
-        cv2.multiply(sigma, np.take(_axial_angle_table(min_cos_index), angle, mode="clip"), dst=sigma)
-        quad = cv2.subtract(z, 0.4)
-        cv2.multiply(quad, quad, dst=quad)
-        quad *= np.float32(0.0019)
-        cv2.add(sigma, quad, dst=sigma)
-        sigma += np.float32(0.0012)
-        cv2.multiply(sigma, np.take(_NORMAL_TABLE, normal, mode="clip"), dst=sigma)
-    if sparse:
-        depth.reshape(-1)[valid] += sigma.reshape(-1)
-    else:
-        cv2.add(depth, sigma, dst=depth)
+    table = _axial_angle_table(min_cos_index)
+    if not sparse:
+        in_bands(functools.partial(_add_axial_noise, table), depth, cos_index, normal.reshape(depth.shape))
+        return depth
+    valid = np.flatnonzero(finite)
+    if len(valid) == 0:
+        return depth
+    z = depth.reshape(-1)[valid]
+    in_bands(functools.partial(_add_axial_noise, table), z, cos_index.reshape(-1)[valid], normal[valid])
+    depth.reshape(-1)[valid] = z
     return depth
+
+
+def _add_axial_noise(table: np.ndarray, z: np.ndarray, cos_index: np.ndarray, normal: np.ndarray) -> None:
+    """``z`` (float32, 1-D or 2-D) plus sigma_z times N(0, 1) of the uniform uint16 ``normal``
+    (`_NORMAL_TABLE`), in place; the angle term looked up in ``table`` (`_axial_angle_table`)."""
+    import cv2
+
+    # sigma_z = 0.0012 + 0.0019 (z - 0.4)^2 + 0.0001 / sqrt(z) * theta^2 / (pi/2 - theta)^2 (module
+    # docstring), the angle term with its factor 0.0001 from the table; OpenCV gives a 1-D array
+    # back as a column
+    sigma = cv2.divide(table.take(cos_index, mode="wrap"), cv2.sqrt(z))
+    sigma += np.float32(0.0012)
+    quad = cv2.subtract(z, 0.4)
+    cv2.multiply(quad, quad, dst=quad)
+    cv2.scaleAdd(quad, 0.0019, sigma, dst=sigma)
+    cv2.accumulateProduct(sigma, _NORMAL_TABLE.take(normal, mode="wrap"), z)  # z += sigma N
 
 
 def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, rng: np.random.Generator) -> np.ndarray:
@@ -292,10 +370,11 @@ def apply_depth_noise(depth: np.ndarray, K: np.ndarray, profile: SensorProfile, 
     if depth.ndim != 2 or min(depth.shape) < 3:
         raise SceneError(f"apply_depth_noise: a depth image (H, W) of at least 3 x 3 pixels, got shape {depth.shape}")
     depth = depth.astype(np.float32)  # the output; the caller's image is not changed
-    cos_index = incidence_index(depth, K)
+    differences = neighbour_differences(depth)
+    cos_index = incidence_index(depth, K, differences)
     cos_limit = round(COS_STEPS * math.cos(math.radians(profile.max_incidence_deg))) if grazing_limit else 0
     if profile.depth_noise:
-        jitter_in_place(depth, cos_index, rng)
+        jitter_in_place(depth, cos_index, rng, differences)
         axial_noise(depth, cos_index, rng, cos_limit)  # NaN beyond the grazing limit
     if profile.disparity_quantisation:
         fb = K[0, 0] * profile.baseline_m
