@@ -442,7 +442,7 @@ class World:
         for g in r.scene.geoms[: r.scene.ngeom]:
             if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
                 lut[g.segid + 1] = g.objid + 1
-        return np.take(lut, segid, mode="clip"), depth
+        return np.take(lut, segid, mode="wrap"), depth  # every uint16 is in range: "wrap" is "clip" without its bounds pass
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int | None) -> ObjectTruth:
         """``obj``'s truth; ``visible_px``: its face's visible pixels (None: not rendered, fraction NaN)."""
