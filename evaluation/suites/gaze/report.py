@@ -94,7 +94,12 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     lines += ["", f"Diagnostics (headline band, medians): refined pupils {_num(d.get('pupil_error_px'))} px and corners "
               f"{_num(d.get('corner_error_px'))} px from the true ones (worst of each case's eyes); the shipped method with the true pupils "
               f"{_num(d.get('diag_true_pupils_error_deg'))} deg, true corners {_num(d.get('diag_true_corners_error_deg'))} deg, both "
-              f"{_num(d.get('diag_true_both_error_deg'))} deg."]
+              f"{_num(d.get('diag_true_both_error_deg'))} deg; learned pupils (`hri.gaze.learned_eyes`) "
+              f"{_num(d.get('learned_pupil_error_px'))} px, corners {_num(d.get('learned_corner_error_px'))} px."]
+    for v, c in summary.get("candidates", {}).items():
+        lines += ["", f"Worst group, `{v}` (not shipped): " + ", ".join(
+            f"{m} {_num(c.get(f'worst_group.{m}'), '{:.2f}')} ({c.get(f'worst_group_name.{m}', '-')})"
+            for m in GROUP_METRICS if f"worst_group.{m}" in c) + "."]
     groups = _groups(summary)
     if groups:
         lines += ["", f"Per group, shipped `{shipped}` (95 % intervals: bootstrap for medians, Wilson for rates):", "",

@@ -8,8 +8,9 @@ and to one side, near no object; these two expect no object). MediaPipe face mes
 frame; the gaze is voted over n = 5 frames (Eq. 17) and scored against the mannequin's true eye
 rays. Every variant is scored twice: calibrated on one frame in which the person looks at the
 camera (`<variant>_*` keys) and without it (`uncal_<variant>_*`: the generic face model and
-`hri.gaze.uncalibrated_eyes`). Diagnostics: the refined pupils' and corners' pixel errors against
-the mannequin's true ones, and the shipped method's error with the true pupils, the true corners
+`hri.gaze.uncalibrated_eyes`). `corners_learned` is corners_refined on the eyes of
+`hri.gaze.learned_eyes` (a small CNN). Diagnostics: the refined pupils' and corners' pixel errors
+against the mannequin's true ones (`learned_*` for the learned eyes), and the shipped method's error with the true pupils, the true corners
 or both put in (`diag_*`).
 """
 
@@ -32,7 +33,10 @@ AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot)
 N_FRAMES = 5
 THETA_D_DEG = 4.9  # the paper's 2D rule: object centre within this visual angle (45 px at 525 px focal length) of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
-VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined")
+VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined", "corners_learned")
+# The variants read on their own eyes (the rest on MediaPipe's): the eyes refined on the image
+# (`hri.gaze.refine_eyes`) and the learned ones (`hri.gaze.learned_eyes`).
+OWN_EYES = ("corners_refined", "corners_learned")
 AWAY_M = (0.15, 0.30)  # "away": a point 0.28 m ahead of the eyes, this far to one side and above them (no object near)
 # The suite's geometry (camera tilt, object row) was set on a 1.85 m mannequin: a group at the
 # default height (PersonAppearance's 1.75 m) stands this tall; a group that sets another keeps it.
@@ -171,16 +175,17 @@ def _eye_errors(face, truth_px: np.ndarray) -> tuple[float, float]:
     return float(np.linalg.norm(pupils, axis=1).max()), float(np.linalg.norm(corners, axis=1).max())
 
 
-def _estimators(K, calib, calib_refined):
+def _estimators(K, calib, calib_own: dict):
     """{key prefix: (variant, GazeEstimator or None)}: every variant calibrated (`<variant>_`, None
-    without a calibration frame) and uncalibrated (`uncal_<variant>_`)."""
+    without a calibration frame) and uncalibrated (`uncal_<variant>_`). calib: MediaPipe's face of
+    the calibration frame; calib_own: {variant of OWN_EYES: that face with the variant's eyes}."""
     from hri.gaze import GENERIC_FACE, GazeEstimator, calibrate_face_model, calibrate_user, uncalibrated_eyes
 
     out = {}
     for variant in VARIANTS:
         method = variant.split("_")[0]
-        c0 = calib_refined if variant == "corners_refined" else calib
-        protrusion = {} if variant == "corners_refined" else {"pupil_protrusion": 0.0}  # MediaPipe's corners lie on the lids
+        c0 = calib_own[variant] if variant in OWN_EYES else calib
+        protrusion = {} if variant in OWN_EYES else {"pupil_protrusion": 0.0}  # MediaPipe's corners lie on the lids
         if variant == "paper" or c0 is None:
             model = None if variant != "paper" else {}
         elif method == "corners":
@@ -195,12 +200,22 @@ def _estimators(K, calib, calib_refined):
     return out
 
 
+def _one_thread(ctx: Context) -> None:
+    """torch on one thread in this worker (the learned eyes' net is tiny; the machine's cores are the workers')."""
+    def setup():
+        import torch
+
+        torch.set_num_threads(1)
+
+    ctx.memo(("torch_one_thread",), setup)
+
+
 def run_case(case: dict, ctx: Context) -> dict:
     """Render the calibration frame and the N_FRAMES look, read them, score every variant."""
     from sim.face_motion import FaceScript
 
     from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, calibrate_user, camera_angle_deg, gaze_distances, gaze_object, looks_at_camera,
-                          refine_eyes, theta_d_pixels)
+                          learned_eyes, refine_eyes, theta_d_pixels)
 
     world, person, motion, centres, away, head = _place(case, ctx)
     height = person_height(case.get("appearance") or {})
@@ -210,14 +225,17 @@ def run_case(case: dict, ctx: Context) -> dict:
            "head_fraction": case.get("head_fraction"), "population_group": case.get("population_group", "default")}
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
     calib = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
+    _one_thread(ctx)
     calib_refined = None if calib is None else refine_eyes(calib, frame.rgb)
+    calib_learned = None if calib is None else learned_eyes(calib, frame.rgb)
     calib_px = _true_eyes(person, frame, height)
-    faces, refined, truths, true_px = [], [], [], []
+    faces, refined, learned, truths, true_px = [], [], [], [], []
     for frame, truth in motion.play({"user": look_script(case, head, cam, target)}, N_FRAMES, case["seed"] + 1):
         face = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
         if face is not None:
             faces.append(face)
             refined.append(refine_eyes(face, frame.rgb))
+            learned.append(learned_eyes(face, frame.rgb))
             true_px.append(_true_eyes(person, frame, height))
         truths.append(truth["user"])
     t = truths[-1]
@@ -234,17 +252,22 @@ def run_case(case: dict, ctx: Context) -> dict:
     errs = [_eye_errors(f, p) for f, p in zip(refined, true_px)]
     row["pupil_error_px"] = float(np.median([e[0] for e in errs])) if errs else None
     row["corner_error_px"] = float(np.median([e[1] for e in errs])) if errs else None
+    errs = [_eye_errors(f, p) for f, p in zip(learned, true_px)]
+    row["learned_pupil_error_px"] = float(np.median([e[0] for e in errs])) if errs else None
+    row["learned_corner_error_px"] = float(np.median([e[1] for e in errs])) if errs else None
     expected = None if case["target"] in ("camera", "away") else case["target"]
     row["expected"] = expected or "none"
 
     def angle(g) -> float:
         return float(np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0))))
 
-    for prefix, (variant, estimator) in _estimators(frame.K, calib, calib_refined).items():
+    own = {"corners_refined": refined, "corners_learned": learned}
+    for prefix, (variant, estimator) in _estimators(frame.K, calib, {"corners_refined": calib_refined,
+                                                                     "corners_learned": calib_learned}).items():
         row.update({prefix + f: None for f in FIELDS})
         if not faces or estimator is None:
             continue
-        g = estimator.estimate_sequence(refined if variant == "corners_refined" else faces)
+        g = estimator.estimate_sequence(own.get(variant, faces))
         row[prefix + "error_deg"] = angle(g)
         row[prefix + "camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
         mutual = looks_at_camera(g.origin_cam, g.direction_cam)  # a look at the robot gazes at no object

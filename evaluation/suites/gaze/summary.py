@@ -1,7 +1,8 @@
 """The gaze suite's figures: every variant calibrated and uncalibrated, the shipped method's
 headline (`hri.gaze.SHIPPED_METHOD`, fixed in advance, never the best variant on the scored
 rows), the far band, per-group figures with 95 % intervals and the worst group of each headline
-metric (`evaluation.populations.group_summary`), and the photographs' mutual gaze."""
+metric (`evaluation.populations.group_summary`), the same for the other CANDIDATES under
+`candidates.<variant>`, and the photographs' mutual gaze."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ GROUP_METRICS = {
     "far.angular_error_deg_median": "lower", "far.ooi_accuracy": "higher",
     "uncalibrated.angular_error_deg_median": "lower", "uncalibrated.ooi_accuracy": "higher",
 }
+# Variants also given the per-group figures (under "candidates.<variant>"), beside the shipped method.
+CANDIDATES = ("corners_refined", "corners_learned")
 
 
 def score(rows: list[dict], prefix: str) -> dict:
@@ -60,6 +63,26 @@ def _flat(h: dict, pre: str = "") -> dict:
     return {pre + k: (np.nan if v is None else v) for k, v in h.items()}
 
 
+def _by_group(rows: list[dict], near: list[dict], far: list[dict], method: str) -> dict:
+    """`group_summary` of `method`'s headline metrics (GROUP_METRICS) and its eyes' pixel errors per group."""
+    eyes = "learned_" if method == "corners_learned" else ""  # the rows' eye errors: learned_* or the refined ones
+    per_group = {}
+    for g in dict.fromkeys(r.get("population_group", "default") for r in rows):
+        gn = [r for r in near if r.get("population_group", "default") == g]
+        gf = [r for r in far if r.get("population_group", "default") == g]
+        m = _flat(_headline(gn, f"{method}_", g))
+        m.update(_flat(_headline(gn, f"uncal_{method}_", g), "uncalibrated."))
+        if far:
+            m.update(_flat(_headline(gf, f"{method}_", f"far/{g}"), "far."))
+        for k, key in {"pupil_error_px": eyes + "pupil_error_px", "corner_error_px": eyes + "corner_error_px",
+                       "diag_true_pupils_error_deg": "diag_true_pupils_error_deg",
+                       "diag_true_corners_error_deg": "diag_true_corners_error_deg"}.items():
+            v = [r[key] for r in gn if r.get(key) is not None]
+            m[k] = float(np.median(v)) if v else np.nan
+        per_group[g] = m
+    return group_summary(per_group, {k: d for k, d in GROUP_METRICS.items() if far or not k.startswith("far.")})
+
+
 def summarize(rows: list[dict], shipped: str) -> dict:
     """The summary dict stored under summary["gaze"] (see the module docstring)."""
     photos = [r for r in rows if r.get("band") == "photo"]
@@ -78,22 +101,10 @@ def summarize(rows: list[dict], shipped: str) -> dict:
     out["median_eye_in_head_deg"] = float(np.median([r["eye_in_head_deg"] for r in near])) if near else None
     out["diagnostics"] = {k: (float(np.median(v)) if (v := [r[k] for r in near if r.get(k) is not None]) else None)
                           for k in ("pupil_error_px", "corner_error_px", "diag_true_pupils_error_deg",
-                                    "diag_true_corners_error_deg", "diag_true_both_error_deg")}
-    groups = list(dict.fromkeys(r.get("population_group", "default") for r in rows))
-    per_group = {}
-    for g in groups:
-        gn = [r for r in near if r.get("population_group", "default") == g]
-        gf = [r for r in far if r.get("population_group", "default") == g]
-        m = _flat(_headline(gn, f"{shipped}_", g))
-        m.update(_flat(_headline(gn, f"uncal_{shipped}_", g), "uncalibrated."))
-        if far:
-            m.update(_flat(_headline(gf, f"{shipped}_", f"far/{g}"), "far."))
-        for k in ("pupil_error_px", "corner_error_px", "diag_true_pupils_error_deg", "diag_true_corners_error_deg"):
-            v = [r[k] for r in gn if r.get(k) is not None]
-            m[k] = float(np.median(v)) if v else np.nan
-        per_group[g] = m
-    directions = {k: d for k, d in GROUP_METRICS.items() if far or not k.startswith("far.")}
-    out.update(group_summary(per_group, directions))
+                                    "diag_true_corners_error_deg", "diag_true_both_error_deg",
+                                    "learned_pupil_error_px", "learned_corner_error_px")}
+    out.update(_by_group(rows, near, far, shipped))
+    out["candidates"] = {v: _by_group(rows, near, far, v) for v in CANDIDATES if v != shipped}
     if photos:
         out["photos"] = {r["photo"]: {k: r[k] for k in ("face_found", "facing", "camera_angle_deg", "mutual_gaze")}
                          for r in photos}

@@ -1,0 +1,220 @@
+"""Training data and training of `hri.gaze.eye_net` (the learned eye landmarks): development
+population only, seeds >= 100.
+
+    python -m evaluation.suites.gaze.eye_data make --seeds 100-105 --out /tmp/eyenet/data
+    python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --out hri/gaze/eye_net.pt
+
+`make` renders the gaze suite's cases (`cases.cases` over populations/development.toml at each
+seed, as `run.run_case` places and plays them: the calibration look at the camera and the
+N_FRAMES look) and keeps, for every eye of every frame whose face MediaPipe found, a patch
+PATCH_MARGIN times the net's crop (`hri.gaze.eye_net.crop_affine`) and the true pupil and corners
+(`run._true_eyes`) in its pixels: `seed_<n>.npz` (patches, truth, groups). `train` fits the
+EyeNet on random crops of those patches (`augment`), seeded, one thread, and saves its state_dict.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+POPULATION = Path(__file__).resolve().parents[3] / "populations" / "development.toml"
+PATCH_MARGIN = 1.5  # the stored patch is this many times the crop (room for the shift / scale / turn)
+# Training: chosen on the development data only (a held-out seed, `--holdout`), within the session's CPU budget.
+EPOCHS, BATCH, LR = 10, 64, 2e-3
+
+
+def _patch_geometry():
+    from hri.gaze.eye_net import CROP_SIZE, SPAN
+
+    size = (int(round(CROP_SIZE[0] * PATCH_MARGIN)), int(round(CROP_SIZE[1] * PATCH_MARGIN)))
+    return SPAN * PATCH_MARGIN, size
+
+
+def _eye_samples(face, rgb, truth_px):
+    """[(patch uint8, (3, 2) truth in patch pixels: pupil, crop-left corner, crop-right corner)] of both eyes."""
+    from hri.gaze.eye_net import crop_affine
+
+    span, size = _patch_geometry()
+    out = []
+    for eye in (0, 1):
+        A = crop_affine(face, eye, span=span, size=size)
+        patch = cv2.warpAffine(rgb, A, size, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        corners = truth_px[2 + 2 * eye: 4 + 2 * eye]  # (EYES[eye][0], EYES[eye][1])
+        pts = np.stack([truth_px[eye], *(corners[::-1] if eye == 0 else corners)])  # inner corner first
+        out.append((patch, pts @ A[:, :2].T + A[:, 2]))
+    return out
+
+
+def make(seeds: list[int], out: Path) -> None:
+    """Render every case of each seed (development population) and store its eyes in out/seed_<n>.npz."""
+    from evaluation.context import Context
+    from evaluation.scenes_shared import match_face
+    from evaluation.suite import SuiteOptions
+    from evaluation.suites.gaze import cases as gaze_cases
+    from evaluation.suites.gaze.run import N_FRAMES, _place, _true_eyes, find_faces, look_script, person_height
+    from sim.face_motion import FaceScript
+
+    out.mkdir(parents=True, exist_ok=True)
+    for seed in seeds:
+        if seed < 100:
+            raise SystemExit("training data: development seeds >= 100 only")
+        options = SuiteOptions(seed=seed, extra={"population": str(POPULATION)})
+        ctx = Context(options)
+        patches, truths, groups, t0 = [], [], [], time.time()
+        for case in sorted(gaze_cases.cases(options), key=lambda c: c["group"]):
+            world, person, motion, centres, away, head = _place(case, ctx)
+            height = person_height(case.get("appearance") or {})
+            cam = world.T_world_cam()[:3, 3]
+            target = {**centres, "camera": cam, "away": away}[case["target"]]
+            plays = [motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]),
+                     motion.play({"user": look_script(case, head, cam, target)}, N_FRAMES, case["seed"] + 1)]
+            for play in plays:
+                for frame, truth in play:
+                    face = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
+                    if face is None:
+                        continue
+                    for patch, pts in _eye_samples(face, frame.rgb, _true_eyes(person, frame, height)):
+                        patches.append(patch)
+                        truths.append(pts)
+                        groups.append(case["population_group"])
+        ctx.close()
+        np.savez_compressed(out / f"seed_{seed}.npz", patches=np.array(patches), truth=np.array(truths, dtype=np.float32),
+                            groups=np.array(groups))
+        print(f"seed {seed}: {len(patches)} eyes in {time.time() - t0:.0f} s", flush=True)
+
+
+def load(data: Path, seeds: list[int] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(patches, truth, groups) of the seed files in `data` (all, or those of `seeds`)."""
+    files = sorted(data.glob("seed_*.npz"))
+    files = [f for f in files if seeds is None or int(f.stem.split("_")[1]) in seeds]
+    if not files:
+        raise SystemExit(f"no seed_*.npz in {data}")
+    arrays = [np.load(f, allow_pickle=False) for f in files]
+    return tuple(np.concatenate([a[k] for a in arrays]) for k in ("patches", "truth", "groups"))
+
+
+def augment(patch: np.ndarray, pts: np.ndarray, rng: np.random.Generator, train: bool = True):
+    """(crop uint8 (h, w, 3), (3, 2) truth in crop pixels): the net's crop cut from a stored patch,
+    with train=True randomly shifted (+-0.25 x, +-0.2 y eye widths: a mesh that far off), scaled
+    (0.8-1.25), turned (+-8 deg) and re-lit (brightness 0.3-1.4, gamma 0.6-1.7, channel gain
+    0.8-1.2, noise 0-6 levels, blur), so the net meets more than the development colours."""
+    from hri.gaze.eye_net import CROP_SIZE
+
+    ph, pw = patch.shape[:2]
+    eye_w = pw / _patch_geometry()[0]  # a mesh eye width in patch pixels
+    s, th, dx, dy = 1.0, 0.0, 0.0, 0.0
+    if train:
+        s, th = np.exp(rng.uniform(np.log(0.8), np.log(1.25))), np.radians(rng.uniform(-8, 8))
+        dx, dy = rng.uniform(-0.25, 0.25) * eye_w, rng.uniform(-0.2, 0.2) * eye_w
+    c, sn = np.cos(th) * s, np.sin(th) * s
+    R = np.array([[c, -sn], [sn, c]])
+    A = np.hstack([R, (np.array(CROP_SIZE) / 2.0 + (dx, dy) - R @ (pw / 2.0, ph / 2.0))[:, None]])
+    crop = cv2.warpAffine(patch, A, CROP_SIZE, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    if train:
+        x = (crop.astype(np.float32) / 255.0) ** rng.uniform(0.6, 1.7)
+        x = x * rng.uniform(0.3, 1.4) * rng.uniform(0.8, 1.2, size=3) * 255.0
+        if rng.random() < 0.3:
+            x = cv2.GaussianBlur(x, (0, 0), rng.uniform(0.3, 1.2))
+        x = x + rng.normal(0.0, rng.uniform(0.0, 6.0), size=x.shape)
+        crop = np.clip(np.round(x), 0, 255).astype(np.uint8)
+    return crop, pts @ A[:, :2].T + A[:, 2]
+
+
+def _batch(patches, truth, idx, rng, train):
+    from hri.gaze.eye_net import normalise, to_unit
+
+    xs, ys = [], []
+    for i in idx:
+        crop, pts = augment(patches[i], truth[i], rng, train)
+        xs.append(normalise(crop))
+        ys.append(to_unit(pts))
+    return np.stack(xs), np.stack(ys).astype(np.float32)
+
+
+def evaluate(net, patches, truth, scale_px: np.ndarray | None = None) -> dict:
+    """Median / 90th percentile crop-pixel error of the pupil and corners on un-augmented crops."""
+    import torch
+
+    from hri.gaze.eye_net import from_unit
+
+    rng = np.random.default_rng(0)
+    net.eval()
+    errs = []
+    with torch.no_grad():
+        for i in range(0, len(patches), 256):
+            x, y = _batch(patches, truth, range(i, min(i + 256, len(patches))), rng, train=False)
+            errs.append(np.linalg.norm(from_unit(net(torch.from_numpy(x)).numpy()) - from_unit(y), axis=2))
+    e = np.concatenate(errs)
+    return {"pupil_med": float(np.median(e[:, 0])), "pupil_p90": float(np.percentile(e[:, 0], 90)),
+            "corner_med": float(np.median(e[:, 1:])), "corner_p90": float(np.percentile(e[:, 1:], 90))}
+
+
+def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: int = EPOCHS, seed: int = 0) -> None:
+    """Fit the EyeNet on the seed files `seeds` of `data` (`holdout`'s scored every 5 epochs), save the state_dict."""
+    import torch
+
+    from hri.gaze.eye_net import build_net
+
+    torch.set_num_threads(1)
+    torch.manual_seed(seed)
+    torch.use_deterministic_algorithms(True)
+    patches, truth, _ = load(data, seeds)
+    held = load(data, holdout) if holdout else None
+    print(f"{len(patches)} training eyes (seeds {seeds}), holdout {holdout}", flush=True)
+    rng = np.random.default_rng(seed)
+    net = build_net()
+    opt = torch.optim.AdamW(net.parameters(), lr=LR, weight_decay=1e-4)
+    steps = epochs * (len(patches) // BATCH)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=LR, total_steps=steps, pct_start=0.15)
+    t0 = time.time()
+    for epoch in range(epochs):
+        net.train()
+        order = rng.permutation(len(patches))
+        total = 0.0
+        for k in range(len(patches) // BATCH):
+            x, y = _batch(patches, truth, order[k * BATCH:(k + 1) * BATCH], rng, train=True)
+            loss = torch.nn.functional.smooth_l1_loss(net(torch.from_numpy(x)), torch.from_numpy(y), beta=0.02)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            total += float(loss.detach())
+        msg = f"epoch {epoch + 1}/{epochs} loss {total / (len(patches) // BATCH):.4f} {time.time() - t0:.0f} s"
+        if held is not None and ((epoch + 1) % 5 == 0 or epoch + 1 == epochs):
+            msg += " holdout " + " ".join(f"{k} {v:.2f}" for k, v in evaluate(net, held[0], held[1]).items())
+        print(msg, flush=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    torch.save(net.state_dict(), out)
+    print(f"saved {out} ({out.stat().st_size / 1e3:.0f} kB)")
+
+
+def _seeds(text: str) -> list[int]:
+    lo, _, hi = text.partition("-")
+    return list(range(int(lo), int(hi or lo) + 1))
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(prog="eye_data", description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    m = sub.add_parser("make")
+    m.add_argument("--seeds", type=_seeds, default=_seeds("100-103"))
+    m.add_argument("--out", type=Path, default=Path("/tmp/eyenet/data"))
+    t = sub.add_parser("train")
+    t.add_argument("--data", type=Path, default=Path("/tmp/eyenet/data"))
+    t.add_argument("--out", type=Path, required=True)
+    t.add_argument("--seeds", type=_seeds, default=_seeds("100-102"))
+    t.add_argument("--holdout", type=_seeds, default=[])
+    t.add_argument("--epochs", type=int, default=EPOCHS)
+    a = p.parse_args(argv)
+    if a.cmd == "make":
+        make(a.seeds, a.out)
+    else:
+        train(a.data, a.out, a.seeds, a.holdout, a.epochs)
+
+
+if __name__ == "__main__":
+    main()

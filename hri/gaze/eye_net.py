@@ -1,0 +1,162 @@
+"""Eye landmarks by a small CNN: each eye's iris centre and two corners from a crop of the image.
+
+The crop is placed from the face mesh (`crop_affine`): centred on the midpoint of MediaPipe's two
+corners of the eye, turned with its corner-to-corner axis, SPAN mesh eye widths wide (CROP_SIZE
+pixels; the person's right eye mirrored so both eyes look alike to the net), so a mesh that is off
+by half an eye width still holds the eye. Each crop's channels are normalised to zero mean and unit
+spread (`normalise`: dim, bright and coloured light look alike). `EyeNet` regresses the iris
+centre and the corner on the crop's left and right; `learned_eyes(face, rgb)` is the
+`hri.gaze.refine_eyes`-compatible entry point (the same `FaceLandmarks`, iris centres and corners
+replaced). Works on any RGB image; nothing here knows about the simulation.
+
+The shipped weights (WEIGHTS, 72k parameters) were made by
+`PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data make --seeds 100-103 --out /tmp/eyenet/data`
+then `... eye_data train --data /tmp/eyenet/data --seeds 100-102 --out hri/gaze/eye_net.pt` (10 epochs,
+batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 9 min on the shared CPU):
+rendered gaze-suite frames of the development population (populations/development.toml) at seeds
+100-102, 6882 eyes (every eye of every frame whose face MediaPipe found) with the true pupil and
+corner pixels, augmented (brightness, gamma, colour gain, noise, blur, shift, scale, turn). On
+the held-out seed 103 (2294 eyes, un-augmented crops) the median error is 0.86 crop px for the
+pupil (90th percentile 2.36) and 0.76 for the corners (2.14); a crop pixel is 1.3 image pixels
+at 1 m. Worst group there: skin_VI_side, pupil 3.4, corners 1.6 crop px. A second pass on a crop
+re-centred on the predicted corners gained 0.02 crop px (not used). Cost: 3.2 ms CPU per face (two
+eyes, one thread).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import lru_cache
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from hri.errors import InputError
+from hri.gaze.corners import EYES
+from hri.landmarks.face import FaceLandmarks
+
+WEIGHTS = Path(__file__).with_name("eye_net.pt")
+CROP_SIZE = (80, 48)  # (width, height) of the net's input crop, pixels
+# The crop is SPAN mesh eye widths wide (and SPAN * 48 / 80 high): MediaPipe's corners are 6-20 px
+# off in the worst development groups, a third to a half of a 41 px eye width at 1 m (C920, 1080p).
+SPAN = 2.5
+MIN_EYE_WIDTH_PX = 4.0  # a mesh eye narrower than this holds no resolvable eye
+
+
+def crop_affine(face: FaceLandmarks, eye: int, span: float = SPAN, size: tuple[int, int] = CROP_SIZE) -> np.ndarray:
+    """(2, 3) affine from image pixels to the crop of eye `eye` (0: the person's left, 1: their
+    right; the rows of `hri.gaze.corners.EYES`), `span` mesh eye widths across `size` (w, h) pixels.
+    Its x runs along the eye from the inner corner to the outer one (eye 1 is mirrored; for a
+    face facing the camera x is the image's x for eye 0), its y down across the eye."""
+    pts = np.asarray(face.points_px, dtype=np.float64)[:, :2]
+    a, b, _ = EYES[eye]
+    axis = pts[b] - pts[a]
+    width = float(np.linalg.norm(axis))
+    if not np.isfinite(width) or width < MIN_EYE_WIDTH_PX:
+        raise InputError(f"eye_net: eye {eye}'s mesh corners are {width:.1f} px apart (need >= {MIN_EYE_WIDTH_PX} px, finite)")
+    centre = 0.5 * (pts[a] + pts[b])
+    w, h = face.image_size
+    if not (0 <= centre[0] < w and 0 <= centre[1] < h):
+        raise InputError(f"eye_net: eye {eye}'s crop centre ({centre[0]:.0f}, {centre[1]:.0f}) lies outside the {w}x{h} image")
+    d = axis / width  # from EYES[eye][0] to EYES[eye][1]: toward image left on an upright face
+    v = np.array([d[1], -d[0]])  # the crop's y: -d turned +90 deg, down the image
+    u = -d if eye == 0 else d  # eye 0: from its inner corner EYES[0][1]; eye 1: from EYES[1][0]
+    scale = size[0] / (span * width)  # crop pixels per image pixel
+    R = scale * np.stack([u, v])
+    return np.hstack([R, (np.array(size) / 2.0 - R @ centre)[:, None]])
+
+
+def normalise(crop: np.ndarray) -> np.ndarray:
+    """(3, h, w) float32 of an (h, w, 3) uint8 crop: each channel less its mean, over its spread."""
+    x = crop.astype(np.float32).transpose(2, 0, 1)
+    mean = x.mean(axis=(1, 2), keepdims=True)
+    std = x.std(axis=(1, 2), keepdims=True)
+    return (x - mean) / np.maximum(std, 2.0)
+
+
+def to_unit(px: np.ndarray, size: tuple[int, int] = CROP_SIZE) -> np.ndarray:
+    """Crop pixels (..., 2) to the net's output units: (0, 0) the crop's centre, +-1 its left / right edge."""
+    return (np.asarray(px) - np.array(size) / 2.0) / (size[0] / 2.0)
+
+
+def from_unit(u: np.ndarray, size: tuple[int, int] = CROP_SIZE) -> np.ndarray:
+    """The inverse of `to_unit`."""
+    return np.asarray(u) * (size[0] / 2.0) + np.array(size) / 2.0
+
+
+def _model():
+    import torch
+    from torch import nn
+
+    def block(i, o, stride):
+        return [nn.Conv2d(i, o, 3, stride=stride, padding=1, bias=False), nn.BatchNorm2d(o), nn.ReLU(inplace=True)]
+
+    class EyeNet(nn.Module):
+        """(N, 3, 48, 80) normalised crops -> (N, 3, 2) iris centre, left corner, right corner (`to_unit`)."""
+
+        def __init__(self):
+            super().__init__()
+            self.features = nn.Sequential(*block(3, 8, 2), *block(8, 16, 1), nn.MaxPool2d(2), *block(16, 24, 1),
+                                          nn.MaxPool2d(2), *block(24, 32, 1), nn.MaxPool2d(2), *block(32, 48, 1))
+            self.head = nn.Sequential(nn.Flatten(), nn.Linear(48 * 3 * 5, 64), nn.ReLU(inplace=True), nn.Linear(64, 6))
+
+        def forward(self, x: torch.Tensor) -> torch.Tensor:
+            return self.head(self.features(x)).view(-1, 3, 2)
+
+    return EyeNet()
+
+
+def build_net():
+    """A fresh, untrained `EyeNet` (torch module); `load_net` for the shipped one."""
+    return _model()
+
+
+@lru_cache(maxsize=4)
+def load_net(path: str = str(WEIGHTS)):
+    """The EyeNet with the weights at `path` (a `state_dict` read with weights_only), in eval mode."""
+    import torch
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"eye_net: no weights at {p}")
+    net = _model()
+    net.load_state_dict(torch.load(p, map_location="cpu", weights_only=True))
+    return net.eval()
+
+
+def eye_crops(face: FaceLandmarks, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """((2, h, w, 3) uint8 crops, (2, 2, 3) affines image -> crop) of the face's two eyes in `rgb`."""
+    rgb = np.asarray(rgb)
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8 or rgb.size == 0:
+        raise InputError(f"eye_net needs an RGB uint8 image (H, W, 3), got {rgb.dtype} {rgb.shape}")
+    if tuple(face.image_size) != (rgb.shape[1], rgb.shape[0]):
+        raise InputError(f"eye_net: the face was found on a {face.image_size} image, got {rgb.shape[1]}x{rgb.shape[0]}")
+    affines = np.stack([crop_affine(face, e) for e in (0, 1)])
+    crops = np.stack([cv2.warpAffine(rgb, A, CROP_SIZE, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+                      for A in affines])
+    return crops, affines
+
+
+def predict_crops(crops: np.ndarray, path: str = str(WEIGHTS)) -> np.ndarray:
+    """(N, 3, 2) crop pixels of the iris centre, left and right corner for (N, h, w, 3) uint8 crops."""
+    import torch
+
+    x = torch.from_numpy(np.stack([normalise(c) for c in crops]))
+    with torch.no_grad():
+        out = load_net(path)(x).numpy().astype(np.float64)
+    return from_unit(out)
+
+
+def learned_eyes(face: FaceLandmarks, rgb: np.ndarray, path: str = str(WEIGHTS)) -> FaceLandmarks:
+    """A copy of `face` whose two iris centres and four eye corners are the EyeNet's on `rgb`, the
+    image the landmarks came from (use it where `hri.gaze.refine_eyes` is used)."""
+    crops, affines = eye_crops(face, rgb)
+    pred = predict_crops(crops, path)
+    pts = np.array(face.points_px, dtype=np.float64)
+    for eye, ((a, b, iris), A, p) in enumerate(zip(EYES, affines, pred)):
+        Ainv = cv2.invertAffineTransform(A)
+        img = p @ Ainv[:, :2].T + Ainv[:, 2]
+        first, second = (img[2], img[1]) if eye == 0 else (img[1], img[2])  # the crop's left is the inner corner
+        pts[iris, :2], pts[a, :2], pts[b, :2] = img[0], first, second
+    return dataclasses.replace(face, points_px=pts)
