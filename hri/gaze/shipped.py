@@ -21,6 +21,15 @@ calibrated / uncalibrated, seeds 1 + 2 pooled, from 10.7 / 11.5 deg with the fix
 group 23.6 light_dim_warm / 25.7 skin_II_green_dim) to 6.2 / 7.7 (worst skin_VI_side, a dark face
 in side light with the eye in shadow, 20.8 / 19.1). The method itself was not re-chosen.
 
+A learned alternative, `corners_learned` (the same method on the eyes of `hri.gaze.learned_eyes`, a
+small CNN trained on rendered development eyes, seeds 100-102), beats it in the simulation:
+development population, full gaze suite, headline band, calibrated / uncalibrated median error,
+seed 1: 4.4 / 4.2 deg vs 4.9 / 5.8 (worst group 12.3 / 13.1 skin_VI_side vs 29.0 / 24.7), seed 2:
+4.7 / 3.6 vs 7.6 / 6.6 (worst 18.1 / 12.0 skin_VI_side vs 23.5 / 18.1 skin_V_backlit_glasses);
+gazed object 1.00 / 0.97 vs 0.88 / 0.85. It is not shipped: on the real photographs (the suite's
+`photos`, uncalibrated) it reads 14.6 deg (astronaut) and 31.4 deg (Grace Hopper, no longer mutual
+gaze) from the camera against 3.1 and 7.7 with `refine_eyes`: trained on the mannequin's eyes only.
+
 Use `shipped_estimator(K, calibration)` and give it faces passed through `refine_eyes`.
 """
 

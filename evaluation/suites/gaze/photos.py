@@ -41,17 +41,19 @@ def photo_intrinsics(width: int, height: int, hfov_deg: float = ASSUMED_HFOV_DEG
 
 def read_photo(rgb: np.ndarray, find_faces, facing) -> dict:
     """Face landmarks (``find_faces(rgb) -> list[FaceLandmarks]``), facing and uncalibrated shipped
-    gaze on one photograph: a result row."""
-    from hri.gaze import camera_angle_deg, looks_at_camera, refine_eyes, shipped_estimator
+    gaze on one photograph: a result row (`learned_*`: the same on `hri.gaze.learned_eyes`)."""
+    from hri.gaze import camera_angle_deg, learned_eyes, looks_at_camera, refine_eyes, shipped_estimator
 
     faces = find_faces(rgb)
-    row = {"face_found": bool(faces), "facing": None, "camera_angle_deg": None, "mutual_gaze": False}
+    row = {"face_found": bool(faces), "facing": None, "camera_angle_deg": None, "mutual_gaze": False,
+           "learned_camera_angle_deg": None, "learned_mutual_gaze": False}
     if not faces:
         return row
     face = max(faces, key=lambda f: (f.bbox_px[2] - f.bbox_px[0]))
     row["facing"] = bool(facing.predict(np.stack([face.mesh] * facing.n_frames))[0])
     K = photo_intrinsics(rgb.shape[1], rgb.shape[0])
-    g = shipped_estimator(K).estimate(refine_eyes(face, rgb))
-    row["camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
-    row["mutual_gaze"] = bool(looks_at_camera(g.origin_cam, g.direction_cam))
+    for pre, eyes in (("", refine_eyes), ("learned_", learned_eyes)):
+        g = shipped_estimator(K).estimate(eyes(face, rgb))
+        row[pre + "camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
+        row[pre + "mutual_gaze"] = bool(looks_at_camera(g.origin_cam, g.direction_cam))
     return row

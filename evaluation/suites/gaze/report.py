@@ -118,7 +118,9 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     photos = summary.get("photos")
     if photos:
         lines += ["", "Real photographs (both people look into the camera; shipped method uncalibrated, K of an assumed "
-                  "40 deg horizontal field of view):", "", "| photo | face found | facing | gaze to camera (deg) | mutual gaze |", "|---|---|---|---|---|"]
+                  "40 deg horizontal field of view):", "", "| photo | face found | facing | gaze to camera (deg) | mutual gaze | learned eyes: gaze to camera (deg) | mutual gaze |",
+                  "|---|---|---|---|---|---|---|"]
         for name, p in photos.items():
-            lines.append(f"| {name} | {p['face_found']} | {p['facing']} | {_num(p['camera_angle_deg'])} | {p['mutual_gaze']} |")
+            lines.append(f"| {name} | {p['face_found']} | {p['facing']} | {_num(p['camera_angle_deg'])} | {p['mutual_gaze']} | "
+                         f"{_num(p.get('learned_camera_angle_deg'))} | {p.get('learned_mutual_gaze')} |")
     return "\n".join(lines) + "\n"

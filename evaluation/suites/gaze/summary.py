@@ -106,7 +106,9 @@ def summarize(rows: list[dict], shipped: str) -> dict:
     out.update(_by_group(rows, near, far, shipped))
     out["candidates"] = {v: _by_group(rows, near, far, v) for v in CANDIDATES if v != shipped}
     if photos:
-        out["photos"] = {r["photo"]: {k: r[k] for k in ("face_found", "facing", "camera_angle_deg", "mutual_gaze")}
+        out["photos"] = {r["photo"]: {k: r.get(k) for k in ("face_found", "facing", "camera_angle_deg", "mutual_gaze",
+                                                            "learned_camera_angle_deg", "learned_mutual_gaze")}
                          for r in photos}
         out["photos_mutual_gaze"] = float(np.mean([bool(r["mutual_gaze"]) for r in photos]))
+        out["photos_mutual_gaze_learned"] = float(np.mean([bool(r.get("learned_mutual_gaze")) for r in photos]))
     return out
