@@ -41,29 +41,31 @@ class HomographyResult:
     reason: str | None
 
 
+def _orient(p, q, r) -> int:
+    """Sign of the cross product (q - p) x (r - p) of three 2D points (tuples of floats)."""
+    cross = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    return (cross > 0) - (cross < 0)
+
+
 def _segments_cross(a, b, c, d) -> bool:
     """Whether segments ab and cd properly intersect (2D)."""
-
-    def orient(p, q, r):
-        return np.sign((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
-
-    return orient(a, b, c) * orient(a, b, d) < 0 and orient(c, d, a) * orient(c, d, b) < 0
+    return _orient(a, b, c) * _orient(a, b, d) < 0 and _orient(c, d, a) * _orient(c, d, b) < 0
 
 
 def quad_problem(corners: np.ndarray, min_area_px: float) -> str | None:
     """Why the quadrilateral (4, 2) TL, TR, BR, BL (y down) is implausible, or None.
 
     A front-facing texture has its corners clockwise on screen (positive shoelace area with y down).
+    Plain Python floats (the same double arithmetic as numpy's, a tenth of its per-call cost on 4 points).
     """
-    q = np.asarray(corners, dtype=float)
+    q = [tuple(p) for p in np.asarray(corners, dtype=float).tolist()]
     if _segments_cross(q[0], q[1], q[2], q[3]) or _segments_cross(q[1], q[2], q[3], q[0]):
         return "self-intersecting quadrilateral"
-    edges = np.roll(q, -1, axis=0) - q
-    cross = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
-    if not (np.all(cross > 0) or np.all(cross < 0)):
+    edges = [(q[(i + 1) % 4][0] - q[i][0], q[(i + 1) % 4][1] - q[i][1]) for i in range(4)]
+    cross = [edges[i][0] * edges[(i + 1) % 4][1] - edges[i][1] * edges[(i + 1) % 4][0] for i in range(4)]
+    if not (all(c > 0 for c in cross) or all(c < 0 for c in cross)):
         return "non-convex quadrilateral"
-    x, y = q[:, 0], q[:, 1]
-    area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+    area = 0.5 * (sum(q[i][0] * q[(i + 1) % 4][1] for i in range(4)) - sum(q[i][1] * q[(i + 1) % 4][0] for i in range(4)))
     if area < 0:
         return "mirrored quadrilateral (texture seen from behind)"
     if area < min_area_px:
@@ -140,8 +142,10 @@ class HomographyEstimator:
             return HomographyResult(None, None, 0, m, None, "no homography found")
         inlier_mask = mask.ravel().astype(bool)
         n_in = int(inlier_mask.sum())
-        w = (np.column_stack([template_corners, np.ones(4)]) @ H.T)[:, 2]
-        corners = apply_homography(H, template_corners)
+        abc = np.column_stack([np.asarray(template_corners, dtype=float).reshape(-1, 2), np.ones(4)]) @ H.T
+        w = abc[:, 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            corners = abc[:, :2] / abc[:, 2:3]  # apply_homography's arithmetic, sharing w
         result = HomographyResult(H, corners, n_in, m, inlier_mask, None)
         if n_in < self.min_inliers:
             result.reason = f"{n_in} inliers < min_inliers {self.min_inliers}"

@@ -15,6 +15,7 @@ Euler angles follow Eq. 8 (R = Rz Ry Rx, `hri.geometry.euler`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -39,12 +40,15 @@ class PlanarPose:
     method: str
 
 
+_EPS = np.finfo(float).eps
+
+
 def _pose(R: np.ndarray, t: np.ndarray, method: str, epsilon: float | None = None) -> PlanarPose:
     return PlanarPose(make_transform(R, t), euler_deg_from_rotation(R), epsilon, method)
 
 
 def _unit(v: np.ndarray) -> np.ndarray | None:
-    n = float(np.linalg.norm(v))
+    n = math.sqrt(float(v @ v))  # np.linalg.norm's arithmetic for a real vector, without its overhead
     return v / n if n > 1e-12 and np.isfinite(n) else None
 
 
@@ -53,8 +57,10 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def _inside_image(p: np.ndarray, shape: tuple[int, int]) -> bool:
-    return bool(np.all(np.isfinite(p)) and -0.5 <= p[0] < shape[1] - 0.5 and -0.5 <= p[1] < shape[0] - 0.5)
+def _inside_image(pts: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Per point (n, 2): finite and within the frame's pixel area (n,) bool."""
+    u, v = pts[:, 0], pts[:, 1]
+    return np.isfinite(pts).all(axis=1) & (u >= -0.5) & (u < shape[1] - 0.5) & (v >= -0.5) & (v < shape[0] - 0.5)
 
 
 def _polygon_test(quad: np.ndarray):
@@ -123,7 +129,7 @@ class PaperPose:
         centre = np.rint(pts).astype(np.int64)  # half to even, as Python's round
         uu, vv = centre[:, 0, None, None] + self._du, centre[:, 1, None, None] + self._dv
         in_frame = (uu >= 0) & (uu < w) & (vv >= 0) & (vv < h)
-        patch = depth[np.clip(vv, 0, h - 1), np.clip(uu, 0, w - 1)]
+        patch = depth[np.minimum(np.maximum(vv, 0), h - 1), np.minimum(np.maximum(uu, 0), w - 1)]  # clipped to the frame
         ok = in_frame & np.isfinite(patch) & (patch > 0) & inside_quad(uu, vv)
         n = len(pts)
         count = ok.reshape(n, -1).sum(axis=1)
@@ -143,7 +149,7 @@ class PaperPose:
             b = np.where(ok, patch, 0).astype(float).reshape(n, -1)
             U, S, Vt = np.linalg.svd(A, full_matrices=False)
             used = ok.reshape(n, -1).sum(axis=1)
-            full_rank = (S > np.finfo(float).eps * np.maximum(used, 3)[:, None] * S[:, :1]).all(axis=1)
+            full_rank = (S > _EPS * np.maximum(used, 3)[:, None] * S[:, :1]).all(axis=1)
             with np.errstate(divide="ignore", invalid="ignore"):
                 a = np.einsum("nk,nk->n", Vt[:, :, 0], np.einsum("njk,nj->nk", U, b) / S)
             plane = (used >= 3) & full_rank & (a > 0)
@@ -159,8 +165,8 @@ class PaperPose:
         pts = apply_homography(H, eq3_points(template))
         quad = np.asarray(corners_px if corners_px is not None else apply_homography(H, template.corners_px), np.float32)
         inside_quad = _polygon_test(quad)
-        inside = [_inside_image(p, depth.shape) for p in pts]
-        lifted = self._lift(depth, K, np.where(np.array(inside)[:, None], pts, 0.0), inside_quad)
+        inside = _inside_image(pts, depth.shape)
+        lifted = self._lift(depth, K, np.where(inside[:, None], pts, 0.0), inside_quad)
         for name, p, p_in, q in zip(("p_c", "p_x", "p_y"), pts, inside, lifted):
             if not p_in:
                 return None, f"{name} ({p[0]:.0f}, {p[1]:.0f}) is outside the frame"

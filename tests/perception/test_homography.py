@@ -50,3 +50,16 @@ def test_rejections_with_reasons():
     assert res.reason is not None and res.H is None or "quadrilateral" in (res.reason or "")
     with pytest.raises(InputError):
         HomographyEstimator(method="lmeds")
+
+
+def test_quad_problem_degenerate_and_borderline_shapes():
+    # Collinear corners (zero area) and a repeated corner are no convex quadrilateral.
+    assert "non-convex" in quad_problem(np.array([[0, 0], [50, 0], [100, 0], [150, 0.0]]), 1)
+    assert "non-convex" in quad_problem(SQUARE[[0, 1, 1, 3]], 1)
+    # The area in the reason; an area equal to the limit is accepted.
+    assert quad_problem(SQUARE * 0.05, 100) == "quadrilateral area 25 px^2 < min_area_px 100"
+    assert quad_problem(SQUARE * 0.05, 25) is None
+    # A projective (non-parallelogram) convex quadrilateral, clockwise on screen, and its mirror.
+    q = np.array([[10, 20], [300, 5], [280, 260], [30, 200.0]])
+    assert quad_problem(q, 100) is None and "mirrored" in quad_problem(q[::-1], 100)
+    assert quad_problem(q.astype(np.float32), 100) is None  # any float dtype

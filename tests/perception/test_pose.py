@@ -87,6 +87,11 @@ def test_pose_reasons_instead_of_exceptions(astronaut, K):
     shifted = np.array([[1, 0, 400], [0, 1, 0], [0, 0, 1.0]]) @ H
     pose, reason = PaperPose().estimate(shifted, astronaut, K, scene.depth)
     assert pose is None and "outside the frame" in reason
+    # A homography sending p_c to infinity (w = 0 there): p_c is reported, before any depth is read.
+    w, h = astronaut.size_px
+    to_infinity = np.array([[1, 0, 0], [0, 1, 0], [2 / w, 2 / h, -2.0]])
+    pose, reason = PaperPose().estimate(to_infinity, astronaut, K, scene.depth, corners_px=scene.corners_px["astronaut"])
+    assert pose is None and reason.startswith("p_c") and "outside the frame" in reason
     with pytest.raises(InputError, match="unknown pose"):
         POSE_ESTIMATORS.create("pnp")
 
