@@ -25,6 +25,10 @@ import numpy as np
 from hri.errors import InputError
 from hri.geometry.transforms import apply_homography
 
+# Default "ransac". OpenCV's USAC_FAST fits the benchmark's six 6-in-6 homographies in a third of
+# RANSAC's CPU (0.6 vs 1.9 ms) with the same inlier counts, but on the rotation suite, validation
+# seed 1 (issue 19, item 1) SIFT's max yaw fell from 50.4 to 50.0 deg and the median rotation errors
+# rose (paper 0.789 -> 0.795 deg, ippe 0.517 -> 0.544): not offered.
 METHODS = {"ransac": cv2.RANSAC, "magsac": cv2.USAC_MAGSAC}
 
 

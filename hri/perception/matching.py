@@ -56,6 +56,14 @@ FLOAT_INDEXES = ("kdtree", "kmeans")
 # tree: 49.6 / 47.9; kmeans of 16 branches: 49.6 / 48.8), but on the test seed 0 (full grid)
 # 49.6 / 49.2 against the kd forest's 51.2 / 50.0, so it is not the default. For asift it also fits
 # slowly (52522 descriptors of six templates: 2.4 s against 0.4 s).
+# Cheaper searches measured again on the full rotation grid, validation seed 1 (sift and asift, issue 19
+# item 1, 2026-12-18), max out-of-plane yaw / pitch against the default's sift 50.4 / 49.2 and asift
+# 64.2 / 59.2 deg: a kd forest of 2 trees (a quarter less search CPU on the 6-in-6 frame) sift
+# 50.8 / 48.8, asift 62.1 / 57.9; "kmeans" (32 branches, 32 checks) sift 49.2 / 49.2, asift
+# 62.1 / 57.5. Both lose matches that matter, so the default stays. PCA-reduced descriptors for the
+# kd search (16-48 of 128 dimensions, the 128-D distances re-ranked) and the full 128-D PCA rotation
+# kept no more of the exact search's matches per unit of search time on that frame (FLANN's cost
+# follows the checks, hardly the dimension), so they were not built.
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
@@ -91,6 +99,9 @@ def parallel_map(fn, items: list) -> list:
 # deschedules (a busy machine) keeps the other waiting; with three, the idle one takes the next
 # piece. Benchmark 6-in-6 frame (1633 queries), matching stage median at load average ~20 on
 # 2 cores, interleaved: 82 ms with 2 pieces, 75 with 4, 70 with 6 (the same matches).
+# Running each piece's ratio test in its worker too (to overlap the other thread's search) gave the
+# same matches but was slower, the numpy of one worker holding the GIL the other needs: 6-in-6
+# matching, 200 interleaved calls at load average ~8, median 68 against 53 ms (issue 19, item 1).
 PIECES_PER_THREAD = 3
 
 
