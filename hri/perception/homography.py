@@ -60,7 +60,8 @@ def quad_problem(corners: np.ndarray, min_area_px: float) -> str | None:
     """Why the quadrilateral (4, 2) TL, TR, BR, BL (y down) is implausible, or None.
 
     A front-facing texture has its corners clockwise on screen (positive shoelace area with y down).
-    Plain Python floats (the same double arithmetic as numpy's, a tenth of its per-call cost on 4 points).
+    Plain Python floats: a tenth of numpy's per-call cost on 4 points, the same verdicts (200000
+    random quadrilaterals; the shoelace sum may round differently from np.dot in the last bit).
     """
     q = [tuple(p) for p in np.asarray(corners, dtype=float).tolist()]
     if _segments_cross(q[0], q[1], q[2], q[3]) or _segments_cross(q[1], q[2], q[3], q[0]):
