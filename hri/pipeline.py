@@ -40,7 +40,7 @@ from hri.interfaces import (BODY_LANDMARKERS, COMMAND_PARSERS, FACE_LANDMARKERS,
                             call_face_landmarker, call_parser, call_recognizer)
 from hri.landmarks.face import FaceLandmarks
 from hri.landmarks.types import BodyKeypoints
-from hri.perception.detector import Detection, ObjectDetector, validate_K
+from hri.perception.detector import Detection, DetectionResult, ObjectDetector, Rejection, validate_K
 from hri.perception.template import Template, as_rgb_image
 from hri.pointing import PointingClassifier, PointingResult, nearest_object, object_of_interest
 from hri.uoi import UserOfInterest
@@ -110,7 +110,8 @@ class PipelineResult:
     people: faces left to right, then bodies without a face; user: the index in ``people`` whose
     cues were fused (None: none); transcript: the recogniser's text (None without audio); command:
     the parsed command (None without audio or text); task: the fused result (None without a
-    command); timings_ms: wall-clock milliseconds per stage and "total".
+    command); timings_ms: wall-clock milliseconds per stage and "total"; rejected: the templates
+    the detector did not find, each with why (`hri.perception.detector.Rejection`).
     """
 
     detections: list[Detection]
@@ -121,6 +122,7 @@ class PipelineResult:
     command: ParsedCommand | None
     task: TaskConfiguration | Feedback | None
     timings_ms: dict[str, float]
+    rejected: list[Rejection] = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """JSON-ready dict (what `hri run --json` prints per frame)."""
@@ -128,6 +130,7 @@ class PipelineResult:
 
         return {
             "detections": [detection_to_dict(d) for d in self.detections],
+            "rejected": [{"name": r.name, "reason": r.reason} for r in self.rejected],
             "objects": [{"id": o.id, "name": o.name, "attributes": o.attributes, "center_px": list(o.center_px)}
                         for o in self.objects],
             "people": [p.to_dict() for p in self.people],
@@ -248,7 +251,8 @@ class Pipeline:
             timings[stage] = 1000 * (now - clock)
             clock = now
 
-        detections = [] if self.detector is None else self.detector.detect(rgb, depth, self.K)
+        found = DetectionResult() if self.detector is None else self.detector.run(rgb, depth, self.K)
+        detections = found.detections
         objects = objects_from_detections(detections, self.catalog)
         lap("detect")
         bodies = [] if self.body_landmarker is None else call_body_landmarker(self.body_landmarker, rgb)
@@ -293,7 +297,7 @@ class Pipeline:
             task = self.fuser.fuse(objects, command, cues.pointed, list(cues.gazed) or None)
         lap("fuse")
         timings["total"] = 1000 * (time.perf_counter() - t_start)
-        return PipelineResult(detections, objects, people, user, transcript, command, task, timings)
+        return PipelineResult(detections, objects, people, user, transcript, command, task, timings, found.rejected)
 
     def _point(self, person: PersonResult, quads: dict[str, np.ndarray]) -> None:
         gesture = self.pointing.classify(person.body)

@@ -3,11 +3,19 @@
 Templates are described once at construction (and the matching index built once); each call
 describes the frame once for all objects, matches, fits a homography per template, checks it and
 estimates the pose. The detector keeps no state between calls: reuse one across frames.
+
+``second_look="clahe:2"`` (a `Look`: an `hri.landmarks.contrast.Enhancement`, optionally with an
+enlargement, ``"clahe:2@1.5"``; or several tried in turn): when a template is not found, the frame
+is contrast-normalised (and enlarged) and described, matched and fitted again for the templates
+not found (`ObjectDetector.run`); a frame where every template was found costs nothing more, and
+its detections are exactly the first look's.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import cv2
@@ -15,6 +23,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import POSE_ESTIMATORS, PoseEstimator
+from hri.landmarks.contrast import Enhancement
 from hri.perception.depth_regions import DepthRegions
 from hri.perception.describe import make_describer
 from hri.perception.homography import HomographyEstimator
@@ -40,11 +49,51 @@ _HOMOGRAPHY_PARAMS = {
 }
 
 
+@dataclass(frozen=True)
+class Look:
+    """One more look at a frame: ``enhancement`` (`hri.landmarks.contrast.Enhancement`) applied,
+    then the frame enlarged ``scale`` times (bicubic; 1 = as is) before it is described; the
+    keypoints are mapped back to frame pixels. An enlarged look describes the whole frame (not the
+    detector's search regions): small, dim objects give SIFT too few keypoints at their own size."""
+
+    enhancement: Enhancement
+    scale: float = 1.0
+
+    def __post_init__(self):
+        if not (isinstance(self.scale, (int, float)) and 1.0 <= self.scale <= MAX_LOOK_SCALE):
+            raise InputError(f"second look scale must be in [1, {MAX_LOOK_SCALE:g}], got {self.scale!r}")
+
+    @classmethod
+    def parse(cls, spec) -> Look:
+        """``"clahe:2"``, ``"clahe:2@1.5"`` (enhancement @ scale), an Enhancement or a Look."""
+        if isinstance(spec, (Look, Enhancement)):
+            return spec if isinstance(spec, Look) else cls(spec)
+        if not isinstance(spec, str):
+            raise InputError(f"second look {spec!r}: expected KIND:AMOUNT[@SCALE], e.g. clahe:2 or clahe:2@1.5")
+        enhancement, sep, scale = spec.partition("@")
+        try:
+            value = float(scale) if sep else 1.0
+        except ValueError:
+            raise InputError(f"second look {spec!r}: the scale after @ must be a number") from None
+        return cls(Enhancement.parse(enhancement), value)
+
+    def apply(self, rgb: np.ndarray) -> np.ndarray:
+        """The enhanced grey frame at its own size (uint8 (H, W))."""
+        return cv2.cvtColor(self.enhancement.apply(rgb), cv2.COLOR_RGB2GRAY)
+
+    def __str__(self) -> str:
+        return str(self.enhancement) + (f"@{self.scale:g}" if self.scale != 1 else "")
+
+
+MAX_LOOK_SCALE = 3.0  # a bound on the cost (9x the pixels to describe), not tuned
+
+
 @dataclass
 class Detection:
     """One detected template. ``corners_px`` (4, 2) TL, TR, BR, BL in frame pixels; ``inliers``
     and ``matches`` (good matches after the ratio test); ``homography`` (3, 3) template px ->
-    frame px; ``pose`` or None with ``pose_reason``."""
+    frame px; ``pose`` or None with ``pose_reason``; ``second_look``: found only on the
+    contrast-normalised frame (``ObjectDetector(second_look=...)``)."""
 
     name: str
     corners_px: np.ndarray
@@ -53,6 +102,7 @@ class Detection:
     homography: np.ndarray
     pose: PlanarPose | None
     pose_reason: str | None
+    second_look: bool = False
 
 
 @dataclass
@@ -66,7 +116,8 @@ class Rejection:
 @dataclass
 class DetectionResult:
     """Detections, rejections and wall-clock milliseconds per stage (features, matching,
-    homography, pose, total)."""
+    homography, pose, total; second_look when it ran: enhancing, describing, matching and fitting
+    the frame again)."""
 
     detections: list[Detection] = field(default_factory=list)
     rejected: list[Rejection] = field(default_factory=list)
@@ -120,7 +171,10 @@ class ObjectDetector:
     ``"coarse_to_fine"`` (find the templates at reduced resolution first, then describe the frame
     only around what was found; `hri.perception.search`) or ``"depth_roi"`` (describe only the
     depth patches of a template's size; `hri.perception.depth_regions`); their parameters in
-    ``search_params``.
+    ``search_params``. ``second_look``: None (default), a `Look` (``"clahe:2"``, ``"gamma:0.5"``,
+    ``"clahe:2@1.5"`` enlarged 1.5 times, an `hri.landmarks.contrast.Enhancement`) or a sequence of
+    them, with each of which in turn the frame is looked at once more for the templates not found
+    yet (module docstring).
     Other keyword parameters: matcher (ratio, knn, same_point_px, flann_trees, flann_checks,
     binary_index, float_index, flann_branching, seed; `hri.perception.matching`) and homography
     (homography_method, reproj_threshold_px, min_matches, min_inliers, min_inlier_ratio,
@@ -139,6 +193,7 @@ class ObjectDetector:
         pose_params: dict | None = None,
         search: str = "full",
         search_params: dict | None = None,
+        second_look: str | Look | Enhancement | Sequence[str | Look | Enhancement] | None = None,
         **params,
     ) -> None:
         templates = list(templates)
@@ -152,6 +207,11 @@ class ObjectDetector:
             known = sorted(_MATCHER_PARAMS | set(_HOMOGRAPHY_PARAMS))
             raise InputError(f"unknown detector parameter(s) {sorted(unknown)}; known: {known}")
         self.templates = templates
+        looks = [] if second_look is None else [second_look] if isinstance(second_look, (str, Look, Enhancement)) else second_look
+        try:
+            self.second_look = tuple(Look.parse(look) for look in looks)
+        except TypeError:
+            raise InputError(f"second_look must be a look such as 'clahe:2' or 'clahe:2@1.5', or a list of them, got {second_look!r}") from None
         self.features = make_describer(descriptor, **(feature_params or {}))
         self.descriptor = self.features.name
         self.matcher = FeatureMatcher(matcher, **{k: v for k, v in params.items() if k in _MATCHER_PARAMS})
@@ -172,52 +232,73 @@ class ObjectDetector:
     def run(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> DetectionResult:
         """Detections in one frame: RGB uint8 (H, W, 3), depth float32 (H, W) metres (NaN = none),
         K (3, 3). Templates found with an implausible or unsupported homography go to
-        ``rejected``; a detection whose pose cannot be computed has ``pose`` None and a reason."""
+        ``rejected``; a detection whose pose cannot be computed has ``pose`` None and a reason.
+        With ``second_look``, the templates the first look rejected are searched once more in the
+        enhanced frame; those still not found keep the first look's reason and the second's."""
         t0 = time.perf_counter()
         rgb = as_rgb_image(rgb, "rgb frame")
         K = None if K is None else validate_K(K)
         depth = None if depth is None else validate_depth(depth, rgb.shape[:2])
         result = DetectionResult()
-        gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-        boxes = None if self.regions is None else self.regions.boxes(gray, depth, K)  # None: the whole frame
-        if boxes is None or (not boxes and self.regions.params["fallback"]):
+        found, rejected, timings = self._look(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY), depth, K, range(len(self.templates)), t0)
+        t = time.perf_counter()
+        for look in self.second_look:
+            if not rejected:
+                break
+            again, still, _ = self._look(look.apply(rgb), depth, K, sorted(rejected), t, look.scale)
+            found.update({i: (hom, True) for i, (hom, _) in again.items()})
+            rejected = {i: f"{rejected[i]}; second look ({look}): {still[i]}" for i in still}
+            timings["second_look"] = 1000 * (time.perf_counter() - t)
+        t3 = time.perf_counter()
+        for i in range(len(self.templates)):
+            template = self.templates[i]
+            if i in rejected:
+                result.rejected.append(Rejection(template.name, rejected[i]))
+            if i not in found:
+                continue
+            hom, second = found[i]
+            if self.pose_estimator is None:
+                pose, reason = None, "pose estimation disabled"
+            else:
+                pose, reason = _checked_pose(self.pose_estimator,
+                                             self.pose_estimator.estimate(hom.H, template, K, depth, hom.corners_px))
+            result.detections.append(Detection(template.name, hom.corners_px, hom.inliers, hom.matches, hom.H, pose, reason,
+                                               second))
+        t4 = time.perf_counter()
+        result.timings_ms = {**timings, "pose": 1000 * (t4 - t3), "total": 1000 * (t4 - t0)}
+        return result
+
+    def _look(self, gray: np.ndarray, depth, K, indices, t0: float, scale: float = 1.0
+              ) -> tuple[dict, dict[int, str], dict[str, float]]:
+        """One look at a grey frame for the templates at ``indices``: describe (the search's
+        regions; the whole frame enlarged ``scale`` times when it is not 1), match, fit and check a
+        homography each. Returns ({index: (homography, False)} found, {index: reason} rejected,
+        milliseconds of features (since ``t0``, a `time.perf_counter` reading), matching and
+        homography)."""
+        boxes = None if self.regions is None or scale != 1 else self.regions.boxes(gray, depth, K)  # None: the whole frame
+        if scale != 1:
+            big = self.features.describe(cv2.resize(gray, None, fx=scale, fy=scale, interpolation=cv2.INTER_CUBIC))
+            frame = dataclasses.replace(big, xy=big.xy / scale)
+        elif boxes is None or (not boxes and self.regions.params["fallback"]):
             frame = self.features.describe(gray)
         else:
             frame = describe_regions(self.features, gray, boxes, self.template_features[0].descriptors.shape[1])
         t1 = time.perf_counter()
         all_matches = self.matcher.match(frame)
         t2 = time.perf_counter()
-        accepted = []
+        indices = list(indices)
 
-        def fit(item):
-            template, feats, m = item
+        def fit(i):
+            template, feats, m = self.templates[i], self.template_features[i], all_matches[i]
             return self.homography.estimate(feats.xy[m.template_idx], frame.xy[m.frame_idx], template.corners_px,
                                             template.gray, gray)
 
         # One RANSAC per template, in parallel threads (OpenCV releases the GIL; the same results).
-        homs = parallel_map(fit, list(zip(self.templates, self.template_features, all_matches)))
-        for template, hom in zip(self.templates, homs):
-            if hom.reason is not None:
-                result.rejected.append(Rejection(template.name, hom.reason))
-            else:
-                accepted.append((template, hom))
+        homs = parallel_map(fit, indices)
+        found = {i: (hom, False) for i, hom in zip(indices, homs) if hom.reason is None}
+        rejected = {i: hom.reason for i, hom in zip(indices, homs) if hom.reason is not None}
         t3 = time.perf_counter()
-        for template, hom in accepted:
-            if self.pose_estimator is None:
-                pose, reason = None, "pose estimation disabled"
-            else:
-                pose, reason = _checked_pose(self.pose_estimator,
-                                             self.pose_estimator.estimate(hom.H, template, K, depth, hom.corners_px))
-            result.detections.append(Detection(template.name, hom.corners_px, hom.inliers, hom.matches, hom.H, pose, reason))
-        t4 = time.perf_counter()
-        result.timings_ms = {
-            "features": 1000 * (t1 - t0),
-            "matching": 1000 * (t2 - t1),
-            "homography": 1000 * (t3 - t2),
-            "pose": 1000 * (t4 - t3),
-            "total": 1000 * (t4 - t0),
-        }
-        return result
+        return found, rejected, {"features": 1000 * (t1 - t0), "matching": 1000 * (t2 - t1), "homography": 1000 * (t3 - t2)}
 
     def detect(self, rgb: np.ndarray, depth: np.ndarray | None = None, K: np.ndarray | None = None) -> list[Detection]:
         """``run(rgb, depth, K).detections``."""

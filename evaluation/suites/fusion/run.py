@@ -21,11 +21,20 @@ PAPER_THETA_D_DEG = 5.4
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
 POINTING_MIN_VISIBILITY = 0.65
 E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Kinect's point cloud; IPPE for the RGB-only webcam
+# The detector's looks for templates not found (`hri.perception.ObjectDetector(second_look=...)`): CLAHE
+# at clip 2 on lightness, then CLAHE at 4 on the frame enlarged 1.5 times. Chosen on the development
+# population, seeds 1 and 2 (138 frames, 552 objects, the four always in view; backlit and side-lit
+# frames left the small boxes with 4-8 inliers): objects found 511 without; one look: clahe:2 529,
+# clahe:3 530, clahe:4 526 (seed 1 only, 263 vs clahe:2's 266), clahe:2@1.5 539; after clahe:2:
+# gamma:0.5 532, clahe:8 533, clahe:2@1.5 540, clahe:4@1.5 542, clahe:8@1.5 539, clahe:4@2 535. No
+# found corner lay more than 15 px from the truth (seed 2's frames, whose truth was kept).
+SECOND_LOOK = ("clahe:2", "clahe:4@1.5")
 
 
 def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speech):
-    """The `hri.Pipeline` of one layout: SIFT templates of the four objects at the layout's size and
-    the modules given (names or instances). The pointing layout runs no face landmarker (its person
+    """The `hri.Pipeline` of one layout: SIFT templates of the four objects at the layout's size
+    (looked for again in the contrast-normalised frame when not found, `SECOND_LOOK`) and the
+    modules given (names or instances). The pointing layout runs no face landmarker (its person
     stands too far for face mesh; gaze is the gaze layout's cue)."""
     from hri import Pipeline
     from hri.perception import Template
@@ -35,7 +44,8 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
     k = E2E_SCALE[layout]
     templates = [Template.from_file(o.name, textures[o.name], k * o.width_m, k * o.height_m) for o in E2E_OBJECTS]
     return Pipeline(templates, K, catalog=catalog(), descriptor="sift", pose=E2E_POSE[layout],
-                    body_landmarker=body_landmarker, face_landmarker=face_landmarker if layout == "gaze" else None,
+                    detector_params={"second_look": list(SECOND_LOOK)}, body_landmarker=body_landmarker,
+                    face_landmarker=face_landmarker if layout == "gaze" else None,
                     parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY))
 
 
@@ -206,6 +216,8 @@ def _e2e_case(case: dict, ctx: Context) -> dict:
         "voice": case["voice"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
+        "detected_second_look": ",".join(d.name for d in result.detections if d.second_look) or None,
+        "missed": "; ".join(f"{r.name}: {r.reason}" for r in result.rejected) or None,
         "detected_all": len(objects) == len(E2E_OBJECTS),
         "pointing_state": user.pointing_state if user is not None and user.body is not None else "no person found",
         "pointed": pointed, "gaze_state": gaze_state, "gazed": ",".join(gazed) if gazed else None,
