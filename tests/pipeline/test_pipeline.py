@@ -65,3 +65,26 @@ def test_bad_arguments():
         Pipeline([], np.eye(2), body_landmarker=None, face_landmarker=None)
     with pytest.raises(InputError, match="pointing_rule"):
         Pipeline([], K, pointing_rule="closest", body_landmarker=None, face_landmarker=None)
+
+
+def test_the_result_says_which_templates_were_not_found_and_why():
+    """A dark cat beside a bright window: without the second look it is a rejection with the
+    detector's reason; with ``detector_params={"second_look": "clahe:2"}`` it is found."""
+    from skimage import data
+
+    from hri.perception.synthetic import facing_pose, intrinsics, render_planes
+    from hri.perception.template import Template
+
+    cat, book = Template("cat", data.chelsea(), 0.3), Template("book", data.astronaut(), 0.3)
+    K640 = intrinsics(640, 480, 62.0)
+    scene = render_planes([(cat, facing_pose(0.0, 0.0, 0.7, (8, -10, 5)))], K640, background_depth_m=1.2)
+    dark = scene.rgb.astype(float) * 0.25
+    dark[:, 480:] = 250.0
+    rgb = dark.astype(np.uint8)
+    off = dict(pose=None, body_landmarker=None, face_landmarker=None, parser=None, speech=None)
+    plain = Pipeline([cat, book], K640, **off).step(rgb)
+    assert plain.detections == [] and [r.name for r in plain.rejected] == ["cat", "book"]
+    assert plain.to_dict()["rejected"][0]["reason"] == plain.rejected[0].reason
+    looked = Pipeline([cat, book], K640, detector_params={"second_look": "clahe:2"}, **off).step(rgb)
+    assert [d.name for d in looked.detections] == ["cat"] and looked.detections[0].second_look
+    assert [r.name for r in looked.rejected] == ["book"] and "second look (clahe:2)" in looked.rejected[0].reason
