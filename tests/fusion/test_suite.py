@@ -38,8 +38,10 @@ def test_summary_scores_objects_and_ambiguity_separately(tmp_path):
     assert s["ambiguity_detected_rate"] == 0.5 and s["ambiguity_detected_rate_from_text"] == 1.0
     assert s["e2e_accuracy_by_cue"] == {"none": 0.0, "pointing": 1.0} and s["e2e_ambiguous_cases"] == 2
     assert s["wrong_guess_rate"] == 0.2  # only the ambiguous scene answered with object "a"
+    rows[1].update(missed="b,c", detected_second_look="a")  # b not detected: speech matched nothing
     report = fusion.SUITE.report(rows, s, tmp_path)
     assert report.count("| e2e/") == 5 and "WRONG" in report
+    assert report.count("| all |") == 4 and "| missed b, c; second look a |" in report
 
 
 def test_outcome_of_a_missing_action():

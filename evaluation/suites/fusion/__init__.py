@@ -9,7 +9,10 @@ End-to-end cases render the suite's own table scenes (built in code; ``--scene``
 used), synthesise the command with espeak-ng and score what `hri.Pipeline` (detector, body and
 face landmarkers, pointing, gaze, speech recognizer, parser, fusion; the modules chosen with
 ``--set body_landmarker= face_landmarker= speech= parser=``, `evaluation.modules`) fuses against
-the case's ground truth. Each end-to-end scene's person looks like one group of the run's
+the case's ground truth; the detector looks again at a contrast-normalised frame for the objects it
+did not find (`run.SECOND_LOOK`), and the rows name the objects still missed (``missed``, with the
+detector's reasons in ``missed_reasons``) and those found only by that second look
+(``detected_second_look``). Each end-to-end scene's person looks like one group of the run's
 population and stands in its light (`evaluation.group_figures`: spread by cue, the truly
 ambiguous scenes a stratum of their own); `e2e_accuracy` and `ambiguity_detected_rate` are also
 reported per group (`by_group`, `worst_group`, `worst_group_name`).

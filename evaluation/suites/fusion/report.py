@@ -10,6 +10,14 @@ from evaluation.group_figures import group_section
 from evaluation.suites.fusion.run import PAPER_THETA_D_DEG
 from evaluation.suites.fusion.summary import GROUP_GOALS, GROUP_METRICS
 
+def _objects(row: dict) -> str:
+    """"all" or the objects missed, then those found only by the second look."""
+    parts = [f"missed {row['missed'].replace(',', ', ')}" if row.get("missed") else "all"]
+    if row.get("detected_second_look"):
+        parts.append(f"second look {row['detected_second_look'].replace(',', ', ')}")
+    return "; ".join(parts)
+
+
 def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     """The Markdown section; writes the per-group plots into `out_dir`."""
     from hri.gaze import GAZE_CONE_DEG
@@ -60,13 +68,15 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
             f"gazed object right: {pct(summary['gaze_object_accuracy'])} (from the rendered true gaze ray: "
             f"{pct(summary['gaze_object_accuracy_true_ray'])})",
             f"- median ms per stage: {', '.join(f'{k[:-3]} {v:.0f}' for k, v in summary['time_ms_median'].items())}",
-            "", "| case / voice | cue | command | transcript | pointing state; gaze distances (px) | pointed / gazed | truth | got | got from text | reason / conflicts |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "", "Objects: those not detected, and those found only by the detector's second look on the "
+            "contrast-normalised frame (`second look`; the detector's reasons are in the rows' `missed_reasons`).", "",
+            "| case / voice | cue | command | transcript | objects | pointing state; gaze distances (px) | pointed / gazed | truth | got | got from text | reason / conflicts |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in e2e:
             cue_obj = " / ".join(filter(None, (r["pointed"], r["gazed"])))
             lines.append(
-                f"| {r['case_id']} ({r.get('population_group') or '-'}) | {r['cue']} | {r['command']} | {r['transcript']} | "
+                f"| {r['case_id']} ({r.get('population_group') or '-'}) | {r['cue']} | {r['command']} | {r['transcript']} | {_objects(r)} | "
                 f"{r['pointing_state']}{'; gaze ' + str(r['gaze_state']) if r['cue'] == 'gaze' else ''} | {cue_obj or '-'} | {r['truth']} | {r['got']} {'ok' if r['correct'] else 'WRONG'} | "
                 f"{r['got_from_text']} {'ok' if r['correct_from_text'] else 'WRONG'} | {r['reason'] or ''} |"
             )
