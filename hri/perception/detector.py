@@ -8,7 +8,8 @@ estimates the pose. The detector keeps no state between calls: reuse one across 
 enlargement, ``"clahe:2@1.5"``; or several tried in turn): when a template is not found, the frame
 is contrast-normalised (and enlarged) and described, matched and fitted again for the templates
 not found (`ObjectDetector.run`); a frame where every template was found costs nothing more, and
-its detections are exactly the first look's.
+its detections are exactly the first look's. `hri.perception.search.SECOND_LOOK` is the looks chosen
+on the fusion suite's development frames (mode ``sift_look``).
 """
 
 from __future__ import annotations

@@ -42,8 +42,19 @@ COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier
                    "margin": 0.25, "pad_px": 16, "fallback": True,
                    "max_similarity_fraction": 0.25, "max_region_fraction": 0.5}
 
+# The detector's looks for templates not found (`ObjectDetector(second_look=SECOND_LOOK)`; the fusion
+# suite's end-to-end pipeline, the mode sift_look): CLAHE at clip 2 on lightness, then CLAHE at 4 on
+# the frame enlarged 1.5 times. Chosen on the fusion suite's frames of the development population,
+# seeds 1 and 2 (138 frames, 552 objects, the four always in view; backlit and side-lit frames left
+# the small boxes with 4-8 inliers): objects found 511 without; one look: clahe:2 529, clahe:3 530,
+# clahe:4 526 (seed 1 only, 263 vs clahe:2's 266), clahe:2@1.5 539; after clahe:2: gamma:0.5 532,
+# clahe:8 533, clahe:2@1.5 540, clahe:4@1.5 542, clahe:8@1.5 539, clahe:4@2 535. No found corner lay
+# more than 15 px from the truth (seed 2's frames, whose truth was kept).
+SECOND_LOOK = ("clahe:2", "clahe:4@1.5")
+
 MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"},
-         "sift_depth": {"descriptor": "sift", "search": "depth_roi"}}
+         "sift_depth": {"descriptor": "sift", "search": "depth_roi"},
+         "sift_look": {"descriptor": "sift", "second_look": list(SECOND_LOOK)}}
 """Named detection modes: `ObjectDetector` keyword arguments under a name that suites accept
 beside the descriptors (``hri eval --suite rotation --descriptor sift --descriptor sift_coarse``)."""
 

@@ -80,3 +80,12 @@ def test_several_looks_are_tried_in_turn(chelsea, backlit):
 def test_bad_second_looks_raise_input_error(astronaut, bad, message):
     with pytest.raises(InputError, match=message):
         ObjectDetector([astronaut], second_look=bad)
+
+
+def test_the_mode_sift_look_is_sift_with_the_chosen_looks(chelsea, backlit):
+    from hri.perception.search import SECOND_LOOK, detector_options
+
+    detector = ObjectDetector([chelsea], pose=None, **detector_options("sift_look"))
+    assert detector.descriptor == "sift" and tuple(str(look) for look in detector.second_look) == SECOND_LOOK
+    (det,) = detector.detect(backlit[1])
+    assert det.second_look

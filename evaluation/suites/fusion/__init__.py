@@ -10,7 +10,7 @@ used), synthesise the command with espeak-ng and score what `hri.Pipeline` (dete
 face landmarkers, pointing, gaze, speech recognizer, parser, fusion; the modules chosen with
 ``--set body_landmarker= face_landmarker= speech= parser=``, `evaluation.modules`) fuses against
 the case's ground truth; the detector looks again at a contrast-normalised frame for the objects it
-did not find (`run.SECOND_LOOK`), and the rows name the objects still missed (``missed``, with the
+did not find (`hri.perception.search.SECOND_LOOK`), and the rows name the objects still missed (``missed``, with the
 detector's reasons in ``missed_reasons``) and those found only by that second look
 (``detected_second_look``). Each end-to-end scene's person looks like one group of the run's
 population and stands in its light (`evaluation.group_figures`: spread by cue, the truly

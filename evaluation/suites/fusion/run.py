@@ -10,6 +10,7 @@ from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import HEAD_FRACTION
 from evaluation.suites.fusion.scene import E2E_OBJECTS, E2E_SCALE, catalog, e2e_world, object_textures
+from hri.perception.search import SECOND_LOOK
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
 # image and the objects' centres; objects within `hri.gaze.GAZE_CONE_DEG` of visual angle (ours,
@@ -21,21 +22,14 @@ PAPER_THETA_D_DEG = 5.4
 # "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
 POINTING_MIN_VISIBILITY = 0.65
 E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Kinect's point cloud; IPPE for the RGB-only webcam
-# The detector's looks for templates not found (`hri.perception.ObjectDetector(second_look=...)`): CLAHE
-# at clip 2 on lightness, then CLAHE at 4 on the frame enlarged 1.5 times. Chosen on the development
-# population, seeds 1 and 2 (138 frames, 552 objects, the four always in view; backlit and side-lit
-# frames left the small boxes with 4-8 inliers): objects found 511 without; one look: clahe:2 529,
-# clahe:3 530, clahe:4 526 (seed 1 only, 263 vs clahe:2's 266), clahe:2@1.5 539; after clahe:2:
-# gamma:0.5 532, clahe:8 533, clahe:2@1.5 540, clahe:4@1.5 542, clahe:8@1.5 539, clahe:4@2 535. No
-# found corner lay more than 15 px from the truth (seed 2's frames, whose truth was kept).
-SECOND_LOOK = ("clahe:2", "clahe:4@1.5")
 
 
 def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speech):
     """The `hri.Pipeline` of one layout: SIFT templates of the four objects at the layout's size
-    (looked for again in the contrast-normalised frame when not found, `SECOND_LOOK`) and the
-    modules given (names or instances). The pointing layout runs no face landmarker (its person
-    stands too far for face mesh; gaze is the gaze layout's cue)."""
+    (looked for again in the contrast-normalised frame when not found,
+    `hri.perception.search.SECOND_LOOK`) and the modules given (names or instances). The pointing
+    layout runs no face landmarker (its person stands too far for face mesh; gaze is the gaze
+    layout's cue)."""
     from hri import Pipeline
     from hri.perception import Template
     from hri.pointing import PointingClassifier
