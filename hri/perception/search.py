@@ -50,6 +50,10 @@ COARSE_DEFAULTS = {"scale": 0.5, "min_matches": 6, "min_inliers": 6, "min_inlier
 # clahe:4 526 (seed 1 only, 263 vs clahe:2's 266), clahe:2@1.5 539; after clahe:2: gamma:0.5 532,
 # clahe:8 533, clahe:2@1.5 540, clahe:4@1.5 542, clahe:8@1.5 539, clahe:4@2 535. No found corner lay
 # more than 15 px from the truth (seed 2's frames, whose truth was kept).
+# Not the detector's default: on the rotation suite (validation seed 1, --set seeds=1, 432 frames),
+# where many templates are truly absent or turned away, sift_look against sift: recognition 0.625 vs
+# 0.609, max out-of-plane yaw / pitch 51.7 / 50.8 vs 50.4 / 49.2 deg, but 1 false detection vs 0 and
+# a median CPU per frame of 649 vs 107 ms (the enlarged look on most frames).
 SECOND_LOOK = ("clahe:2", "clahe:4@1.5")
 
 MODES = {"sift_coarse": {"descriptor": "sift", "search": "coarse_to_fine"},
