@@ -10,6 +10,7 @@ from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import HEAD_FRACTION
 from evaluation.suites.fusion.scene import E2E_OBJECTS, E2E_SCALE, catalog, e2e_world, object_textures
+from hri.perception.search import SECOND_LOOK
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
 # image and the objects' centres; objects within `hri.gaze.GAZE_CONE_DEG` of visual angle (ours,
@@ -24,9 +25,11 @@ E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Ki
 
 
 def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speech):
-    """The `hri.Pipeline` of one layout: SIFT templates of the four objects at the layout's size and
-    the modules given (names or instances). The pointing layout runs no face landmarker (its person
-    stands too far for face mesh; gaze is the gaze layout's cue)."""
+    """The `hri.Pipeline` of one layout: SIFT templates of the four objects at the layout's size
+    (looked for again in the contrast-normalised frame when not found,
+    `hri.perception.search.SECOND_LOOK`) and the modules given (names or instances). The pointing
+    layout runs no face landmarker (its person stands too far for face mesh; gaze is the gaze
+    layout's cue)."""
     from hri import Pipeline
     from hri.perception import Template
     from hri.pointing import PointingClassifier
@@ -35,7 +38,8 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
     k = E2E_SCALE[layout]
     templates = [Template.from_file(o.name, textures[o.name], k * o.width_m, k * o.height_m) for o in E2E_OBJECTS]
     return Pipeline(templates, K, catalog=catalog(), descriptor="sift", pose=E2E_POSE[layout],
-                    body_landmarker=body_landmarker, face_landmarker=face_landmarker if layout == "gaze" else None,
+                    detector_params={"second_look": list(SECOND_LOOK)}, body_landmarker=body_landmarker,
+                    face_landmarker=face_landmarker if layout == "gaze" else None,
                     parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY))
 
 
@@ -206,6 +210,9 @@ def _e2e_case(case: dict, ctx: Context) -> dict:
         "voice": case["voice"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
+        "detected_second_look": ",".join(d.name for d in result.detections if d.second_look) or None,
+        "missed": ",".join(r.name for r in result.rejected) or None,
+        "missed_reasons": json.dumps({r.name: r.reason for r in result.rejected}) if result.rejected else None,
         "detected_all": len(objects) == len(E2E_OBJECTS),
         "pointing_state": user.pointing_state if user is not None and user.body is not None else "no person found",
         "pointed": pointed, "gaze_state": gaze_state, "gazed": ",".join(gazed) if gazed else None,
