@@ -53,6 +53,11 @@ MIN_DETECTION_CONFIDENCE = 0.5
 # video mode on those groups (seed 1) gamma 0.5 as a second look changed no figure. What they miss
 # is the farther of two faces (1.05 m) beside a found one, which a no-face fallback never sees.
 FACE_FALLBACK: str | None = None
+# fill_windows in video mode: new zoom windows searched per frame (besides those that gave the last
+# frame a face), so the 9 windows take 3 frames (0.1 s at 30 fps). On the development population (uoi
+# suite, seeds 1 and 2) searching all 9 every frame took the suite from 44-56 to 77 CPU s, mostly on
+# the Figure 23 scenes' full-profile faces that no window finds.
+WINDOWS_PER_FRAME = 3
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.
 INNER_LIP_PAIRS = ((191, 95), (80, 88), (81, 178), (82, 87), (13, 14), (312, 317), (311, 402), (310, 318), (415, 324))
@@ -99,6 +104,28 @@ class FaceLandmarks:
         return self.points_px[[LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER], :2]
 
 
+def _contains(face: FaceLandmarks, point_px: np.ndarray) -> bool:
+    """Is the point (x, y) inside the face's mesh bounding box?"""
+    box = face.bbox_px
+    return bool(box[0] <= point_px[0] <= box[2] and box[1] <= point_px[1] <= box[3])
+
+
+def _graph(face_mesh, static_image_mode: bool, max_faces: int, min_detection_confidence: float):
+    """A started MediaPipe FaceMesh graph with iris refinement (InputError, one line, if it cannot be built)."""
+    with native_quiet():
+        try:
+            graph = face_mesh.FaceMesh(static_image_mode=static_image_mode, max_num_faces=max_faces,
+                                       refine_landmarks=True, min_detection_confidence=min_detection_confidence)
+            # MediaPipe opens its calculators on its own threads once the graph starts; one
+            # blank frame waits for that inside the quiet block (no face: no tracking state).
+            graph.process(np.zeros((64, 64, 3), np.uint8))
+        except (RuntimeError, OSError, ValueError) as err:
+            text = str(err).strip()
+            raise InputError(f"FaceMeshLandmarker: MediaPipe could not build its face mesh graph: "
+                             f"{text.splitlines()[0] if text else type(err).__name__}") from None
+    return graph
+
+
 @FACE_LANDMARKERS.register("mediapipe")
 class FaceMeshLandmarker:
     """MediaPipe face mesh with iris refinement over RGB uint8 images.
@@ -111,6 +138,16 @@ class FaceMeshLandmarker:
     face detector sees the image at 128x128, so a face under ~10% of a wide image's width is
     found only in a window (a full-HD webcam at 1.2 m). Faces are returned sorted left to right
     by their centre in the image.
+    fill_windows (either mode, off by default): when the whole image gives fewer than max_faces
+    faces, search the zoom windows for more, with a static-mode graph of its own in video mode
+    (the tracker's state is left alone): a window's face counts when its mesh lies inside the
+    window (a face cut by the window's edge is whole in a neighbouring one) and its centre is in
+    no face already found; the search stops at max_faces. The windows that gave the last frame a
+    face are searched first; then in static mode every other window, in video mode the next
+    `WINDOWS_PER_FRAME` in turn (the whole grid every few frames). What it is for: MediaPipe misses
+    the farther of two faces (1.05 m) beside a found one, and in video mode a lone face beyond
+    ~1.1 m, which no zoom retry (no face at all) sees. It costs more face-mesh runs on a frame with
+    fewer faces than max_faces, so set max_faces to the people expected.
     fallback: an `Enhancement` (or its spec, "gamma:0.5", "clahe:2") for a second look: when the
     image as given yields no face (zoom windows included), the same search runs once on the
     enhanced image (those faces say `enhanced`); None = no second look. In video mode the tracker
@@ -119,10 +156,15 @@ class FaceMeshLandmarker:
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
                  min_detection_confidence: float = MIN_DETECTION_CONFIDENCE,
-                 zoom_retry: bool = True, fallback: str | Enhancement | None = FACE_FALLBACK):
+                 zoom_retry: bool = True, fallback: str | Enhancement | None = FACE_FALLBACK,
+                 fill_windows: bool = False):
         if max_faces < 1:
             raise InputError(f"max_faces must be >= 1, got {max_faces}")
         self.zoom_retry = zoom_retry and static_image_mode
+        self.fill_windows = bool(fill_windows)
+        self.static_image_mode = static_image_mode
+        self._hits: list[tuple[int, int, int, int]] = []  # the windows that gave the last frame a face
+        self._turn = 0  # video mode: where the next frame's turn of windows starts
         self.fallback = Enhancement.parse(fallback)
         quiet_env()
         try:
@@ -130,21 +172,10 @@ class FaceMeshLandmarker:
         except ImportError as err:
             raise InputError(_INSTALL_HINT) from err
         self.max_faces = max_faces
-        with native_quiet():
-            try:
-                self._mesh = face_mesh.FaceMesh(
-                    static_image_mode=static_image_mode,
-                    max_num_faces=max_faces,
-                    refine_landmarks=True,
-                    min_detection_confidence=min_detection_confidence,
-                )
-                # MediaPipe opens its calculators on its own threads once the graph starts; one
-                # blank frame waits for that inside the quiet block (no face: no tracking state).
-                self._mesh.process(np.zeros((64, 64, 3), np.uint8))
-            except (RuntimeError, OSError, ValueError) as err:
-                text = str(err).strip()
-                raise InputError(f"FaceMeshLandmarker: MediaPipe could not build its face mesh graph: "
-                                 f"{text.splitlines()[0] if text else type(err).__name__}") from None
+        self._mesh = _graph(face_mesh, static_image_mode, max_faces, min_detection_confidence)
+        # the windows' graph: static mode (each window is a new image), the whole image's in static mode
+        self._window_mesh = (self._mesh if static_image_mode or not self.fill_windows
+                             else _graph(face_mesh, True, max_faces, min_detection_confidence))
 
     def detect(self, rgb: np.ndarray) -> list[FaceLandmarks]:
         """Landmarks of every face in an RGB uint8 HxWx3 image, left to right."""
@@ -158,21 +189,47 @@ class FaceMeshLandmarker:
         return faces
 
     def _search(self, rgb: np.ndarray) -> list[FaceLandmarks]:
-        """Faces in the whole image, else (zoom_retry) in the first zoom window that has any."""
+        """Faces in the whole image; then (fill_windows) more from the zoom windows up to
+        max_faces, or (zoom_retry) with none found, those of the first zoom window that has any."""
         h, w = rgb.shape[:2]
-        faces = self._run(rgb, 0, 0, (w, h))
+        faces = self._run(self._mesh, rgb, 0, 0, (w, h))
+        if self.fill_windows and len(faces) < self.max_faces:
+            return self._fill(rgb, faces)
         if not faces and self.zoom_retry:
             for x0, y0, ww, wh in zoom_windows(w, h):
-                faces = self._run(rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h))
+                faces = self._run(self._mesh, rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h))
                 if faces:
                     break
         return faces
 
-    def _run(self, rgb: np.ndarray, x0: int, y0: int, image_size: tuple[int, int]) -> list[FaceLandmarks]:
-        """Faces in `rgb` (a window at x0, y0 of an image of `image_size`), in that image's pixels."""
+    def _fill(self, rgb: np.ndarray, faces: list[FaceLandmarks]) -> list[FaceLandmarks]:
+        """`faces` plus the zoom windows' new faces (see the class docstring), up to max_faces."""
+        h, w = rgb.shape[:2]
+        windows = zoom_windows(w, h)
+        hits = [win for win in self._hits if win in windows]
+        rest = [win for win in windows if win not in hits]
+        if not self.static_image_mode and rest:  # a turn of WINDOWS_PER_FRAME windows, the next frame the next ones
+            start = self._turn % len(rest)
+            rest = (rest[start:] + rest[:start])[:WINDOWS_PER_FRAME]
+            self._turn = start + len(rest)
+        faces, self._hits = list(faces), []
+        for x0, y0, ww, wh in hits + rest:
+            for face in self._run(self._window_mesh, rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h)):
+                box = face.bbox_px
+                inside = box[0] >= x0 and box[1] >= y0 and box[2] <= x0 + ww and box[3] <= y0 + wh
+                if inside and len(faces) < self.max_faces and not any(_contains(f, face.center_px) for f in faces):
+                    faces.append(face)
+                    self._hits.append((x0, y0, ww, wh))
+            if len(faces) >= self.max_faces:
+                break
+        return faces
+
+    @staticmethod
+    def _run(graph, rgb: np.ndarray, x0: int, y0: int, image_size: tuple[int, int]) -> list[FaceLandmarks]:
+        """Faces `graph` finds in `rgb` (a window at x0, y0 of an image of `image_size`), in that image's pixels."""
         h, w = rgb.shape[:2]
         with native_quiet():
-            result = self._mesh.process(np.ascontiguousarray(rgb))
+            result = graph.process(np.ascontiguousarray(rgb))
         faces = []
         for lm in result.multi_face_landmarks or []:
             arr = np.array([(p.x, p.y, p.z) for p in lm.landmark], dtype=np.float64)
@@ -186,6 +243,8 @@ class FaceMeshLandmarker:
     def close(self) -> None:
         with native_quiet():
             self._mesh.close()
+            if self._window_mesh is not self._mesh:
+                self._window_mesh.close()
 
     def __enter__(self) -> FaceMeshLandmarker:
         return self

@@ -75,10 +75,12 @@ def cached_stage(height_m: float, ctx: Context, case: dict | None = None) -> Sta
     return population_world(ctx, f"stage:{height:.3f}", case, lambda look: stage(height, look))
 
 
-def landmarker(options: SuiteOptions):
-    """A fresh face landmarker, one per sequence (``--set face_landmarker=NAME``; the built-in face
-    mesh in video mode: it tracks faces from frame to frame). Close it with `modules.close`."""
-    return modules.build(options, "face_landmarker", max_faces=2, static_image_mode=False)
+def landmarker(options: SuiteOptions, people: int = 2):
+    """A fresh face landmarker for `people` faces in view, one per sequence (``--set
+    face_landmarker=NAME``; the built-in face mesh in video mode: it tracks faces from frame to
+    frame, and searches the zoom windows when it finds fewer than `people`, `fill_windows`).
+    Close it with `modules.close`."""
+    return modules.build(options, "face_landmarker", max_faces=people, static_image_mode=False, fill_windows=True)
 
 
 def random_face_spec(rng: np.random.Generator) -> dict:
@@ -121,7 +123,7 @@ def render_face_sequence(spec: dict, n_frames: int, seed: int, ctx: Context, cas
     st.people["right"].place(3.0, 180.0, 0.0)
     script = FaceScript(look="camera", yaw_deg=spec["yaw_deg"], pitch_deg=spec["pitch_deg"], speaking=spec["speaking"])
     faces, truths = [], []
-    mesh = landmarker(ctx.options)
+    mesh = landmarker(ctx.options, people=1)
     try:
         for frame, truth in st.motion.play({"left": script}, n_frames, seed):
             t = truth["left"]
