@@ -18,6 +18,15 @@ CLASSIFIERS = ("nearest_neighbors", "gaussian_process", "decision_tree", "random
 
 DEFAULT_MODEL = Path(__file__).parent / "data" / "facing_model.skops"
 
+# The facing decision of `FacingClassifier.decide` (and so of `UserOfInterest`): the probability of
+# facing at least this. Not 0.5: the shipped Gaussian process answers ~0.5 for a mesh unlike its
+# training data, and face mesh fits a frontal-looking mesh over the cheek and ear of a head in full
+# profile (90 deg, the Figure 23 scenes' people looking at each other): on the development
+# population (uoi suite, seeds 1 and 2) those meshes scored 0.48-0.55 and three of them were called
+# facing. Chosen in the gap between them and the stored development facing dataset's facing samples
+# (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85).
+FACING_THRESHOLD = 0.65
+
 # Every type the shipped model file may contain; loading refuses anything else.
 _TRUSTED_PREFIXES = ("sklearn.", "numpy.")
 
@@ -98,6 +107,11 @@ class FacingClassifier:
     def predict(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) bool, True = facing the camera, for (N, n_frames, 468, 3) or one (n_frames, 468, 3)."""
         return self._fitted().predict(self._check(sequences)).astype(bool)
+
+    def decide(self, sequences: np.ndarray, threshold: float = FACING_THRESHOLD) -> np.ndarray:
+        """(N,) bool: facing when `predict_proba` >= `threshold` (`FACING_THRESHOLD`); what a user
+        of the model should call (`predict` is the classifier's own 0.5 vote, as Table 4 scores it)."""
+        return self.predict_proba(sequences) >= threshold
 
     def predict_proba(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) probability of facing the camera."""

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hri.landmarks.face import FaceLandmarks
-from hri.uoi.facing import FacingClassifier
+from hri.uoi.facing import FACING_THRESHOLD, FacingClassifier
 from hri.uoi.features import lip_distance
 from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
 
@@ -17,7 +17,8 @@ from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
 class UserState:
     """One tracked face after the latest frame.
 
-    track_id: stable id while the face stays in view. facing: None until n_frames frames are seen.
+    track_id: stable id while the face stays in view. facing: None until n_frames frames are seen
+    (`FacingClassifier.decide`); facing_score: its probability of facing (None likewise).
     speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
     """
 
@@ -27,6 +28,7 @@ class UserState:
     speaking: bool
     speaking_score: float
     lip_distance: float
+    facing_score: float | None = None
 
     @property
     def is_user_of_interest(self) -> bool:
@@ -41,6 +43,7 @@ class _Track:
     lips: deque
     missed: int = 0
     facing: bool | None = field(default=None)
+    facing_score: float | None = None
 
 
 class UserOfInterest:
@@ -48,12 +51,14 @@ class UserOfInterest:
 
     facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `SpeakingDetector`
     (the paper's vote, default) or a `LipMotionDetector`.
+    facing_threshold: the facing probability a face needs (`hri.uoi.facing.FACING_THRESHOLD`).
     max_jump: a face matches the previous frame's track whose centre is nearest, if within this
     fraction of the face's width; max_missed: frames a track survives without a face.
     """
 
     def __init__(self, facing: FacingClassifier | None = None, speaking: SpeakingDetector | LipMotionDetector | None = None,
-                 max_jump: float = 1.0, max_missed: int = 5):
+                 max_jump: float = 1.0, max_missed: int = 5, facing_threshold: float = FACING_THRESHOLD):
+        self.facing_threshold = facing_threshold
         self.facing = facing if facing is not None else FacingClassifier.load()
         self.speaking = speaking if speaking is not None else SpeakingDetector()
         self.max_jump = max_jump
@@ -92,9 +97,10 @@ class UserOfInterest:
             track.frames.append(face.mesh)
             track.lips.append(float(lip_distance(face.points_px)))
             if len(track.frames) == self.facing.n_frames:
-                track.facing = bool(self.facing.predict(np.stack(track.frames)[None])[0])
+                track.facing_score = float(self.facing.predict_proba(np.stack(track.frames)[None])[0])
+                track.facing = track.facing_score >= self.facing_threshold
             lips = np.array(track.lips)
             score = float(self.speaking.score(lips))
             states.append(UserState(track.track_id, face.center_px, track.facing,
-                                    score >= self.speaking.threshold, score, float(lips[-1])))
+                                    score >= self.speaking.threshold, score, float(lips[-1]), track.facing_score))
         return states

@@ -77,10 +77,13 @@ def _rerender_case(case: dict, ctx: Context) -> dict:
     row = {"case_id": case["case_id"], "kind": "rerender", "population_group": case.get("population_group"),
            "truth_facing": bool(truths[-1].facing),
            "facing_angle_deg": truths[-1].facing_angle_deg, "distance_m": spec["distance_m"], "detected": False,
-           "predicted_facing": None, "correct": None}
+           "predicted_facing": None, "facing_score": None, "correct": None}
     if all(f is not None for f in faces):
-        pred = bool(_facing_model(ctx).predict(np.stack([f.mesh for f in faces])[None])[0])
-        row.update(detected=True, predicted_facing=pred, correct=pred == row["truth_facing"])
+        from hri.uoi.facing import FACING_THRESHOLD
+
+        score = float(_facing_model(ctx).predict_proba(np.stack([f.mesh for f in faces])[None])[0])
+        pred = score >= FACING_THRESHOLD
+        row.update(detected=True, predicted_facing=pred, facing_score=score, correct=pred == row["truth_facing"])
     return row
 
 
@@ -126,6 +129,7 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
         row.update({f"{name}_facing_angle_deg": t.facing_angle_deg, f"{name}_truth_facing": bool(t.facing),
                     f"{name}_detected": s is not None,
                     f"{name}_facing": None if s is None else s.facing,
+                    f"{name}_facing_score": None if s is None else s.facing_score,
                     f"{name}_speaking": None if s is None else s.speaking,
                     f"{name}_speaking_score": None if s is None else s.speaking_score})
     return row
