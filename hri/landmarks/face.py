@@ -54,9 +54,11 @@ MIN_DETECTION_CONFIDENCE = 0.5
 # is the farther of two faces (1.05 m) beside a found one, which a no-face fallback never sees.
 FACE_FALLBACK: str | None = None
 # fill_windows in video mode: new zoom windows searched per frame (besides those that gave the last
-# frame a face), so the 9 windows take 3 frames (0.1 s at 30 fps). On the development population (uoi
-# suite, seeds 1 and 2) searching all 9 every frame took the suite from 44-56 to 77 CPU s, mostly on
-# the Figure 23 scenes' full-profile faces that no window finds.
+# frame a face), so the 9 windows take 3 frames (0.1 s at 30 fps). Chosen on CPU: over 3 Figure 23
+# scenes (b) and 3 (c) of development.toml's iris_green (dev seeds, where the full-profile face is
+# never found and every frame searches), 4.9 CPU s without the search, 10.1 with all 9 windows a
+# frame, 6.8 with 3; over the whole uoi suite at seeds 1 and 2, 3 found the faces 9 found in every
+# case, less one frame of one face (of 168 people x 4 scored frames).
 WINDOWS_PER_FRAME = 3
 
 # Inner-lip landmark pairs (upper, lower) facing each other across the mouth opening.

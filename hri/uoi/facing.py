@@ -24,7 +24,8 @@ DEFAULT_MODEL = Path(__file__).parent / "data" / "facing_model.skops"
 # profile (90 deg, the Figure 23 scenes' people looking at each other): on the development
 # population (uoi suite, seeds 1 and 2) those meshes scored 0.48-0.55 and three of them were called
 # facing. Chosen in the gap between them and the stored development facing dataset's facing samples
-# (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85).
+# (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85). In the seed-1 run with it, a
+# re-render turned 26 deg at 0.37 m (glasses_low_bald_heavy) scored 0.62: right, but near the line.
 FACING_THRESHOLD = 0.65
 
 # Every type the shipped model file may contain; loading refuses anything else.
