@@ -38,6 +38,6 @@ def uoi_command(
         return
     for row in out:
         users = "; ".join(f"face {u['track_id']}: {'facing' if u['facing'] else 'not facing' if u['facing'] is False else 'facing unknown'}, "
-                          f"{'speaking' if u['speaking'] else 'silent'}{' (user of interest)' if u['user_of_interest'] else ''}"
+                          f"{'speaking' if u['speaking'] else 'silent' if u['speaking'] is False else 'speaking unknown'}{' (user of interest)' if u['user_of_interest'] else ''}"
                           for u in row["users"])
         typer.echo(f"{row['image']}: {users or 'no face'}")

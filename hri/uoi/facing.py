@@ -27,6 +27,14 @@ DEFAULT_MODEL = Path(__file__).parent / "data" / "facing_model.skops"
 # (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85). In the seed-1 run with it, a
 # re-render turned 26 deg at 0.37 m (glasses_low_bald_heavy) scored 0.62: right, but near the line.
 FACING_THRESHOLD = 0.65
+# Below FACING_THRESHOLD and at least this, the model cannot place the mesh, facing or turned away
+# (`FacingClassifier.unplaced`): `UserOfInterest` then makes no speaking decision, as the mouth it
+# would read is not the person's. On the development population (uoi suite, seeds 1 and 2) six
+# meshes scored 0.48-0.55 (five heads in full profile, one 57 deg head whose mesh flipped to -108 deg)
+# and all six read a closed mouth on a speaker; the turned heads read right scored 0.20-0.35 in
+# every frame, and the stored development facing dataset's not-facing samples at most 0.36
+# (training split; 0.40 and 0.48 in the test split).
+UNPLACED_FROM = 0.4
 
 # Every type the shipped model file may contain; loading refuses anything else.
 _TRUSTED_PREFIXES = ("sklearn.", "numpy.")
@@ -113,6 +121,11 @@ class FacingClassifier:
         """(N,) bool: facing when `predict_proba` >= `threshold` (`FACING_THRESHOLD`); what a user
         of the model should call (`predict` is the classifier's own 0.5 vote, as Table 4 scores it)."""
         return self.predict_proba(sequences) >= threshold
+
+    @staticmethod
+    def unplaced(score: float) -> bool:
+        """Is a `predict_proba` score one the model cannot place (`UNPLACED_FROM` <= score < `FACING_THRESHOLD`)?"""
+        return UNPLACED_FROM <= score < FACING_THRESHOLD
 
     def predict_proba(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) probability of facing the camera."""

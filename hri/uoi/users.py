@@ -19,20 +19,22 @@ class UserState:
 
     track_id: stable id while the face stays in view. facing: None until n_frames frames are seen
     (`FacingClassifier.decide`); facing_score: its probability of facing (None likewise).
+    speaking: None (no decision) while the facing model cannot place the mesh
+    (`FacingClassifier.unplaced`: a head in profile, whose mouth face mesh guesses).
     speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
     """
 
     track_id: int
     center_px: np.ndarray
     facing: bool | None
-    speaking: bool
+    speaking: bool | None
     speaking_score: float
     lip_distance: float
     facing_score: float | None = None
 
     @property
     def is_user_of_interest(self) -> bool:
-        return bool(self.facing) and self.speaking
+        return bool(self.facing) and bool(self.speaking)
 
 
 @dataclass
@@ -101,6 +103,8 @@ class UserOfInterest:
                 track.facing = track.facing_score >= self.facing_threshold
             lips = np.array(track.lips)
             score = float(self.speaking.score(lips))
+            unplaced = track.facing_score is not None and self.facing.unplaced(track.facing_score)
             states.append(UserState(track.track_id, face.center_px, track.facing,
-                                    score >= self.speaking.threshold, score, float(lips[-1]), track.facing_score))
+                                    None if unplaced else score >= self.speaking.threshold, score, float(lips[-1]),
+                                    track.facing_score))
         return states

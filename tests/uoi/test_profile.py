@@ -1,5 +1,6 @@
 """A head in full profile: face mesh fits a frontal-looking mesh over its cheek and ear, which the
-facing model scores near 0.5; `FACING_THRESHOLD` keeps it from being called facing."""
+facing model scores near 0.5; `FACING_THRESHOLD` keeps it from being called facing, and its
+mouth (a closed one guessed on a speaker) gives no speaking decision (`FacingClassifier.unplaced`)."""
 
 import os
 
@@ -13,7 +14,7 @@ from hri.uoi import FacingClassifier  # noqa: E402
 from hri.uoi.facing import FACING_THRESHOLD  # noqa: E402
 
 
-def test_a_full_profile_mesh_is_not_facing():
+def test_a_full_profile_mesh_is_not_facing_and_its_mouth_is_not_read():
     from contextlib import closing
 
     from evaluation.context import Context
@@ -32,6 +33,8 @@ def test_a_full_profile_mesh_is_not_facing():
     assert row["left_detected"], "face mesh no longer finds the profile: the test lost its subject"
     assert 0.5 <= row["left_facing_score"] < FACING_THRESHOLD  # the 0.5 vote would call it facing
     assert row["left_facing"] is False
+    assert row["left_speaking"] is None and row["left_speaking_undecided_frames"] > 0  # the left person speaks
+    assert row["right_speaking"] is True and row["right_speaking_undecided_frames"] == 0
     assert row["passed"] and row["got"] == "right"
 
 
@@ -45,3 +48,5 @@ def test_threshold_keeps_the_stored_development_faces():
     assert decided[y[test]].all()  # every facing sequence still facing
     assert (decided == voted).mean() >= 0.98  # the threshold moves almost nothing the vote decided
     assert np.array_equal(model.decide(X[test], threshold=0.5), model.predict_proba(X[test]) >= 0.5)
+    scores = model.predict_proba(X[test])
+    assert not any(model.unplaced(p) for p in scores[y[test]])  # a facing sequence is always placed

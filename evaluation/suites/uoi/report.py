@@ -73,7 +73,10 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         lines += ["", "![speaking accuracy (Figure 21)](uoi_speaking.png)"]
     scen = [r for r in rows if r["kind"] == "scenario"]
     if scen:
-        lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right.", "",
+        undecided = summary.get("speaking", {}).get("scene_undecided_frames", 0)
+        lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right. "
+                  f"Speaking undecided (a found face the facing model cannot place, `FacingClassifier.unplaced`; "
+                  f"not scored below): {undecided} person-frames.", "",
                   "| case | expected UOI | got | left: angle, facing, speaking | right: angle, facing, speaking |",
                   "|---|---|---|---|---|"]
         for r in scen:
@@ -87,7 +90,7 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
                   f"{N_FACING_FRAMES}-frame re-renders (faces found in every frame) and on the scenes' people at "
                   "their last frame (face found), the paper's speaking rule "
                   f"(`UserOfInterest`) on both people of the Figure 23 scenes at every frame from "
-                  f"{SPEAKING_SCORED_FROM} on where face mesh found the face (as a tracker would; frames of one "
+                  f"{SPEAKING_SCORED_FROM} on where face mesh found the face and the rule decided (as a tracker would; frames of one "
                   "scene are correlated, so the intervals are optimistic), and the scenes' users of interest. The stored "
                   "datasets (Table 4, Figure 21 above) are renders of the development population.", ""]
         lines += group_section(summary, GROUP_METRICS, out_dir, "uoi", GROUP_GOALS)

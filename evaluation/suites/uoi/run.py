@@ -105,7 +105,8 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     uoi = UserOfInterest(facing=_facing_model(ctx))
     mesh = landmarker(ctx.options)
     states, truths = {}, {}
-    speaking_right = {name: [] for name in PEOPLE}  # per frame from SPEAKING_SCORED_FROM with the face found: right?
+    speaking_right = {name: [] for name in PEOPLE}  # per frame from SPEAKING_SCORED_FROM with a decision: right?
+    undecided = {name: 0 for name in PEOPLE}  # frames from SPEAKING_SCORED_FROM with the face found, no decision
     for k, (frame, truth) in enumerate(st.motion.play(scripts, SCENARIO_FRAMES, case["seed"])):
         faces = call_face_landmarker(mesh, frame.rgb)
         found = uoi.update(faces)
@@ -115,7 +116,10 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
             states[name] = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
             if k + 1 >= SPEAKING_SCORED_FROM and states[name] is not None:  # a face not found: no decision
                 said = {"left": left_s, "right": right_s}[name]["speaking"]
-                speaking_right[name].append(bool(states[name].speaking) == said)
+                if states[name].speaking is None:
+                    undecided[name] += 1
+                else:
+                    speaking_right[name].append(states[name].speaking == said)
         truths = truth
     modules.close(mesh)
     got = sorted(n for n, s in states.items() if s is not None and s.is_user_of_interest)
@@ -123,7 +127,8 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
            "scenario": case["scenario"], "expected": ",".join(expected), "got": ",".join(got),
            "passed": got == sorted(expected),
            **{f"{name}_speaking_right_frames": int(sum(v)) for name, v in speaking_right.items()},
-           **{f"{name}_speaking_scored_frames": len(v) for name, v in speaking_right.items()}}
+           **{f"{name}_speaking_scored_frames": len(v) for name, v in speaking_right.items()},
+           **{f"{name}_speaking_undecided_frames": n for name, n in undecided.items()}}
     for name in PEOPLE:
         s, t = states.get(name), truths[name]
         row.update({f"{name}_facing_angle_deg": t.facing_angle_deg, f"{name}_truth_facing": bool(t.facing),

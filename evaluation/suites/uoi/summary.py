@@ -13,8 +13,8 @@ from evaluation.suites.uoi.scene import PEOPLE
 
 def _scene_speaking(rows: list[dict]):
     """Speaking decisions (paper rule, `UserOfInterest`) of both people of the Figure 23 scenes, every
-    frame from SPEAKING_SCORED_FROM on where the face was found, right or wrong (frames of one
-    scene are correlated)."""
+    frame from SPEAKING_SCORED_FROM on where the face was found and a decision made (not while the
+    facing model cannot place the mesh), right or wrong (frames of one scene are correlated)."""
     right = sum(r[f"{n}_speaking_right_frames"] for r in rows for n in PEOPLE)
     total = sum(r[f"{n}_speaking_scored_frames"] for r in rows for n in PEOPLE)
     return rate_figure([True] * right + [False] * (total - right))
@@ -62,6 +62,8 @@ def summarize(rows: list[dict], options: SuiteOptions) -> dict:
     out["scenario_accuracy"] = out["scenarios_passed"] / len(scen) if scen else None
     if scen and main:
         out["speaking"]["scene_accuracy"] = _scene_speaking(scen).value
+        out["speaking"]["scene_undecided_frames"] = int(sum(r.get(f"{n}_speaking_undecided_frames", 0)
+                                                            for r in scen for n in PEOPLE))
     out["facing"]["rendered_accuracy"] = _rendered_facing(rows).value
     out.update(group_summary_keys(rows, options, GROUP_METRICS))
     out["modules"] = {"face_landmarker": modules.name(options, "face_landmarker")}
