@@ -123,9 +123,9 @@ class FacingClassifier:
         return self.predict_proba(sequences) >= threshold
 
     @staticmethod
-    def unplaced(score: float) -> bool:
-        """Is a `predict_proba` score one the model cannot place (`UNPLACED_FROM` <= score < `FACING_THRESHOLD`)?"""
-        return UNPLACED_FROM <= score < FACING_THRESHOLD
+    def unplaced(score: float, threshold: float = FACING_THRESHOLD) -> bool:
+        """Is a `predict_proba` score one the model cannot place (`UNPLACED_FROM` <= score < the facing `threshold`)?"""
+        return UNPLACED_FROM <= score < threshold
 
     def predict_proba(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) probability of facing the camera."""

@@ -103,7 +103,7 @@ class UserOfInterest:
                 track.facing = track.facing_score >= self.facing_threshold
             lips = np.array(track.lips)
             score = float(self.speaking.score(lips))
-            unplaced = track.facing_score is not None and self.facing.unplaced(track.facing_score)
+            unplaced = track.facing_score is not None and self.facing.unplaced(track.facing_score, self.facing_threshold)
             states.append(UserState(track.track_id, face.center_px, track.facing,
                                     None if unplaced else score >= self.speaking.threshold, score, float(lips[-1]),
                                     track.facing_score))
