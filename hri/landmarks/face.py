@@ -144,7 +144,7 @@ class FaceMeshLandmarker:
     faces, search the zoom windows for more, with a static-mode graph of its own in video mode
     (the tracker's state is left alone): a window's face counts when its mesh lies inside the
     window (a face cut by the window's edge is whole in a neighbouring one) and its centre is in
-    no face already found; the search stops at max_faces. The windows that gave the last frame a
+    no face already found; the search stops at max_faces (it takes zoom_retry's place). The windows that gave the last frame a
     face are searched first; then in static mode every other window, in video mode the next
     `WINDOWS_PER_FRAME` in turn (the whole grid every few frames). What it is for: MediaPipe misses
     the farther of two faces (1.05 m) beside a found one, and in video mode a lone face beyond
