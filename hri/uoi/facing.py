@@ -31,9 +31,12 @@ FACING_THRESHOLD = 0.65
 # (`FacingClassifier.unplaced`): `UserOfInterest` then makes no speaking decision, as the mouth it
 # would read is not the person's. On the development population (uoi suite, seeds 1 and 2) six
 # meshes scored 0.48-0.55 (five heads in full profile, one 57 deg head whose mesh flipped to -108 deg)
-# and all six read a closed mouth on a speaker; the turned heads read right scored 0.20-0.35 in
-# every frame, and the stored development facing dataset's not-facing samples at most 0.36
-# (training split; 0.40 and 0.48 in the test split).
+# and all six read a closed mouth on a speaker; turned heads read right scored 0.20-0.35 in the
+# frames printed, and the stored development facing dataset's not-facing samples at most 0.36
+# (training split; 0.40 and 0.48 in the test split). Checked after: over every Figure 23 person
+# given an undecided frame with it (dev seed 1 spread and per_group=full on the seven hardest
+# groups and quick; seed 2 spread), the speaking rule had been right in 3 of those people's 85
+# scored frames without it (the 3: a 51 deg head scoring 0.45, skin_VI_side).
 UNPLACED_FROM = 0.4
 
 # Every type the shipped model file may contain; loading refuses anything else.
