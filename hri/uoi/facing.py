@@ -18,6 +18,27 @@ CLASSIFIERS = ("nearest_neighbors", "gaussian_process", "decision_tree", "random
 
 DEFAULT_MODEL = Path(__file__).parent / "data" / "facing_model.skops"
 
+# The facing decision of `FacingClassifier.decide` (and so of `UserOfInterest`): the probability of
+# facing at least this. Not 0.5: the shipped Gaussian process answers ~0.5 for a mesh unlike its
+# training data, and face mesh fits a frontal-looking mesh over the cheek and ear of a head in full
+# profile (90 deg, the Figure 23 scenes' people looking at each other): on the development
+# population (uoi suite, seeds 1 and 2) those meshes scored 0.48-0.55 and three of them were called
+# facing. Chosen in the gap between them and the stored development facing dataset's facing samples
+# (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85). In the seed-1 run with it, a
+# re-render turned 26 deg at 0.37 m (glasses_low_bald_heavy) scored 0.62: right, but near the line.
+FACING_THRESHOLD = 0.65
+# Below FACING_THRESHOLD and at least this, the model cannot place the mesh, facing or turned away
+# (`FacingClassifier.unplaced`): `UserOfInterest` then makes no speaking decision, as the mouth it
+# would read is not the person's. On the development population (uoi suite, seeds 1 and 2) six
+# meshes scored 0.48-0.55 (five heads in full profile, one 57 deg head whose mesh flipped to -108 deg)
+# and all six read a closed mouth on a speaker; turned heads read right scored 0.20-0.35 in the
+# frames printed, and the stored development facing dataset's not-facing samples at most 0.36
+# (training split; 0.40 and 0.48 in the test split). Checked after: over every Figure 23 person
+# given an undecided frame with it (dev seed 1 spread and per_group=full on the seven hardest
+# groups and quick; seed 2 spread), the speaking rule had been right in 3 of those people's 85
+# scored frames without it (the 3: a 51 deg head scoring 0.45, skin_VI_side).
+UNPLACED_FROM = 0.4
+
 # Every type the shipped model file may contain; loading refuses anything else.
 _TRUSTED_PREFIXES = ("sklearn.", "numpy.")
 
@@ -98,6 +119,16 @@ class FacingClassifier:
     def predict(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) bool, True = facing the camera, for (N, n_frames, 468, 3) or one (n_frames, 468, 3)."""
         return self._fitted().predict(self._check(sequences)).astype(bool)
+
+    def decide(self, sequences: np.ndarray, threshold: float = FACING_THRESHOLD) -> np.ndarray:
+        """(N,) bool: facing when `predict_proba` >= `threshold` (`FACING_THRESHOLD`); what a user
+        of the model should call (`predict` is the classifier's own 0.5 vote, as Table 4 scores it)."""
+        return self.predict_proba(sequences) >= threshold
+
+    @staticmethod
+    def unplaced(score: float, threshold: float = FACING_THRESHOLD) -> bool:
+        """Is a `predict_proba` score one the model cannot place (`UNPLACED_FROM` <= score < the facing `threshold`)?"""
+        return UNPLACED_FROM <= score < threshold
 
     def predict_proba(self, sequences: np.ndarray) -> np.ndarray:
         """(N,) probability of facing the camera."""

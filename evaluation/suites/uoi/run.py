@@ -77,10 +77,13 @@ def _rerender_case(case: dict, ctx: Context) -> dict:
     row = {"case_id": case["case_id"], "kind": "rerender", "population_group": case.get("population_group"),
            "truth_facing": bool(truths[-1].facing),
            "facing_angle_deg": truths[-1].facing_angle_deg, "distance_m": spec["distance_m"], "detected": False,
-           "predicted_facing": None, "correct": None}
+           "predicted_facing": None, "facing_score": None, "correct": None}
     if all(f is not None for f in faces):
-        pred = bool(_facing_model(ctx).predict(np.stack([f.mesh for f in faces])[None])[0])
-        row.update(detected=True, predicted_facing=pred, correct=pred == row["truth_facing"])
+        from hri.uoi.facing import FACING_THRESHOLD
+
+        score = float(_facing_model(ctx).predict_proba(np.stack([f.mesh for f in faces])[None])[0])
+        pred = score >= FACING_THRESHOLD
+        row.update(detected=True, predicted_facing=pred, facing_score=score, correct=pred == row["truth_facing"])
     return row
 
 
@@ -102,7 +105,8 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     uoi = UserOfInterest(facing=_facing_model(ctx))
     mesh = landmarker(ctx.options)
     states, truths = {}, {}
-    speaking_right = {name: [] for name in PEOPLE}  # per frame from SPEAKING_SCORED_FROM with the face found: right?
+    speaking_right = {name: [] for name in PEOPLE}  # per frame from SPEAKING_SCORED_FROM with a decision: right?
+    undecided = {name: 0 for name in PEOPLE}  # frames from SPEAKING_SCORED_FROM with the face found, no decision
     for k, (frame, truth) in enumerate(st.motion.play(scripts, SCENARIO_FRAMES, case["seed"])):
         faces = call_face_landmarker(mesh, frame.rgb)
         found = uoi.update(faces)
@@ -112,7 +116,10 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
             states[name] = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
             if k + 1 >= SPEAKING_SCORED_FROM and states[name] is not None:  # a face not found: no decision
                 said = {"left": left_s, "right": right_s}[name]["speaking"]
-                speaking_right[name].append(bool(states[name].speaking) == said)
+                if states[name].speaking is None:
+                    undecided[name] += 1
+                else:
+                    speaking_right[name].append(states[name].speaking == said)
         truths = truth
     modules.close(mesh)
     got = sorted(n for n, s in states.items() if s is not None and s.is_user_of_interest)
@@ -120,12 +127,14 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
            "scenario": case["scenario"], "expected": ",".join(expected), "got": ",".join(got),
            "passed": got == sorted(expected),
            **{f"{name}_speaking_right_frames": int(sum(v)) for name, v in speaking_right.items()},
-           **{f"{name}_speaking_scored_frames": len(v) for name, v in speaking_right.items()}}
+           **{f"{name}_speaking_scored_frames": len(v) for name, v in speaking_right.items()},
+           **{f"{name}_speaking_undecided_frames": n for name, n in undecided.items()}}
     for name in PEOPLE:
         s, t = states.get(name), truths[name]
         row.update({f"{name}_facing_angle_deg": t.facing_angle_deg, f"{name}_truth_facing": bool(t.facing),
                     f"{name}_detected": s is not None,
                     f"{name}_facing": None if s is None else s.facing,
+                    f"{name}_facing_score": None if s is None else s.facing_score,
                     f"{name}_speaking": None if s is None else s.speaking,
                     f"{name}_speaking_score": None if s is None else s.speaking_score})
     return row
