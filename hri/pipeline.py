@@ -35,7 +35,7 @@ import numpy as np
 from hri.errors import InputError
 from hri.fusion import Feedback, Fuser, SceneObject, TaskConfiguration, objects_from_detections
 from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, GazeResult, calibrate_user, camera_angle_deg, gaze_distances,
-                      looks_at_camera, refine_eyes, theta_d_pixels)
+                      looks_at_camera, shipped_eyes, theta_d_pixels)
 from hri.interfaces import (BODY_LANDMARKERS, COMMAND_PARSERS, FACE_LANDMARKERS, SPEECH_RECOGNIZERS, call_body_landmarker,
                             call_face_landmarker, call_parser, call_recognizer)
 from hri.landmarks.face import FaceLandmarks
@@ -216,7 +216,7 @@ class Pipeline:
         if not faces:
             self._calibration = None
             return False
-        model, eyes = calibrate_user(refine_eyes(faces[0], rgb), self.K)
+        model, eyes = calibrate_user(shipped_eyes(faces[0], rgb), self.K)
         self._calibration = {"method": "corners", "face_model": model, "eye_calibration": eyes}
         return True
 
@@ -306,7 +306,7 @@ class Pipeline:
     def _gaze(self, person: PersonResult, rgb: np.ndarray, centres: dict[str, np.ndarray]) -> None:
         estimator = self.gaze_estimator
         history = self._gaze_faces.setdefault(person.track_id, deque(maxlen=estimator.n_frames))
-        history.append(refine_eyes(person.face, rgb))
+        history.append(shipped_eyes(person.face, rgb))
         self._last_seen[person.track_id] = self._frame
         gaze = estimator.estimate_sequence(list(history))  # Eq. 17
         person.gaze = gaze

@@ -25,7 +25,7 @@ def gaze_command(
 ) -> None:
     """Head pose, pupils and the gaze line and ray of the person in each image (paper Section 3.6)."""
     from hri.cli_inputs import intrinsics, read_frames
-    from hri.gaze import GazeEstimator, calibrate_user, looks_at_camera, refine_eyes
+    from hri.gaze import GazeEstimator, calibrate_user, looks_at_camera, shipped_eyes
     from hri.interfaces import FACE_LANDMARKERS, call_face_landmarker
     from hri.perception.template import read_rgb
     from hri.pipeline import gaze_to_dict
@@ -41,7 +41,7 @@ def gaze_command(
         faces = call_face_landmarker(landmarker, image)
         if not faces:
             raise InputError(f"--calibration-frame {calibration_frame}: no face found")
-        model, eyes = calibrate_user(refine_eyes(largest(faces), image), K_m)
+        model, eyes = calibrate_user(shipped_eyes(largest(faces), image), K_m)
         kwargs = {"method": "corners", "face_model": model, "eye_calibration": eyes}
     estimator = GazeEstimator(K_m, **kwargs)
     out, seen = [], []
@@ -50,7 +50,7 @@ def gaze_command(
         if not faces:
             out.append({"image": str(path), "face": False})
             continue
-        face = refine_eyes(largest(faces), frame)
+        face = shipped_eyes(largest(faces), frame)
         seen.append(face)
         gaze = estimator.estimate(face)
         out.append({"image": str(path), "face": True, **gaze_to_dict(gaze),

@@ -1,6 +1,7 @@
 """The gaze method the framework ships, fixed in advance: `SHIPPED_METHOD`.
 
-"corners_refined": iris centres and eye corners found on the image (`hri.gaze.refine_eyes`), each
+"corners_hybrid": iris centres and eye corners `hri.gaze.shipped_eyes` (the mean of the ones found
+on the image by `hri.gaze.refine_eyes` and the learned ones of `hri.gaze.learned_eyes`), each
 iris read against its eye's corners with only the head rotation used (`GazeEstimator(method=
 "corners")`), voted over frames (Eq. 17). With a calibration frame (one look at the camera) the
 user's own face model and eyeball centres are used (`hri.gaze.calibrate_user`); without one, the
@@ -30,7 +31,22 @@ gazed object 1.00 / 0.97 vs 0.88 / 0.85. It is not shipped: on the real photogra
 `photos`, uncalibrated) it reads 14.6 deg (astronaut) and 31.4 deg (Grace Hopper, no longer mutual
 gaze) from the camera against 3.1 and 7.7 with `refine_eyes`: trained on the mannequin's eyes only.
 
-Use `shipped_estimator(K, calibration)` and give it faces passed through `refine_eyes`.
+The shipped hybrid (`hri.gaze.hybrid`) was chosen offline on the development population only
+(headline band of validation seeds 1 and 2, 120 cases each, the MediaPipe faces and both
+refinements stored once, scored with this estimator). Calibrated / uncalibrated median error, worst
+group (calibrated / uncalibrated), gazed object: seed 1 corners_hybrid 3.97 / 4.59 deg, 25.2 / 22.2,
+0.95 against corners_refined 4.94 / 5.82, 29.0 / 24.7, 0.88; seed 2 5.28 / 4.96, 15.1 / 9.5, 0.93
+against 7.63 / 6.63, 23.5 / 18.1, 0.85. Photographs: astronaut 8.4 deg, Grace Hopper 13.5 deg from
+the camera (mutual gaze: under MUTUAL_GAZE_DEG = 15; refined alone 3.1 and 7.7). Rejected on the
+photographs although better in the simulation: the learned corners with the refined iris centre
+where it lies within 0.1 eye widths of the learned one, else the learned (3.65 / 3.73, 12.2 and
+3.50 / 3.70, 12.2; Grace Hopper 31.4 deg; every candidate on the learned corners alone fails her);
+the refined eyes with the learned eye swapped in where the two pupils disagree by more than 0.05
+eye widths (the best limit on the development seeds; Grace Hopper 31.4). The refined eyes with
+only the learned pupil swapped in: best at 0.05-0.1 eye widths (4.08 / 4.47, 27.1 and 5.63 / 4.55,
+22.5 at 0.1), the astronaut then 19.1 deg.
+
+Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """
 
 from __future__ import annotations
@@ -42,7 +58,7 @@ from hri.gaze.estimator import GazeEstimator
 from hri.gaze.model import GENERIC_FACE
 from hri.landmarks.face import FaceLandmarks
 
-SHIPPED_METHOD = "corners_refined"
+SHIPPED_METHOD = "corners_hybrid"
 
 
 def uncalibrated_eyes(pupil_protrusion: float = PUPIL_PROTRUSION_M, eye_radius: float = EYE_RADIUS_M) -> EyeCalibration:
@@ -56,9 +72,9 @@ def uncalibrated_eyes(pupil_protrusion: float = PUPIL_PROTRUSION_M, eye_radius: 
 def shipped_estimator(K: np.ndarray, calibration: FaceLandmarks | None = None, n_frames: int = 5) -> GazeEstimator:
     """The shipped gaze estimator (`SHIPPED_METHOD`) for intrinsics K (3x3).
 
-    calibration: `refine_eyes` landmarks of one frame in which the user faces and looks at the
+    calibration: `shipped_eyes` landmarks of one frame in which the user faces and looks at the
     camera, or None (uncalibrated: generic face, `uncalibrated_eyes`). Feed `estimate` /
-    `estimate_sequence` faces refined with `hri.gaze.refine_eyes`."""
+    `estimate_sequence` faces passed through `hri.gaze.shipped_eyes`."""
     if calibration is None:
         model, eyes = GENERIC_FACE, uncalibrated_eyes()
     else:

@@ -30,15 +30,15 @@ def test_people_looking_into_the_camera_read_as_mutual_gaze(name, readers):
 def test_a_look_away_is_not_mutual_gaze(readers):
     """With the pupils pushed to one side of each eye opening the same photograph is no longer
     mutual gaze: the method reads the eyes, not only the head."""
-    from hri.gaze import camera_angle_deg, refine_eyes, shipped_estimator
+    from hri.gaze import camera_angle_deg, shipped_estimator, shipped_eyes
     from hri.gaze.corners import EYES
 
     rgb = load_photo("grace_hopper")
     face = max(readers[0](rgb), key=lambda f: f.bbox_px[2] - f.bbox_px[0])
     K = photo_intrinsics(rgb.shape[1], rgb.shape[0])
-    refined = refine_eyes(face, rgb)
-    pts = np.array(refined.points_px)
+    eyes = shipped_eyes(face, rgb)
+    pts = np.array(eyes.points_px)
     for a, b, iris in EYES:  # each pupil moved 35 % of the eye width toward the corner on the image right
         pts[iris, :2] += 0.35 * (pts[b, :2] - pts[a, :2]) * np.sign(pts[b, 0] - pts[a, 0])
-    looked = shipped_estimator(K).estimate(dataclasses.replace(refined, points_px=pts))
+    looked = shipped_estimator(K).estimate(dataclasses.replace(eyes, points_px=pts))
     assert camera_angle_deg(looked.origin_cam, looked.direction_cam) > 20.0

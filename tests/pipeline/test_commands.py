@@ -72,7 +72,7 @@ def test_run_on_an_rgbd_frame_with_pointing(pointing_files, capsys, monkeypatch)
 
 
 def test_gaze_command_gives_what_the_estimator_gives(gaze_files, capsys, monkeypatch):
-    from hri.gaze import GazeEstimator, calibrate_user, refine_eyes
+    from hri.gaze import GazeEstimator, calibrate_user, shipped_eyes
     from hri.landmarks.face import FaceMeshLandmarker
 
     f = gaze_files
@@ -83,12 +83,12 @@ def test_gaze_command_gives_what_the_estimator_gives(gaze_files, capsys, monkeyp
     K = load_K(f.K)
     mesh = FaceMeshLandmarker()
     cal = read_rgb(f.calibration)
-    model, eyes = calibrate_user(refine_eyes(mesh.detect(cal)[0], cal), K)
+    model, eyes = calibrate_user(shipped_eyes(mesh.detect(cal)[0], cal), K)
     estimator = GazeEstimator(K, method="corners", face_model=model, eye_calibration=eyes)
     faces = []
     for path, row in zip([f.frames[0], f.frames[1], f.calibration], printed["frames"]):
         rgb = read_rgb(path)
-        faces.append(refine_eyes(mesh.detect(rgb)[0], rgb))
+        faces.append(shipped_eyes(mesh.detect(rgb)[0], rgb))
         g = estimator.estimate(faces[-1])
         assert row["direction_cam"] == g.direction_cam.round(5).tolist()
         assert row["origin_px"] == g.origin_px.round(2).tolist()

@@ -9,7 +9,7 @@ import pytest
 from hri import Pipeline, PipelineResult
 from hri.errors import InputError
 from hri.fusion import Feedback
-from hri.gaze import GazeEstimator, refine_eyes
+from hri.gaze import GazeEstimator, shipped_eyes
 from hri.landmarks.face import FaceMeshLandmarker
 from hri.perception.cli import load_K
 from hri.perception.template import read_rgb
@@ -26,7 +26,7 @@ def test_the_eq17_gaze_vote_and_the_uoi_history_persist_across_steps(gaze_files)
     (p1,), (p2,) = first.people, second.people
     assert p1.track_id == p2.track_id and p2.facing is None  # facing needs four frames
     mesh = FaceMeshLandmarker(max_faces=2)
-    faces = [refine_eyes(mesh.detect(rgb)[0], rgb) for rgb in frames]
+    faces = [shipped_eyes(mesh.detect(rgb)[0], rgb) for rgb in frames]
     estimator = GazeEstimator(load_K(f.K))
     np.testing.assert_allclose(p2.gaze.direction_cam, estimator.estimate_sequence(faces).direction_cam, atol=1e-12)
     assert not np.allclose(p2.gaze.direction_cam, estimator.estimate(faces[1]).direction_cam, atol=1e-6)

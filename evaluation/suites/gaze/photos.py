@@ -41,19 +41,21 @@ def photo_intrinsics(width: int, height: int, hfov_deg: float = ASSUMED_HFOV_DEG
 
 def read_photo(rgb: np.ndarray, find_faces, facing) -> dict:
     """Face landmarks (``find_faces(rgb) -> list[FaceLandmarks]``), facing and uncalibrated shipped
-    gaze on one photograph: a result row (`learned_*`: the same on `hri.gaze.learned_eyes`)."""
-    from hri.gaze import camera_angle_deg, learned_eyes, looks_at_camera, refine_eyes, shipped_estimator
+    gaze on one photograph (`hri.gaze.shipped_eyes`): a result row (`refined_*`, `learned_*`: the
+    same on `hri.gaze.refine_eyes` and `hri.gaze.learned_eyes` alone)."""
+    from hri.gaze import blend_eyes, camera_angle_deg, learned_eyes, looks_at_camera, refine_eyes, shipped_estimator
 
     faces = find_faces(rgb)
-    row = {"face_found": bool(faces), "facing": None, "camera_angle_deg": None, "mutual_gaze": False,
-           "learned_camera_angle_deg": None, "learned_mutual_gaze": False}
+    row = {"face_found": bool(faces), "facing": None, **{f"{pre}{k}": v for pre in ("", "refined_", "learned_")
+                                                        for k, v in (("camera_angle_deg", None), ("mutual_gaze", False))}}
     if not faces:
         return row
     face = max(faces, key=lambda f: (f.bbox_px[2] - f.bbox_px[0]))
     row["facing"] = bool(facing.predict(np.stack([face.mesh] * facing.n_frames))[0])
     K = photo_intrinsics(rgb.shape[1], rgb.shape[0])
-    for pre, eyes in (("", refine_eyes), ("learned_", learned_eyes)):
-        g = shipped_estimator(K).estimate(eyes(face, rgb))
+    refined, learned = refine_eyes(face, rgb), learned_eyes(face, rgb)
+    for pre, eyes in (("", blend_eyes(refined, learned)), ("refined_", refined), ("learned_", learned)):
+        g = shipped_estimator(K).estimate(eyes)
         row[pre + "camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
         row[pre + "mutual_gaze"] = bool(looks_at_camera(g.origin_cam, g.direction_cam))
     return row

@@ -95,7 +95,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
               f"{_num(d.get('corner_error_px'))} px from the true ones (worst of each case's eyes); the shipped method with the true pupils "
               f"{_num(d.get('diag_true_pupils_error_deg'))} deg, true corners {_num(d.get('diag_true_corners_error_deg'))} deg, both "
               f"{_num(d.get('diag_true_both_error_deg'))} deg; learned pupils (`hri.gaze.learned_eyes`) "
-              f"{_num(d.get('learned_pupil_error_px'))} px, corners {_num(d.get('learned_corner_error_px'))} px."]
+              f"{_num(d.get('learned_pupil_error_px'))} px, corners {_num(d.get('learned_corner_error_px'))} px; the shipped "
+              f"(hybrid) pupils {_num(d.get('hybrid_pupil_error_px'))} px, corners {_num(d.get('hybrid_corner_error_px'))} px."]
     for v, c in summary.get("candidates", {}).items():
         lines += ["", f"Worst group, `{v}` (not shipped): " + ", ".join(
             f"{m} {_num(c.get(f'worst_group.{m}'), '{:.2f}')} ({c.get(f'worst_group_name.{m}', '-')})"
@@ -118,9 +119,10 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     photos = summary.get("photos")
     if photos:
         lines += ["", "Real photographs (both people look into the camera; shipped method uncalibrated, K of an assumed "
-                  "40 deg horizontal field of view):", "", "| photo | face found | facing | gaze to camera (deg) | mutual gaze | learned eyes: gaze to camera (deg) | mutual gaze |",
-                  "|---|---|---|---|---|---|---|"]
+                  "40 deg horizontal field of view):", "", "| photo | face found | facing | gaze to camera (deg) | mutual gaze | refined eyes: gaze to camera (deg) | mutual gaze | learned eyes: gaze to camera (deg) | mutual gaze |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for name, p in photos.items():
             lines.append(f"| {name} | {p['face_found']} | {p['facing']} | {_num(p['camera_angle_deg'])} | {p['mutual_gaze']} | "
+                         f"{_num(p.get('refined_camera_angle_deg'))} | {p.get('refined_mutual_gaze')} | "
                          f"{_num(p.get('learned_camera_angle_deg'))} | {p.get('learned_mutual_gaze')} |")
     return "\n".join(lines) + "\n"

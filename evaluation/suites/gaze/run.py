@@ -9,9 +9,10 @@ frame; the gaze is voted over n = 5 frames (Eq. 17) and scored against the manne
 rays. Every variant is scored twice: calibrated on one frame in which the person looks at the
 camera (`<variant>_*` keys) and without it (`uncal_<variant>_*`: the generic face model and
 `hri.gaze.uncalibrated_eyes`). `corners_learned` is corners_refined on the eyes of
-`hri.gaze.learned_eyes` (a small CNN). Diagnostics: the refined pupils' and corners' pixel errors
-against the mannequin's true ones (`learned_*` for the learned eyes), and the shipped method's error with the true pupils, the true corners
-or both put in (`diag_*`).
+`hri.gaze.learned_eyes` (a small CNN), `corners_hybrid` (shipped) on their mean with the refined
+ones (`hri.gaze.shipped_eyes`). Diagnostics: the refined pupils' and corners' pixel errors against
+the mannequin's true ones (`learned_*`, `hybrid_*` for the other eyes), and the shipped method's
+error with the true pupils, the true corners or both put in its eyes (`diag_*`).
 """
 
 from __future__ import annotations
@@ -33,10 +34,11 @@ AHEAD_M, BELOW_M = 0.28, 0.22  # objects this far in front of (toward the robot)
 N_FRAMES = 5
 THETA_D_DEG = 4.9  # the paper's 2D rule: object centre within this visual angle (45 px at 525 px focal length) of the image gaze line
 THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
-VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined", "corners_learned")
+VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined", "corners_learned",
+            "corners_hybrid")
 # The variants read on their own eyes (the rest on MediaPipe's): the eyes refined on the image
-# (`hri.gaze.refine_eyes`) and the learned ones (`hri.gaze.learned_eyes`).
-OWN_EYES = ("corners_refined", "corners_learned")
+# (`hri.gaze.refine_eyes`), the learned ones (`hri.gaze.learned_eyes`) and their mean (`hri.gaze.blend_eyes`).
+OWN_EYES = ("corners_refined", "corners_learned", "corners_hybrid")
 AWAY_M = (0.15, 0.30)  # "away": a point 0.28 m ahead of the eyes, this far to one side and above them (no object near)
 # The suite's geometry (camera tilt, object row) was set on a 1.85 m mannequin: a group at the
 # default height (PersonAppearance's 1.75 m) stands this tall; a group that sets another keeps it.
@@ -214,7 +216,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     """Render the calibration frame and the N_FRAMES look, read them, score every variant."""
     from sim.face_motion import FaceScript
 
-    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, calibrate_user, camera_angle_deg, gaze_distances, gaze_object, looks_at_camera,
+    from hri.gaze import (GAZE_CONE_DEG, GazeEstimator, blend_eyes, calibrate_user, camera_angle_deg, gaze_distances, gaze_object, looks_at_camera,
                           learned_eyes, refine_eyes, theta_d_pixels)
 
     world, person, motion, centres, away, head = _place(case, ctx)
@@ -228,14 +230,16 @@ def run_case(case: dict, ctx: Context) -> dict:
     _one_thread(ctx)
     calib_refined = None if calib is None else refine_eyes(calib, frame.rgb)
     calib_learned = None if calib is None else learned_eyes(calib, frame.rgb)
+    calib_hybrid = None if calib is None else blend_eyes(calib_refined, calib_learned)
     calib_px = _true_eyes(person, frame, height)
-    faces, refined, learned, truths, true_px = [], [], [], [], []
+    faces, refined, learned, hybrid, truths, true_px = [], [], [], [], [], []
     for frame, truth in motion.play({"user": look_script(case, head, cam, target)}, N_FRAMES, case["seed"] + 1):
         face = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
         if face is not None:
             faces.append(face)
             refined.append(refine_eyes(face, frame.rgb))
             learned.append(learned_eyes(face, frame.rgb))
+            hybrid.append(blend_eyes(refined[-1], learned[-1]))
             true_px.append(_true_eyes(person, frame, height))
         truths.append(truth["user"])
     t = truths[-1]
@@ -252,18 +256,19 @@ def run_case(case: dict, ctx: Context) -> dict:
     errs = [_eye_errors(f, p) for f, p in zip(refined, true_px)]
     row["pupil_error_px"] = float(np.median([e[0] for e in errs])) if errs else None
     row["corner_error_px"] = float(np.median([e[1] for e in errs])) if errs else None
-    errs = [_eye_errors(f, p) for f, p in zip(learned, true_px)]
-    row["learned_pupil_error_px"] = float(np.median([e[0] for e in errs])) if errs else None
-    row["learned_corner_error_px"] = float(np.median([e[1] for e in errs])) if errs else None
+    for pre, eyes in (("learned_", learned), ("hybrid_", hybrid)):
+        errs = [_eye_errors(f, p) for f, p in zip(eyes, true_px)]
+        row[pre + "pupil_error_px"] = float(np.median([e[0] for e in errs])) if errs else None
+        row[pre + "corner_error_px"] = float(np.median([e[1] for e in errs])) if errs else None
     expected = None if case["target"] in ("camera", "away") else case["target"]
     row["expected"] = expected or "none"
 
     def angle(g) -> float:
         return float(np.degrees(np.arccos(np.clip(g.direction_cam @ t.gaze_dir_cam, -1.0, 1.0))))
 
-    own = {"corners_refined": refined, "corners_learned": learned}
-    for prefix, (variant, estimator) in _estimators(frame.K, calib, {"corners_refined": calib_refined,
-                                                                     "corners_learned": calib_learned}).items():
+    own = {"corners_refined": refined, "corners_learned": learned, "corners_hybrid": hybrid}
+    calib_own = {"corners_refined": calib_refined, "corners_learned": calib_learned, "corners_hybrid": calib_hybrid}
+    for prefix, (variant, estimator) in _estimators(frame.K, calib, calib_own).items():
         row.update({prefix + f: None for f in FIELDS})
         if not faces or estimator is None:
             continue
@@ -279,13 +284,13 @@ def run_case(case: dict, ctx: Context) -> dict:
         row[prefix + "nearest"] = min(dist, key=dist.get)
         row[prefix + "nearest_deg"] = float(np.degrees(np.arctan(min(dist.values()) / frame.K[0, 0])))
         row[prefix + "ooi_3d"] = (None if mutual else gaze_object(g.origin_cam, g.direction_cam, centres_cam, THETA_D_M)) or "none"
-    # the shipped method with the true pupils, corners or both put in (calibration frame likewise)
+    # the shipped method (its eyes) with the true pupils, corners or both put in (calibration frame likewise)
     for name, (p, c) in {"true_pupils": (True, False), "true_corners": (False, True), "true_both": (True, True)}.items():
         row[f"diag_{name}_error_deg"] = None
         if faces and calib is not None:
-            c0 = _with_truth(calib_refined, calib_px, p, c)
+            c0 = _with_truth(calib_hybrid, calib_px, p, c)
             model, eyes = calibrate_user(c0, frame.K)
-            seq = [_with_truth(f, px, p, c) for f, px in zip(refined, true_px)]
+            seq = [_with_truth(f, px, p, c) for f, px in zip(hybrid, true_px)]
             est = GazeEstimator(frame.K, method="corners", n_frames=N_FRAMES, face_model=model, eye_calibration=eyes)
             row[f"diag_{name}_error_deg"] = angle(est.estimate_sequence(seq))
     return row

@@ -19,7 +19,9 @@ GROUP_METRICS = {
     "uncalibrated.angular_error_deg_median": "lower", "uncalibrated.ooi_accuracy": "higher",
 }
 # Variants also given the per-group figures (under "candidates.<variant>"), beside the shipped method.
-CANDIDATES = ("corners_refined", "corners_learned")
+CANDIDATES = ("corners_refined", "corners_learned", "corners_hybrid")
+# The row keys' prefix of each own-eyes variant's pixel errors (the refined eyes' carry none).
+EYE_ERRORS = {"corners_learned": "learned_", "corners_hybrid": "hybrid_"}
 
 
 def score(rows: list[dict], prefix: str) -> dict:
@@ -65,7 +67,7 @@ def _flat(h: dict, pre: str = "") -> dict:
 
 def _by_group(rows: list[dict], near: list[dict], far: list[dict], method: str) -> dict:
     """`group_summary` of `method`'s headline metrics (GROUP_METRICS) and its eyes' pixel errors per group."""
-    eyes = "learned_" if method == "corners_learned" else ""  # the rows' eye errors: learned_* or the refined ones
+    eyes = EYE_ERRORS.get(method, "")  # the rows' eye errors: learned_*, hybrid_* or the refined ones
     per_group = {}
     for g in dict.fromkeys(r.get("population_group", "default") for r in rows):
         gn = [r for r in near if r.get("population_group", "default") == g]
@@ -102,13 +104,16 @@ def summarize(rows: list[dict], shipped: str) -> dict:
     out["diagnostics"] = {k: (float(np.median(v)) if (v := [r[k] for r in near if r.get(k) is not None]) else None)
                           for k in ("pupil_error_px", "corner_error_px", "diag_true_pupils_error_deg",
                                     "diag_true_corners_error_deg", "diag_true_both_error_deg",
-                                    "learned_pupil_error_px", "learned_corner_error_px")}
+                                    "learned_pupil_error_px", "learned_corner_error_px",
+                                    "hybrid_pupil_error_px", "hybrid_corner_error_px")}
     out.update(_by_group(rows, near, far, shipped))
     out["candidates"] = {v: _by_group(rows, near, far, v) for v in CANDIDATES if v != shipped}
     if photos:
         out["photos"] = {r["photo"]: {k: r.get(k) for k in ("face_found", "facing", "camera_angle_deg", "mutual_gaze",
-                                                            "learned_camera_angle_deg", "learned_mutual_gaze")}
+                                                            *(f"{e}_{k}" for e in ("refined", "learned")
+                                                              for k in ("camera_angle_deg", "mutual_gaze")))}
                          for r in photos}
         out["photos_mutual_gaze"] = float(np.mean([bool(r["mutual_gaze"]) for r in photos]))
-        out["photos_mutual_gaze_learned"] = float(np.mean([bool(r.get("learned_mutual_gaze")) for r in photos]))
+        for e in ("refined", "learned"):
+            out[f"photos_mutual_gaze_{e}"] = float(np.mean([bool(r.get(f"{e}_mutual_gaze")) for r in photos]))
     return out

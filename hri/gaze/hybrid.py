@@ -1,0 +1,53 @@
+"""The shipped eyes: the mean of the image-refined and the learned iris centres and eye corners.
+
+`hri.gaze.refine_eyes` (hand-set pixel classes) places the pupils finely where its classes hold
+(0.3-1.0 px in the easy development groups) but fails by 10-25 px on dark skin, dim, side and back
+light and glasses; `hri.gaze.learned_eyes` (a small CNN on rendered eyes) is coarser (1.5-1.9 px)
+but never fails that badly in the simulation, and fails on the real photographs (corners and
+pupils off on Grace Hopper, 31.4 deg from the camera, the astronaut 14.6). Their mean halves either
+one's failure. `shipped_eyes(face, rgb)` is the function the framework calls; `blend_eyes` blends
+two already computed refinements. Works on any RGB image.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from hri.errors import InputError
+from hri.gaze.corners import EYES
+from hri.gaze.eye_net import learned_eyes
+from hri.gaze.opening import refine_eyes
+from hri.landmarks.face import FaceLandmarks
+
+# The learned eyes' weight in the mean (iris centres and corners alike). Chosen offline on the
+# development population (populations/development.toml), validation seeds 1 and 2, gaze suite
+# headline band (120 cases each), shipped estimator; calibrated / uncalibrated median error, worst
+# group (calibrated), gazed object: weight 0.5: seed 1 3.97 / 4.59 deg, 25.2, 0.95; seed 2
+# 5.28 / 4.96, 15.1, 0.93. Iris / corner weights 0.25 / 0.75: 3.93 / 4.57, 19.4, 0.88 and
+# 4.81 / 4.58, 15.0, 0.88 (the gazed object no better than the refined eyes' 0.88 / 0.85); 0.75 /
+# 0.75: 4.20 / 4.59, 13.4, 1.00 and 5.00 / 4.34, 17.7, 0.97; 0.25 / 0.25: 3.76 / 4.82, 26.5, 0.90
+# and 6.03 / 5.33, 18.7, 0.90 (grid 0.25-0.75 in both; none better on both seeds in every figure).
+LEARNED_WEIGHT = 0.5
+_EYE_POINTS = [k for eye in EYES for k in eye]  # the rows blended: each eye's two corners and iris centre
+
+
+def blend_eyes(refined: FaceLandmarks, learned: FaceLandmarks, weight: float = LEARNED_WEIGHT) -> FaceLandmarks:
+    """`refined` with its iris centres and eye corners moved `weight` of the way to `learned`'s
+    (the same face's `refine_eyes` and `learned_eyes`); every other landmark is `refined`'s."""
+    a, b = np.asarray(refined.points_px, dtype=np.float64), np.asarray(learned.points_px, dtype=np.float64)
+    if a.shape != b.shape or tuple(refined.image_size) != tuple(learned.image_size):
+        raise InputError(f"blend_eyes: the two refinements differ ({a.shape} on {refined.image_size} vs "
+                         f"{b.shape} on {learned.image_size}); give the same face's refine_eyes and learned_eyes")
+    if not 0.0 <= weight <= 1.0:
+        raise InputError(f"blend_eyes: weight must lie in [0, 1], got {weight}")
+    pts = a.copy()
+    pts[_EYE_POINTS, :2] = (1.0 - weight) * a[_EYE_POINTS, :2] + weight * b[_EYE_POINTS, :2]
+    return dataclasses.replace(refined, points_px=pts)
+
+
+def shipped_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
+    """`face` (face mesh landmarks of `rgb`, (H, W, 3) uint8) with the shipped method's iris
+    centres and eye corners: `blend_eyes` of `refine_eyes` and `learned_eyes`."""
+    return blend_eyes(refine_eyes(face, rgb), learned_eyes(face, rgb))
