@@ -18,6 +18,7 @@ from evaluation.suites.gaze.run import look_script
 from evaluation.suites.sweep.cases import sweep_cases
 from evaluation.suites.sweep.summary import summarize
 from hri.errors import InputError
+from hri.gaze import SHIPPED_METHOD
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -104,7 +105,7 @@ def test_a_rendered_gaze_sweep_turns_the_head_by_head_yaw(tmp_path):
     assert rows[0.0]["head_turn_deg"] == pytest.approx(0.0, abs=2.5)
     assert rows[30.0]["head_turn_deg"] == pytest.approx(30.0, abs=2.5)
     assert rows[0.0]["eye_in_head_deg"] - rows[30.0]["eye_in_head_deg"] > 20.0
-    s = json.loads((out / "summary.json").read_text())["sweep"]["corners_refined"]
+    s = json.loads((out / "summary.json").read_text())["sweep"][SHIPPED_METHOD]
     assert set(s["max_head_yaw_deg_by_person_distance"]) == {"0.8"}
     assert [p["head_yaw_deg"] for p in s["by_point"]] == [0.0, 30.0]
     assert all(r["error_deg"] is not None for r in rows.values())
