@@ -26,6 +26,7 @@ eyes, one thread).
 from __future__ import annotations
 
 import dataclasses
+import pickle
 from functools import lru_cache
 from pathlib import Path
 
@@ -121,7 +122,10 @@ def load_net(path: str = str(WEIGHTS)):
     if not p.is_file():
         raise InputError(f"eye_net: no weights at {p}")
     net = _model()
-    net.load_state_dict(torch.load(p, map_location="cpu", weights_only=True))
+    try:
+        net.load_state_dict(torch.load(p, map_location="cpu", weights_only=True))
+    except (RuntimeError, ValueError, EOFError, pickle.UnpicklingError) as e:
+        raise InputError(f"eye_net: {p} is not an EyeNet state_dict ({type(e).__name__}: {str(e).splitlines()[0][:120]})") from None
     return net.eval()
 
 

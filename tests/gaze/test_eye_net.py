@@ -42,6 +42,16 @@ def test_weights_load_as_plain_tensors_and_are_small():
     assert not load_net().training
 
 
+def test_weights_that_are_not_an_eye_net_are_an_input_error(tmp_path):
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_bytes(b"not a torch file")
+    wrong = tmp_path / "wrong.pt"
+    torch.save({"conv.weight": torch.zeros(3, 3)}, wrong)
+    for path, what in ((garbage, "garbage.pt"), (wrong, "wrong.pt"), (tmp_path / "none.pt", "no weights")):
+        with pytest.raises(InputError, match=what):
+            load_net(str(path))
+
+
 def test_crop_is_centred_on_the_eye_and_mirrors_the_right_eye():
     face = _face()
     for eye, (a, b, _) in enumerate(EYES):
