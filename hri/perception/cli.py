@@ -95,6 +95,7 @@ def detection_to_dict(det) -> dict:
         "epsilon": None if pose is None or pose.epsilon is None else round(pose.epsilon, 6),
         "method": None if pose is None else pose.method,
         "reason": det.pose_reason,
+        "second_look": det.second_look,
     }
 
 
@@ -107,6 +108,7 @@ def detect_command(
     descriptor: Annotated[str, typer.Option(help="Feature extractor: sift, akaze, brisk, orb, kaze, asift, any other registered name (hri list) or module:attr.")] = "sift",
     pose: Annotated[str, typer.Option(help="paper (needs depth and K), ippe (needs K), depth_plane (needs depth and K), another registered name or module:attr.")] = "paper",
     matcher: Annotated[str, typer.Option(help="shared or per_template.")] = "shared",
+    second_look: Annotated[Optional[list[str]], typer.Option("--second-look", help="Look again for the templates not found, on the frame contrast-normalised and optionally enlarged: clahe:2, gamma:0.5, clahe:4@1.5 (repeatable, tried in turn; the fusion suite's: clahe:2 then clahe:4@1.5).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print a JSON list of detections.")] = False,
     overlay: Annotated[Optional[Path], typer.Option("--overlay", help="Write the image with quadrilaterals and axes (PNG).")] = None,
 ) -> None:
@@ -134,7 +136,7 @@ def detect_command(
             f"--depth {depth}: size {depth_m.shape[1]}x{depth_m.shape[0]} does not match --rgb {rgb} size {image.shape[1]}x{image.shape[0]}"
         )
     K_m = None if K is None else load_K(K)
-    detector = ObjectDetector(templates, descriptor=descriptor, matcher=matcher, pose=pose)
+    detector = ObjectDetector(templates, descriptor=descriptor, matcher=matcher, pose=pose, second_look=second_look or None)
     result = detector.run(image, depth_m, K_m)
     if as_json:
         typer.echo(json.dumps([detection_to_dict(d) for d in result.detections], indent=2))
@@ -146,6 +148,8 @@ def detect_command(
                 line += f", t = ({t[0]:.3f}, {t[1]:.3f}, {t[2]:.3f}) m, euler (phi, theta, psi) = {tuple(d.pose.euler_deg.round(1))} deg"
             else:
                 line += f", no pose: {d.pose_reason}"
+            if d.second_look:
+                line += " (found by the second look)"
             typer.echo(line)
         for r in result.rejected:
             typer.echo(f"{r.name}: not detected: {r.reason}")

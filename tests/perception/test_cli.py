@@ -85,11 +85,36 @@ def test_npy_depth_and_missing_K_give_a_reason(files):
         (["--rgb", "{d}/rgb.png", "--K", "{d}/bad_K.json"], "K must"),
         (["--rgb", "{d}/rgb.png", "--depth", "{d}/K.json"], ".png (uint16 mm) or .npy"),
         (["--rgb", "{d}/rgb.png", "--descriptor", "surf"], "patented"),
+        (["--rgb", "{d}/rgb.png", "--second-look", "blur:3"], "expected one of clahe, gamma"),
+        (["--rgb", "{d}/rgb.png", "--second-look", "clahe:2@9"], "scale must be in [1, 3]"),
     ],
 )
 def test_bad_input_raises_input_error(files, extra, message):
     res = run(["--template", f"astro={files / 'astro.png'}:0.3"] + [a.format(d=files) for a in extra])
     assert isinstance(res.exception, InputError) and message in str(res.exception)
+
+
+def test_second_look_finds_a_dark_object_the_first_look_misses(files, K, background):
+    """The cat's face in shadow (a quarter of its light) beside a bright window, as in
+    tests/perception/test_second_look.py: found only with --second-look, and said so."""
+    from skimage import data
+
+    from hri.perception.synthetic import facing_pose, render_planes
+    from hri.perception.template import Template
+
+    chelsea = Template("chelsea", data.chelsea(), 0.3)
+    scene = render_planes([(chelsea, facing_pose(0.0, 0.0, 0.7, (8, -10, 5)))], K, background=background,
+                          background_depth_m=1.2)
+    dark = scene.rgb.astype(float) * 0.25
+    dark[:, 480:] = 250.0
+    cv2.imwrite(str(files / "chelsea.png"), cv2.cvtColor(data.chelsea(), cv2.COLOR_RGB2BGR))
+    cv2.imwrite(str(files / "dark.png"), cv2.cvtColor(dark.astype(np.uint8), cv2.COLOR_RGB2BGR))
+    args = ["--template", f"chelsea={files / 'chelsea.png'}:0.3", "--rgb", str(files / "dark.png")]
+    assert json.loads(run(args + ["--json"]).output) == []
+    (det,) = json.loads(run(args + ["--second-look", "clahe:2", "--json"]).output)
+    assert det["name"] == "chelsea" and det["second_look"] is True
+    assert np.abs(np.array(det["corners_px"]) - scene.corners_px["chelsea"]).max() < 2.0
+    assert "found by the second look" in run(args + ["--second-look", "gamma:0.5", "--second-look", "clahe:2"]).output
 
 
 def test_template_spec_parsing():
