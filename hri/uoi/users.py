@@ -19,8 +19,9 @@ class UserState:
 
     track_id: stable id while the face stays in view. facing: None until n_frames frames are seen
     (`FacingClassifier.decide`); facing_score: its probability of facing (None likewise).
-    speaking: None (no decision) while the facing model cannot place the mesh
-    (`FacingClassifier.unplaced`: a head in profile, whose mouth face mesh guesses).
+    speaking: None (no decision) until the facing model has placed the mesh (its first n_frames
+    frames) and while it cannot place it (`FacingClassifier.unplaced`: a head in profile, whose
+    mouth face mesh guesses).
     speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
     """
 
@@ -103,7 +104,11 @@ class UserOfInterest:
                 track.facing = track.facing_score >= self.facing_threshold
             lips = np.array(track.lips)
             score = float(self.speaking.score(lips))
-            unplaced = track.facing_score is not None and self.facing.unplaced(track.facing_score, self.facing_threshold)
+            # No speaking decision before the facing model has scored the track either: on the
+            # development population (uoi suite, spread, seeds 1 and 2) the only wrong decisions left
+            # were the first frames of faces found late (speaking 0.982 / 0.973 -> 1.0 / 1.0 of the
+            # decided frames; undecided person-frames 8 -> 10 and 9 -> 12; Figure 23 21 / 21 both).
+            unplaced = track.facing_score is None or self.facing.unplaced(track.facing_score, self.facing_threshold)
             states.append(UserState(track.track_id, face.center_px, track.facing,
                                     None if unplaced else score >= self.speaking.threshold, score, float(lips[-1]),
                                     track.facing_score))

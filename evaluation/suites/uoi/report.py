@@ -75,7 +75,7 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     if scen:
         undecided = summary.get("speaking", {}).get("scene_undecided_frames", 0)
         lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right. "
-                  f"Speaking undecided (a found face the facing model cannot place, `FacingClassifier.unplaced`; "
+                  f"Speaking undecided (a found face the facing model has not placed yet or cannot place, `FacingClassifier.unplaced`; "
                   f"not scored below): {undecided} person-frames.", "",
                   "| case | expected UOI | got | left: angle, facing, speaking | right: angle, facing, speaking |",
                   "|---|---|---|---|---|"]

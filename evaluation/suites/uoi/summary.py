@@ -13,8 +13,8 @@ from evaluation.suites.uoi.scene import PEOPLE
 
 def _scene_speaking(rows: list[dict]):
     """Speaking decisions (paper rule, `UserOfInterest`) of both people of the Figure 23 scenes, every
-    frame from SPEAKING_SCORED_FROM on where the face was found and a decision made (not while the
-    facing model cannot place the mesh), right or wrong (frames of one scene are correlated)."""
+    frame from SPEAKING_SCORED_FROM on where the face was found and a decision made (none before the facing
+    model has placed the mesh, nor while it cannot), right or wrong (frames of one scene are correlated)."""
     right = sum(r[f"{n}_speaking_right_frames"] for r in rows for n in PEOPLE)
     total = sum(r[f"{n}_speaking_scored_frames"] for r in rows for n in PEOPLE)
     return rate_figure([True] * right + [False] * (total - right))
