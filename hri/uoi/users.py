@@ -19,8 +19,8 @@ class UserState:
 
     track_id: stable id while the face stays in view. facing: None until n_frames frames are seen
     (`FacingClassifier.decide`); facing_score: its probability of facing (None likewise).
-    speaking: None (no decision) until the facing model has placed the mesh (its first n_frames
-    frames) and while it cannot place it (`FacingClassifier.unplaced`: a head in profile, whose
+    speaking: None (no decision) until the facing model has placed the mesh (it scores a track
+    from its n_frames-th frame) and while it cannot place it (`FacingClassifier.unplaced`: a head in profile, whose
     mouth face mesh guesses).
     speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
     """
