@@ -1,7 +1,9 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: randomised
-kd-trees by default, or a hierarchical k-means tree); binary ones (akaze, brisk, orb) the
+Float descriptors (sift, kaze, asift over sift) use exact search by one matrix product for an
+index of up to `EXACT_MAX_DESCRIPTORS` descriptors (one or two templates) and a FLANN index above
+(``float_index``: randomised kd-trees by default, or a hierarchical k-means tree; or "exact"
+whatever the size; `float_index_for`); binary ones (akaze, brisk, orb) the
 Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
@@ -47,7 +49,7 @@ from hri.errors import InputError
 from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
-FLOAT_INDEXES = ("kdtree", "kmeans")
+FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # Default float index "kdtree" (4 trees, 32 checks). "kmeans" (32 branches, 32 checks; issue 19,
 # item 1) searches the benchmark's 6-in-6 frame (1633 queries into 5443 SIFT descriptors, one
 # thread) in about 15-25 % less CPU (matching stage 24-27 vs 29-30 ms) and keeps 96-98 % of the
@@ -66,6 +68,28 @@ FLOAT_INDEXES = ("kdtree", "kmeans")
 # kd search (16-48 of 128 dimensions, the 128-D distances re-ranked) and the full 128-D PCA rotation
 # kept no more of the exact search's matches per unit of search time on that frame (FLANN's cost
 # follows the checks, hardly the dimension), so they were not built.
+# Exact search (`_ExactKnn`) up to this many indexed descriptors, the kd forest above: the
+# benchmark's frames (972 and 1633 SIFT queries) against its first 1..6 templates, matching stage
+# CPU exact / kd forest, interleaved, load ~8 (issue 19, item 1): 871 descriptors 0.64-0.66x, 1324
+# 0.83-0.87x, 1633 1.03-1.06x, 2151 1.33x, 5443 1.97-2.10x (the GEMM grows with the descriptors,
+# FLANN's 32 checks hardly). The rotation suite's six SIFT templates (3777) and every asift index
+# of all views stay on the kd forest; one or two templates (and asift's identity view of them) go exact.
+# Exact search keeps FEWER ratio-test matches than the kd forest (1-in-1: 159 against 172, 158 in
+# common): the forest misses true second neighbours, which lets weaker matches pass. Rotation
+# suite, scenes/single_object.toml (one template: the exact path), full grid, validation seed 1,
+# against the kd forest: sift 52.5 / 55.0 deg yaw / pitch and asift 65.0 / 65.0 both ways, the
+# same recognition rates (0.653, 0.778), asift's median rotation error 0.668 -> 0.597 deg.
+EXACT_MAX_DESCRIPTORS = 1500
+
+
+def float_index_for(float_index: str | None, n_descriptors: int) -> str:
+    """The float index an index of ``n_descriptors`` gets: ``float_index`` when given, else (None)
+    "exact" up to `EXACT_MAX_DESCRIPTORS` descriptors and "kdtree" above."""
+    if float_index is not None:
+        return float_index
+    return "exact" if n_descriptors <= EXACT_MAX_DESCRIPTORS else "kdtree"
+
+
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
@@ -118,9 +142,63 @@ def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
     return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
 
 
+# Columns per block of `_ExactKnn`'s two-stage selection (16 of 16, 32, 64: the fastest on the
+# benchmark's 1-in-1 and 6-in-6 frames, the same neighbours; issue 19, item 1).
+EXACT_BLOCK = 16
+
+
+@functools.lru_cache(maxsize=1)
+def _blas():
+    """numpy's (and OpenCV's) BLAS libraries, for `_ExactKnn`'s one-thread limit (threadpoolctl)."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController().select(user_api="blas")
+
+
+class _ExactKnn:
+    """Exact float kNN: squared L2 distances of a block of queries to every indexed descriptor from
+    one float32 GEMM (``q.(-2 t) + ||t||^2``; ``||q||^2``, the same for a row, added to the k kept),
+    then per row the k smallest in two stages: the minimum of each block of `EXACT_BLOCK` columns
+    (column c in block c mod the number of blocks), the k blocks of smallest minima (they hold the
+    k nearest: a column outside them has k smaller minima below it), the k smallest of those
+    blocks' columns. Equal distances are ordered by index (which of several equal to the k-th
+    is returned is fixed by the data, not chosen). SIFT's descriptors are integers up to 255 (OpenCV
+    rounds them), so every float32 sum is an exact integer below 2^24 and the distances are
+    exact; other float descriptors are ranked to float32 rounding, as FLANN's."""
+
+    def __init__(self, descriptors: np.ndarray):
+        t = np.ascontiguousarray(descriptors, np.float32)
+        self.blocks = -(-len(t) // EXACT_BLOCK)
+        padded = self.blocks * EXACT_BLOCK
+        self.t_T = np.zeros((t.shape[1], padded), np.float32)  # -2 t, transposed (exact: a power of two)
+        self.t_T[:, :len(t)] = -2.0 * t.T
+        self.t_sq = np.full(padded, np.inf, np.float32)  # padding columns: never nearer than a real one
+        self.t_sq[:len(t)] = np.einsum("ij,ij->i", t, t)
+
+    def search(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """(indices (N, k), squared distances (N, k) float32), each row sorted by distance; k at
+        most the number of indexed descriptors."""
+        q = np.ascontiguousarray(q, np.float32)
+        n, nb = len(q), self.blocks
+        d = q @ self.t_T
+        d += self.t_sq
+        kb = min(k, nb)
+        if kb < nb:
+            best = np.argpartition(d.reshape(n, EXACT_BLOCK, nb).min(axis=1), kb - 1, axis=1)[:, :kb]
+        else:
+            best = np.broadcast_to(np.arange(nb), (n, nb))
+        cols = (best[:, :, None] + nb * np.arange(EXACT_BLOCK)).reshape(n, -1)
+        v = np.take_along_axis(d, cols, axis=1)
+        top = np.argpartition(v, k - 1, axis=1)[:, :k]
+        idx, v = np.take_along_axis(cols, top, axis=1), np.take_along_axis(v, top, axis=1)
+        order = np.lexsort((idx, v), axis=1)
+        v = np.take_along_axis(v, order, axis=1) + np.einsum("ij,ij->i", q, q)[:, None]
+        return np.take_along_axis(idx, order, axis=1), v
+
+
 class _KnnIndex:
-    """kNN over one descriptor array: kd-trees or a k-means tree (float), brute-force Hamming or
-    LSH (binary)."""
+    """kNN over one descriptor array: exact by GEMM, kd-trees or a k-means tree (float),
+    brute-force Hamming or LSH (binary)."""
 
     def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, float_index: str, trees: int,
                  branching: int, checks: int, seed: int):
@@ -128,10 +206,12 @@ class _KnnIndex:
         self.binary = binary
         self.binary_index = binary_index
         self.checks = checks
-        self._flann = None
+        self._flann = self._exact = None
         if len(descriptors) == 0:
             return
-        if not binary:
+        if not binary and float_index == "exact":
+            self._exact = _ExactKnn(descriptors)
+        elif not binary:
             cv2.setRNGSeed(seed)  # FLANN's randomised trees and k-means centres draw from OpenCV's RNG
             params = ({"algorithm": 1, "trees": trees} if float_index == "kdtree" else
                       {"algorithm": 2, "branching": branching, "iterations": KMEANS_ITERATIONS})
@@ -150,7 +230,11 @@ class _KnnIndex:
         dist = np.full((n, k), np.inf)
         if n == 0 or k_eff == 0:
             return idx, dist
-        if self._flann is not None:
+        if self._exact is not None:
+            with _blas().limit(limits=1):  # one BLAS thread per piece: OpenBLAS's own threads would spin on the other's core
+                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q)
+            d = np.sqrt(np.maximum(d.astype(float), 0.0))
+        elif self._flann is not None:
             i, d = _parallel_rows(lambda part: self._flann.knnSearch(part, k_eff, params={"checks": max(self.checks, k_eff)}), q)
             d = d.astype(float)
             if not self.binary:
@@ -241,9 +325,10 @@ class FeatureMatcher:
     ``same_point_px``: template pixels within which two neighbours count as the same point
     (divided by the pyramid level, see the module docstring). ``flann_trees``/``flann_checks``:
     search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
-    ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
-    ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
-    children per node); None (default): kdtree (`FLOAT_INDEXES` says why).
+    ``float_index``: the index for float descriptors, ``"kdtree"`` (FLANN's randomised kd forest of
+    ``flann_trees`` trees), ``"kmeans"`` (FLANN's hierarchical k-means tree, ``flann_branching``
+    children per node) or ``"exact"`` (`_ExactKnn`); None (default): exact for an index of up to
+    `EXACT_MAX_DESCRIPTORS` descriptors, kdtree above (`float_index_for`; `FLOAT_INDEXES` says why).
     ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
@@ -287,7 +372,6 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
-        self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
@@ -308,14 +392,14 @@ class FeatureMatcher:
             self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
             subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
-                                            self.flann_checks, self.binary_index, self.seed, self.float_index_,
+                                            self.flann_checks, self.binary_index, self.seed, self.float_index,
                                             self.flann_branching)
             self.identity_.fit(subsets, views_per_point=max(len(set(t.level.tolist())) for t in subsets))
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
-        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index_, self.flann_trees,
-                         self.flann_branching, self.flann_checks, self.seed)
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, float_index_for(self.float_index, len(descriptors)),
+                         self.flann_trees, self.flann_branching, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
         """Good matches per template, in the order given to `fit`."""

@@ -151,3 +151,52 @@ def test_rows_split_over_threads_give_one_call_s_result():
         cv2.setNumThreads(threads)
     assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= 256
     assert np.array_equal(idx, q[:, :2].astype(np.int64)) and np.array_equal(dist, q[:, 2:] * 2)
+
+
+@pytest.mark.parametrize("n_data, k", [(1, 1), (15, 3), (16, 16), (17, 8), (1000, 3), (1203, 9)])
+def test_exact_search_returns_the_true_nearest_neighbours(n_data, k, rng):
+    """`_ExactKnn` (through `_KnnIndex`) against brute-force float64 distances on SIFT-like integer
+    descriptors: the k nearest, their exact distances, in order, equal ones by index (a duplicate
+    template descriptor ties at every query); sizes that are and are not a multiple of
+    `EXACT_BLOCK`, k from 1 to every descriptor, in several row pieces."""
+    import cv2
+
+    from hri.perception.matching import _KnnIndex
+
+    data = rng.integers(0, 40, (n_data, 128)).astype(np.float32)
+    data[n_data // 2:n_data // 2 + 1] = data[:1]  # a duplicate: a tie at every query
+    q = np.vstack([data[: min(n_data, 300)] + rng.integers(-2, 3, (min(n_data, 300), 128)),
+                   rng.integers(0, 40, (600, 128))]).astype(np.float32)
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(2)  # 900 rows: three pieces of the exact search over two threads
+    try:
+        idx, dist = _KnnIndex(data, False, "bf", "exact", 4, 32, 32, 0).query(q, k)
+    finally:
+        cv2.setNumThreads(threads)
+    full = np.sqrt(((q[:, None, :].astype(float) - data[None].astype(float)) ** 2).sum(-1))
+    np.testing.assert_array_equal(dist, np.sort(full, axis=1)[:, :k])  # the k smallest, exactly, in order
+    np.testing.assert_array_equal(np.take_along_axis(full, idx, axis=1), dist)  # each index at its distance
+    assert all(len(set(row)) == k for row in idx.tolist())
+    tied = dist[:, 1:] == dist[:, :-1]
+    assert np.all(idx[:, 1:][tied] > idx[:, :-1][tied]) and (tied.any() or k == 1)  # equal distances by index
+
+
+def test_the_default_float_index_is_exact_for_small_templates_only(rng):
+    """None: exact search up to `EXACT_MAX_DESCRIPTORS` indexed descriptors, the kd forest above;
+    an explicit float_index is kept. The small index's matches are the exact search's."""
+    from hri.perception.matching import EXACT_MAX_DESCRIPTORS, float_index_for
+
+    assert float_index_for(None, EXACT_MAX_DESCRIPTORS) == "exact"
+    assert float_index_for(None, EXACT_MAX_DESCRIPTORS + 1) == "kdtree"
+    assert float_index_for("kdtree", 10) == "kdtree" and float_index_for("exact", 10**6) == "exact"
+    desc = (rng.random((600, 128)) * 100).astype(np.float32)
+    template = feats(rng.uniform(0, 500, (600, 2)), desc)
+    frame = feats(np.zeros((300, 2)), desc[:300] + rng.normal(scale=8.0, size=(300, 128)).astype(np.float32))
+    default = FeatureMatcher("shared").fit([template])
+    assert default.indexes_[0]._exact is not None
+    exact = FeatureMatcher("shared", float_index="exact").fit([template]).match(frame)[0]
+    got = default.match(frame)[0]
+    np.testing.assert_array_equal(got.frame_idx, exact.frame_idx)
+    np.testing.assert_array_equal(got.template_idx, exact.template_idx)
+    big = feats(rng.uniform(0, 500, (EXACT_MAX_DESCRIPTORS + 1, 2)), rng.random((EXACT_MAX_DESCRIPTORS + 1, 128)))
+    assert FeatureMatcher("shared").fit([big]).indexes_[0]._flann is not None
