@@ -148,9 +148,9 @@ def validate_depth(depth, shape: tuple[int, int]) -> np.ndarray:
         )
     if depth.shape != tuple(shape):
         raise InputError(f"depth size {depth.shape[1]}x{depth.shape[0]} does not match the RGB size {shape[1]}x{shape[0]}")
-    bad = ~(depth > 0)
-    if depth.dtype == np.float32 and not (bad & ~np.isnan(depth)).any():
+    if depth.dtype == np.float32 and not (depth <= 0).any():  # NaN compares false: a hole, not a bad value
         return depth  # already metres with NaN holes: no copy
+    bad = ~(depth > 0)
     depth = depth.astype(np.float32, copy=True)
     depth[bad] = np.nan
     return depth

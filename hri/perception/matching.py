@@ -147,6 +147,11 @@ def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
 EXACT_BLOCK = 16
 
 
+# Rows per piece of the exact search at least (`_parallel_rows`): a 972-query frame in 6 pieces, 3
+# per thread (256 gave 3, two on one thread); the GEMM of 128+ rows runs at full speed (not tuned further).
+EXACT_MIN_ROWS = 128
+
+
 @functools.lru_cache(maxsize=1)
 def _blas():
     """numpy's (and OpenCV's) BLAS libraries, for `_ExactKnn`'s one-thread limit (threadpoolctl)."""
@@ -232,7 +237,7 @@ class _KnnIndex:
             return idx, dist
         if self._exact is not None:
             with _blas().limit(limits=1):  # one BLAS thread per piece: OpenBLAS's own threads would spin on the other's core
-                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q)
+                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q, EXACT_MIN_ROWS)
             d = np.sqrt(np.maximum(d.astype(float), 0.0))
         elif self._flann is not None:
             i, d = _parallel_rows(lambda part: self._flann.knnSearch(part, k_eff, params={"checks": max(self.checks, k_eff)}), q)
