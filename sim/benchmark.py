@@ -6,7 +6,8 @@ Each frame is a full `World.render`: RGB, depth and segmentation passes, masks a
 with the kinect_v1 sensor noise and without it, alternating in rounds of a few frames (so that
 other load on the machine hits both alike). The noise's own cost, `apply_depth_noise` plus
 `apply_rgb_noise` on each noise-free frame, is timed directly and printed as ms per frame (median;
-wall and the calling thread's CPU time), and so is its cost inside a frame (noisy minus noise-free
+wall, the calling thread's CPU time and the process's: the noise spreads its bands of rows over
+OpenCV's thread count, which lowers the wall time, not the CPU), and so is its cost inside a frame (noisy minus noise-free
 frame time); so is `apply_rgb_noise` alone on a 1920x1080 image at the ``c920`` profile's sigma
 (the webcam of the person suites). The CPU time of a frame (all the process's threads, the GL driver's included) is
 less sensitive to other load than the wall clock. With ``--against``, the same measurement runs
@@ -98,12 +99,13 @@ class _Worker:
 
     def figures(self) -> dict:
         """Frames/s with and without noise, CPU ms per frame of each (process, mean), noise ms per
-        frame (median wall and CPU), the noise's ms inside a frame (mean noisy minus mean
+        frame (median wall, thread and process CPU), the noise's ms inside a frame (mean noisy minus mean
         noise-free frame time) and the RGB noise's ms on a 1920x1080 image (median CPU)."""
         noisy, clean, noise, c920 = (1000 * np.array(self.times[k]) for k in KINDS)
         return {"fps_noise": 1000 / noisy[:, 0].mean(), "fps_clean": 1000 / clean[:, 0].mean(),
                 "cpu_noise_ms": float(noisy[:, 2].mean()), "cpu_clean_ms": float(clean[:, 2].mean()),
                 "noise_ms": float(np.median(noise[:, 0])), "noise_cpu_ms": float(np.median(noise[:, 1])),
+                "noise_process_cpu_ms": float(np.median(noise[:, 2])),
                 "in_frame_ms": float(noisy[:, 0].mean() - clean[:, 0].mean()),
                 "rgb_1080p_cpu_ms": float(np.median(c920[:, 1]))}
 
@@ -127,7 +129,8 @@ def measure(scene_name: str, frames: int, roots: list[Path]) -> list[dict]:
 def describe(m: dict) -> str:
     w, h = m["size"]
     return (f"{w}x{h} {m['profile']} noise {m['fps_noise']:6.1f} frames/s, no noise {m['fps_clean']:6.1f} frames/s; "
-            f"noise {m['noise_ms']:5.1f} ms/frame wall ({m['noise_cpu_ms']:5.1f} ms CPU), "
+            f"noise {m['noise_ms']:5.1f} ms/frame wall ({m['noise_cpu_ms']:5.1f} ms CPU of the thread, "
+            f"{m['noise_process_cpu_ms']:5.1f} of the process), "
             f"{m['in_frame_ms']:5.1f} ms in the frame; CPU a frame {m['cpu_noise_ms']:5.1f} / {m['cpu_clean_ms']:5.1f} ms; "
             f"RGB noise at 1920x1080 {m['rgb_1080p_cpu_ms']:5.1f} ms CPU")
 
@@ -148,7 +151,7 @@ def main(frames: int = typer.Option(100, min=1, help="Frames of each kind per sc
             typer.echo(f"{'':14s} {describe(other)}  [{roots[1]}]")
             typer.echo(f"{'':14s} this / other: noisy frame time {other['fps_noise'] / this['fps_noise']:.2f}, "
                        f"noise-free {other['fps_clean'] / this['fps_clean']:.2f}, "
-                       f"noise {this['noise_ms'] / other['noise_ms']:.2f} (CPU {this['noise_cpu_ms'] / other['noise_cpu_ms']:.2f}), "
+                       f"noise {this['noise_ms'] / other['noise_ms']:.2f} (CPU {this['noise_process_cpu_ms'] / other['noise_process_cpu_ms']:.2f}), "
                        f"RGB noise at 1920x1080 {this['rgb_1080p_cpu_ms'] / other['rgb_1080p_cpu_ms']:.2f}; CPU a frame noisy "
                        f"{this['cpu_noise_ms'] / other['cpu_noise_ms']:.2f}, noise-free {this['cpu_clean_ms'] / other['cpu_clean_ms']:.2f}")
     typer.echo(f"# load average {os.getloadavg()[0]:.1f} at the end")

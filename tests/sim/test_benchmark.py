@@ -15,6 +15,7 @@ def test_two_checkouts_take_turns_and_both_report():
     for m in results:
         assert m["size"] == [640, 480] and m["profile"] == "kinect_v1"
         assert m["fps_noise"] > 0 and m["fps_clean"] > 0 and m["noise_ms"] > 0 and m["noise_cpu_ms"] > 0
+        assert m["noise_process_cpu_ms"] > 0
         assert m["cpu_noise_ms"] > 0 and m["cpu_clean_ms"] > 0 and m["rgb_1080p_cpu_ms"] > 0
         assert "frames/s" in benchmark.describe(m)
 

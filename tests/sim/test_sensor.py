@@ -395,3 +395,63 @@ def test_in_bands_visits_every_element_once_in_bands_of_rows(shape):
         assert len(bands) == min(1, shape[0])  # one call, none for no rows
     else:
         assert len(bands) >= index.size // sensor._BAND_ELEMENTS
+
+
+# A depth image with edges, holes and a steep slope (every stage of the noise works), its noise
+# hashed: run in a fresh process with the OpenCV thread count of argv[1].
+_NOISE_HASH = """
+import hashlib, sys
+import cv2
+import numpy as np
+from sim import sensor
+
+cv2.setNumThreads(int(sys.argv[1]))
+v, u = np.mgrid[0:480, 0:640].astype(np.float32)
+depth = (1.0 + 0.004 * u).astype(np.float32)  # a plane turned ~65 deg at its far side
+depth[150:300, 200:400] -= 0.3  # a box in front: discontinuities that jitter
+depth[:, 600:] = np.nan
+depth[400:, :100] = np.nan
+K = np.array([[525.0, 0.0, 319.5], [0.0, 525.0, 239.5], [0.0, 0.0, 1.0]])
+rng = np.random.default_rng(11)
+noisy = sensor.apply_depth_noise(depth, K, sensor.PROFILES["kinect_v1"], rng)
+rgb = sensor.apply_rgb_noise(np.full((480, 640, 3), 128, np.uint8), 2.0, rng)
+print(hashlib.sha256(noisy.tobytes() + rgb.tobytes()).hexdigest())
+"""
+
+
+def test_the_noise_is_the_same_in_every_process_and_at_any_thread_count():
+    """A seed's noisy depth and RGB bit for bit in fresh processes (their heaps, so their arrays'
+    alignments, differ) with 2 threads (the bands of `in_bands(parallel=True)` shared between
+    threads as the scheduler lets them) and with 1 (all bands in the calling thread)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    hashes = [subprocess.run([sys.executable, "-c", _NOISE_HASH, str(threads)], cwd=root, capture_output=True, text=True,
+                             check=True, env={"PYTHONPATH": str(root), "PATH": ""}).stdout.strip()
+              for threads in (2, 2, 1)]
+    assert len(hashes[0]) == 64 and hashes == [hashes[0]] * 3
+
+
+def test_parallel_bands_run_every_band_once_and_pass_errors_on():
+    """`in_bands(parallel=True)` over 2 threads: each element visited once, the same as serial;
+    a band's exception reaches the caller."""
+    import cv2
+
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(2)
+    try:
+        visits = np.zeros((480, 640), np.int32)
+        sensor.in_bands(lambda v: v.__iadd__(1), visits, parallel=True)
+        assert (visits == 1).all()
+
+        def fail(v):
+            if (v == 7).any():
+                raise ValueError("band")
+
+        visits[-1, -1] = 7  # only the last band fails: one of the pool's, not the caller's
+        with pytest.raises(ValueError, match="band"):
+            sensor.in_bands(fail, visits, parallel=True)
+    finally:
+        cv2.setNumThreads(threads)
