@@ -1,9 +1,8 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
-Float descriptors (sift, kaze, asift over sift) use exact search by one matrix product for an
-index of up to `EXACT_MAX_DESCRIPTORS` descriptors (one or two templates) and a FLANN index above
-(``float_index``: randomised kd-trees by default, or a hierarchical k-means tree; or "exact"
-whatever the size; `float_index_for`); binary ones (akaze, brisk, orb) the
+Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: randomised
+kd-trees by default, or a hierarchical k-means tree) or exact search by one matrix product
+(``"exact"``); binary ones (akaze, brisk, orb) the
 Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
@@ -68,28 +67,20 @@ FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # kd search (16-48 of 128 dimensions, the 128-D distances re-ranked) and the full 128-D PCA rotation
 # kept no more of the exact search's matches per unit of search time on that frame (FLANN's cost
 # follows the checks, hardly the dimension), so they were not built.
-# Exact search (`_ExactKnn`) up to this many indexed descriptors, the kd forest above: the
-# benchmark's frames (972 and 1633 SIFT queries) against its first 1..6 templates, matching stage
-# CPU exact / kd forest, interleaved, load ~8 (issue 19, item 1): 871 descriptors 0.64-0.66x, 1324
+# "exact" (`_ExactKnn`, issue 19 item 1, 2026-12-18) is faster than the kd forest only for small
+# indexes: the benchmark's frames (972 and 1633 SIFT queries) against its first 1..6 templates,
+# matching-stage CPU exact / kd forest, interleaved, load ~8: 871 descriptors 0.64-0.66x, 1324
 # 0.83-0.87x, 1633 1.03-1.06x, 2151 1.33x, 5443 1.97-2.10x (the GEMM grows with the descriptors,
-# FLANN's 32 checks hardly). The rotation suite's six SIFT templates (3777) and every asift index
-# of all views stay on the kd forest; one or two templates (and asift's identity view of them) go exact.
-# Exact search keeps FEWER ratio-test matches than the kd forest (1-in-1: 159 against 172, 158 in
-# common): the forest misses true second neighbours, which lets weaker matches pass. Rotation
-# suite, scenes/single_object.toml (one template: the exact path), full grid, validation seed 1,
-# against the kd forest: sift 52.5 / 55.0 deg yaw / pitch and asift 65.0 / 65.0 both ways, the
-# same recognition rates (0.653, 0.778), asift's median rotation error 0.668 -> 0.597 deg.
-EXACT_MAX_DESCRIPTORS = 1500
-
-
-def float_index_for(float_index: str | None, n_descriptors: int) -> str:
-    """The float index an index of ``n_descriptors`` gets: ``float_index`` when given, else (None)
-    "exact" up to `EXACT_MAX_DESCRIPTORS` descriptors and "kdtree" above."""
-    if float_index is not None:
-        return float_index
-    return "exact" if n_descriptors <= EXACT_MAX_DESCRIPTORS else "kdtree"
-
-
+# FLANN's 32 checks hardly). It is not the default, not even for small indexes: it keeps FEWER
+# ratio-test matches (1-in-1 frame: 159 against the forest's 172, 158 in common; the forest misses
+# true second neighbours, and the k-th distance bound is then looser, which lets weaker matches
+# pass), and that costs limits. Validation seed 1, full grids, against the kd forest: rotation
+# suite, six_objects, exact everywhere: sift 47.9 / 49.2 deg yaw / pitch against 50.4 / 49.2, asift
+# 62.9 / 57.5 against 64.2 / 59.2; scenes/single_object.toml: sift 52.5 / 55.0 and asift 65.0 /
+# 65.0 both ways; with exact up to 1500 descriptors (one or two templates) and the forest above:
+# sweep suite (development population) sift max yaw at 0.5 m 60 -> 50 deg, recognition 0.630 ->
+# 0.593, kaze 50 -> 40 deg; multi_object the same detections. (Exact search with a looser ratio
+# might recover them; not tried.)
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
@@ -332,8 +323,7 @@ class FeatureMatcher:
     search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
     ``float_index``: the index for float descriptors, ``"kdtree"`` (FLANN's randomised kd forest of
     ``flann_trees`` trees), ``"kmeans"`` (FLANN's hierarchical k-means tree, ``flann_branching``
-    children per node) or ``"exact"`` (`_ExactKnn`); None (default): exact for an index of up to
-    `EXACT_MAX_DESCRIPTORS` descriptors, kdtree above (`float_index_for`; `FLOAT_INDEXES` says why).
+    children per node) or ``"exact"`` (`_ExactKnn`); None (default): kdtree (`FLOAT_INDEXES` says why).
     ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 
@@ -377,6 +367,7 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
+        self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
         if self.strategy == "per_template":
@@ -397,14 +388,14 @@ class FeatureMatcher:
             self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
             subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
-                                            self.flann_checks, self.binary_index, self.seed, self.float_index,
+                                            self.flann_checks, self.binary_index, self.seed, self.float_index_,
                                             self.flann_branching)
             self.identity_.fit(subsets, views_per_point=max(len(set(t.level.tolist())) for t in subsets))
         return self
 
     def _index(self, descriptors: np.ndarray) -> _KnnIndex:
-        return _KnnIndex(descriptors, self.binary_, self.binary_index, float_index_for(self.float_index, len(descriptors)),
-                         self.flann_trees, self.flann_branching, self.flann_checks, self.seed)
+        return _KnnIndex(descriptors, self.binary_, self.binary_index, self.float_index_, self.flann_trees,
+                         self.flann_branching, self.flann_checks, self.seed)
 
     def match(self, frame: Features) -> list[Matches]:
         """Good matches per template, in the order given to `fit`."""

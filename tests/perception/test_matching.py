@@ -112,10 +112,11 @@ def test_identity_view_matches_survive_distractors_from_other_views(strategy, rn
     assert np.all(pooled.template_idx >= 40)
 
 
-@pytest.mark.parametrize("float_index", ["kdtree", "kmeans"])
+@pytest.mark.parametrize("float_index", ["kdtree", "kmeans", "exact"])
 def test_float_indexes_find_near_copies_and_are_reproducible(float_index, rng):
-    """Both FLANN float indexes find a frame of noisy copies of a template's descriptors (each
-    copy's true neighbour far nearer than any other), and give the same matches for one seed."""
+    """The float indexes (FLANN's two, exact search) find a frame of noisy copies of a template's
+    descriptors (each copy's true neighbour far nearer than any other), and give the same matches
+    for one seed."""
     desc = (rng.random((1500, 128)) * 100).astype(np.float32)
     template = feats(rng.uniform(0, 500, (1500, 2)), desc)
     frame = feats(np.zeros((400, 2)), desc[:400] + rng.normal(scale=1.0, size=(400, 128)).astype(np.float32))
@@ -179,24 +180,3 @@ def test_exact_search_returns_the_true_nearest_neighbours(n_data, k, rng):
     assert all(len(set(row)) == k for row in idx.tolist())
     tied = dist[:, 1:] == dist[:, :-1]
     assert np.all(idx[:, 1:][tied] > idx[:, :-1][tied]) and (tied.any() or k == 1)  # equal distances by index
-
-
-def test_the_default_float_index_is_exact_for_small_templates_only(rng):
-    """None: exact search up to `EXACT_MAX_DESCRIPTORS` indexed descriptors, the kd forest above;
-    an explicit float_index is kept. The small index's matches are the exact search's."""
-    from hri.perception.matching import EXACT_MAX_DESCRIPTORS, float_index_for
-
-    assert float_index_for(None, EXACT_MAX_DESCRIPTORS) == "exact"
-    assert float_index_for(None, EXACT_MAX_DESCRIPTORS + 1) == "kdtree"
-    assert float_index_for("kdtree", 10) == "kdtree" and float_index_for("exact", 10**6) == "exact"
-    desc = (rng.random((600, 128)) * 100).astype(np.float32)
-    template = feats(rng.uniform(0, 500, (600, 2)), desc)
-    frame = feats(np.zeros((300, 2)), desc[:300] + rng.normal(scale=8.0, size=(300, 128)).astype(np.float32))
-    default = FeatureMatcher("shared").fit([template])
-    assert default.indexes_[0]._exact is not None
-    exact = FeatureMatcher("shared", float_index="exact").fit([template]).match(frame)[0]
-    got = default.match(frame)[0]
-    np.testing.assert_array_equal(got.frame_idx, exact.frame_idx)
-    np.testing.assert_array_equal(got.template_idx, exact.template_idx)
-    big = feats(rng.uniform(0, 500, (EXACT_MAX_DESCRIPTORS + 1, 2)), rng.random((EXACT_MAX_DESCRIPTORS + 1, 128)))
-    assert FeatureMatcher("shared").fit([big]).indexes_[0]._flann is not None
