@@ -120,9 +120,14 @@ def parallel_map(fn, items: list) -> list:
 # same matches but was slower, the numpy of one worker holding the GIL the other needs: 6-in-6
 # matching, 200 interleaved calls at load average ~8, median 68 against 53 ms (issue 19, item 1).
 PIECES_PER_THREAD = 3
+# Rows per piece at least: 128 splits the benchmark's 1-in-1 frame (972 queries) into 6 pieces, 3
+# per thread (256 gave 3, two on one thread and one on the other): matching stage wall 33.4 against
+# 40.3 ms, CPU 11.3 against 10.9 (medians of 80 interleaved, load 12; the same matches). The 6-in-6
+# frame (1633 queries) gets 6 pieces either way.
+MIN_ROWS_PER_PIECE = 128
 
 
-def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
+def _parallel_rows(search, q: np.ndarray, min_rows: int = MIN_ROWS_PER_PIECE):
     """``search(q)`` -> (indices, distances), with the rows split into up to `PIECES_PER_THREAD`
     pieces of at least ``min_rows`` rows per cv2.getNumThreads() thread (`parallel_map`; each
     row's search is independent of the others, so the result is the same as one call's)."""
@@ -136,11 +141,6 @@ def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
 # Columns per block of `_ExactKnn`'s two-stage selection (16 of 16, 32, 64: the fastest on the
 # benchmark's 1-in-1 and 6-in-6 frames, the same neighbours; issue 19, item 1).
 EXACT_BLOCK = 16
-
-
-# Rows per piece of the exact search at least (`_parallel_rows`): a 972-query frame in 6 pieces, 3
-# per thread (256 gave 3, two on one thread); the GEMM of 128+ rows runs at full speed (not tuned further).
-EXACT_MIN_ROWS = 128
 
 
 @functools.lru_cache(maxsize=1)
@@ -228,7 +228,7 @@ class _KnnIndex:
             return idx, dist
         if self._exact is not None:
             with _blas().limit(limits=1):  # one BLAS thread per piece: OpenBLAS's own threads would spin on the other's core
-                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q, EXACT_MIN_ROWS)
+                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q)
             d = np.sqrt(np.maximum(d.astype(float), 0.0))
         elif self._flann is not None:
             i, d = _parallel_rows(lambda part: self._flann.knnSearch(part, k_eff, params={"checks": max(self.checks, k_eff)}), q)

@@ -135,7 +135,7 @@ def test_rows_split_over_threads_give_one_call_s_result():
     """`_parallel_rows` with 2 threads (several pieces per thread) returns the rows in order, as one call."""
     import cv2
 
-    from hri.perception.matching import _parallel_rows
+    from hri.perception.matching import MIN_ROWS_PER_PIECE, _parallel_rows
 
     q = np.arange(3000 * 4, dtype=np.float32).reshape(3000, 4)
     calls = []
@@ -150,7 +150,7 @@ def test_rows_split_over_threads_give_one_call_s_result():
         idx, dist = _parallel_rows(search, q)
     finally:
         cv2.setNumThreads(threads)
-    assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= 256
+    assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= MIN_ROWS_PER_PIECE
     assert np.array_equal(idx, q[:, :2].astype(np.int64)) and np.array_equal(dist, q[:, 2:] * 2)
 
 
