@@ -6,10 +6,10 @@ Each frame is a full `World.render`: RGB, depth and segmentation passes, masks a
 with the kinect_v1 sensor noise and without it, alternating in rounds of a few frames (so that
 other load on the machine hits both alike). The noise's own cost, `apply_depth_noise` plus
 `apply_rgb_noise` on each noise-free frame, is timed directly and printed as ms per frame (median;
-wall, the calling thread's CPU time and the process's: the noise spreads its bands of rows over
-OpenCV's thread count, which lowers the wall time, not the CPU), and so is its cost inside a frame (noisy minus noise-free
-frame time); so is `apply_rgb_noise` alone on a 1920x1080 image at the ``c920`` profile's sigma
-(the webcam of the person suites). The CPU time of a frame (all the process's threads, the GL driver's included) is
+wall, the calling thread's CPU time and the process's: work handed to other threads shows in the
+process's alone), and so is its cost inside a frame (noisy minus noise-free frame time); so is
+`apply_rgb_noise` alone on a 1920x1080 image at the ``c920`` profile's sigma (the webcam of the
+person suites). The CPU time of a frame (all the process's threads, the GL driver's included) is
 less sensitive to other load than the wall clock. With ``--against``, the same measurement runs
 on another checkout's code (e.g. ``/work/main``) in a second process, the two taking turns round
 by round, and the ratios (this checkout / the other) are printed: side-by-side figures from one
@@ -99,8 +99,8 @@ class _Worker:
 
     def figures(self) -> dict:
         """Frames/s with and without noise, CPU ms per frame of each (process, mean), noise ms per
-        frame (median wall, thread and process CPU), the noise's ms inside a frame (mean noisy minus mean
-        noise-free frame time) and the RGB noise's ms on a 1920x1080 image (median CPU)."""
+        frame (median wall, thread and process CPU), the noise's ms inside a frame (mean noisy minus
+        mean noise-free frame time) and the RGB noise's ms on a 1920x1080 image (median CPU)."""
         noisy, clean, noise, c920 = (1000 * np.array(self.times[k]) for k in KINDS)
         return {"fps_noise": 1000 / noisy[:, 0].mean(), "fps_clean": 1000 / clean[:, 0].mean(),
                 "cpu_noise_ms": float(noisy[:, 2].mean()), "cpu_clean_ms": float(clean[:, 2].mean()),

@@ -13,7 +13,7 @@ of a 7.5 cm baseline.
 Cost (issue 19): uniform draws replayed from ``random_raw`` (`uniform_uint16`, the numbers of
 ``Generator.bytes``), the angle terms looked up by cos(theta) (`incidence_index`), the rest
 gathered at depth edges only, element-wise work through OpenCV in bands of rows that stay in
-the cache, shared between OpenCV's thread count of threads (`in_bands`); the RGB noise from one byte a sample through a 256-entry table
+the cache (`in_bands`); the RGB noise from one byte a sample through a 256-entry table
 (`rgb_noise`). The byte table changed every frame's RGB noise (not its distribution). Rounding
 changed a noisy depth by a float32 step or two at a few pixels in 1000, twice: the fused
 incidence arithmetic (~0.02 %), then the axial sigma by fused multiply-adds and |n| without
@@ -172,53 +172,22 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # costs the same either way (5.99 against 6.08 ms, 5.89 against 5.79, medians of 60, load 15).
 # Every operation used rounds an element the same wherever it falls (above): bands change no bit.
 _BAND_ELEMENTS = 40_000  # ~60 rows of 640: 8 bands of 640x480 (the figures above)
-# The incidence index, the axial noise and the RGB noise's table look-up and addition spread their
-# bands over cv2.getNumThreads() threads (`in_bands(parallel=True)`; the draws stay in the caller,
-# in their order, so every bit is the serial one's; an evaluation worker's one thread runs them
-# serially). sim.benchmark --frames 30 --against main, two runs at load 12-13 on the 2 cores
-# (issue 19, item 4; single_object): the calling thread's CPU 4.2 / 5.9 ms against 6.4 / 6.7, the
-# process's 8.4 / 8.0 against 6.8 / 7.1 (the second thread's share and its hand-overs), the wall
-# time no lower at that load (27.1 / 24.1 against 25.1 / 22.5 ms): the gain is the wall time of a
-# machine with a free core, not measured here.
+# Tried and dropped (issue 19, item 4, 2026-12-18): the bands of the incidence index, the axial
+# noise and the RGB noise's look-up and addition shared between OpenCV's 2 threads (the draws kept
+# in the caller: every bit the serial one's). sim.benchmark --against the serial code, load 10-13
+# on the 2 cores: single_object noise 1.07 / 1.07 / 1.24x the wall time and 1.25 / 1.13 / 1.19x the
+# process's CPU (--frames 30, 30, 60), six_objects 1.13 / 0.97 / 1.70x wall and 1.30 / 1.14 /
+# 1.40x CPU: the second thread's share and the hand-overs cost more than it saves on a busy
+# machine (the calling thread's own CPU fell from 6.4-7.7 to 4.2-7.0 ms; an idle machine not measured).
 
 
-def in_bands(fn, *arrays: np.ndarray, parallel: bool = False) -> None:
+def in_bands(fn, *arrays: np.ndarray) -> None:
     """``fn(*arrays)`` for an ``fn`` that works element by element in place: ``fn`` on successive
-    bands along axis 0 of all the arrays (the same rows of each) of about `_BAND_ELEMENTS` elements.
-    ``parallel``: the bands in cv2.getNumThreads() runs of successive bands, one in the calling
-    thread and the others in `_band_pool`, for an ``fn`` of OpenCV and numpy calls that release
-    the GIL and draw nothing at random: each band's elements are computed alike whichever thread
-    runs it, so the result is the serial one's."""
+    bands along axis 0 of all the arrays (the same rows of each) of about `_BAND_ELEMENTS` elements."""
     rows = len(arrays[0])
     step = max(1, _BAND_ELEMENTS * rows // max(arrays[0].size, 1))
-    bands = [tuple(a[start:start + step] for a in arrays) for start in range(0, rows, step)]
-    threads = min(_threads(), len(bands)) if parallel else 1
-
-    def run(part):
-        for band in part:
-            fn(*band)
-
-    if threads == 1:
-        return run(bands)
-    parts = [bands[i * len(bands) // threads:(i + 1) * len(bands) // threads] for i in range(threads)]
-    others = [_band_pool(threads - 1).submit(run, part) for part in parts[1:]]
-    run(parts[0])
-    for other in others:
-        other.result()  # re-raises a band's exception
-
-
-def _threads() -> int:
-    import cv2
-
-    return max(1, cv2.getNumThreads())
-
-
-@functools.lru_cache(maxsize=1)
-def _band_pool(threads: int):
-    """The process's one pool of ``threads`` threads beside the caller's for `in_bands` (a new count replaces it)."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="sim-noise")
+    for start in range(0, rows, step):
+        fn(*(a[start:start + step] for a in arrays))
 
 
 def neighbour_differences(depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -252,7 +221,7 @@ def incidence_index(depth: np.ndarray, K: np.ndarray, differences: tuple[np.ndar
     zu, zv = (d[1:-1, 1:-1] for d in (differences or neighbour_differences(z)))
     out = np.zeros((h, w), np.uint16)
     grids = _ray_grids(h, w, float(K[0, 0]), float(K[1, 1]), float(K[0, 2]), float(K[1, 2]))
-    in_bands(functools.partial(_cos_index_rows, 2.0 / K[0, 0]), out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *grids, parallel=True)
+    in_bands(functools.partial(_cos_index_rows, 2.0 / K[0, 0]), out[1:-1, 1:-1], z[1:-1, 1:-1], zu, zv, *grids)
     return out
 
 
@@ -366,13 +335,13 @@ def axial_noise(depth: np.ndarray, cos_index: np.ndarray, rng: np.random.Generat
     sparse = np.count_nonzero(finite) < 0.75 * depth.size  # else one pass over all pixels is cheaper
     table = _axial_angle_table(min_cos_index)
     if not sparse:
-        in_bands(functools.partial(_add_axial_noise, table), depth, cos_index, normal.reshape(depth.shape), parallel=True)
+        in_bands(functools.partial(_add_axial_noise, table), depth, cos_index, normal.reshape(depth.shape))
         return depth
     valid = np.flatnonzero(finite)
     if len(valid) == 0:
         return depth
     z = depth.reshape(-1)[valid]
-    in_bands(functools.partial(_add_axial_noise, table), z, cos_index.reshape(-1)[valid], normal[valid], parallel=True)
+    in_bands(functools.partial(_add_axial_noise, table), z, cos_index.reshape(-1)[valid], normal[valid])
     depth.reshape(-1)[valid] = z
     return depth
 
@@ -479,9 +448,7 @@ def rgb_noise(shape: tuple[int, ...], sigma: float, rng: np.random.Generator) ->
     if n == 0:
         return np.zeros(shape, steps.dtype)
     draws = uniform_uint8(rng, n).reshape(shape[0], -1)  # 2-D for OpenCV
-    noise = np.empty(draws.shape, steps.dtype)
-    in_bands(lambda d, out: cv2.LUT(d, steps, dst=out), draws, noise, parallel=True)
-    return noise.reshape(shape)
+    return cv2.LUT(draws, steps).reshape(shape)
 
 
 def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
@@ -497,19 +464,11 @@ def add_rgb_noise(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray | None = N
     # bit for bit the mixed-type cv2.add at ~0.4x its time (OpenCV widens mixed types per element).
     # Single-channel 2-D views, so that the scalar 128 applies to every element.
     rows = rgb.shape[0]
-    shifted = np.empty((rows, rgb[0].size), np.uint8) if out is None else out.reshape(rows, -1)
-    in_bands(_add_shifted, rgb.reshape(rows, -1), noise.reshape(rows, -1), shifted, parallel=True)
+    shifted = cv2.bitwise_xor(rgb.reshape(rows, -1), 128, dst=None if out is None else out.reshape(rows, -1))
+    signed = shifted.view(np.int8)
+    cv2.add(signed, noise.reshape(rows, -1), dst=signed)
+    cv2.bitwise_xor(shifted, 128, dst=shifted)
     return shifted.reshape(rgb.shape) if out is None else out
-
-
-def _add_shifted(rgb: np.ndarray, noise: np.ndarray, out: np.ndarray) -> None:
-    """`add_rgb_noise`'s int8 path on 2-D uint8 ``rgb``, int8 ``noise`` into uint8 ``out`` (may be ``rgb``)."""
-    import cv2
-
-    cv2.bitwise_xor(rgb, 128, dst=out)
-    signed = out.view(np.int8)
-    cv2.add(signed, noise, dst=signed)
-    cv2.bitwise_xor(out, 128, dst=out)
 
 
 def resolve_profile(name: str, **overrides) -> SensorProfile:

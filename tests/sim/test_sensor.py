@@ -421,8 +421,7 @@ print(hashlib.sha256(noisy.tobytes() + rgb.tobytes()).hexdigest())
 
 def test_the_noise_is_the_same_in_every_process_and_at_any_thread_count():
     """A seed's noisy depth and RGB bit for bit in fresh processes (their heaps, so their arrays'
-    alignments, differ) with 2 threads (the bands of `in_bands(parallel=True)` shared between
-    threads as the scheduler lets them) and with 1 (all bands in the calling thread)."""
+    alignments, differ), with OpenCV's 2 threads and with 1."""
     import subprocess
     import sys
     from pathlib import Path
@@ -432,26 +431,3 @@ def test_the_noise_is_the_same_in_every_process_and_at_any_thread_count():
                              check=True, env={"PYTHONPATH": str(root), "PATH": ""}).stdout.strip()
               for threads in (2, 2, 1)]
     assert len(hashes[0]) == 64 and hashes == [hashes[0]] * 3
-
-
-def test_parallel_bands_run_every_band_once_and_pass_errors_on():
-    """`in_bands(parallel=True)` over 2 threads: each element visited once, the same as serial;
-    a band's exception reaches the caller."""
-    import cv2
-
-    threads = cv2.getNumThreads()
-    cv2.setNumThreads(2)
-    try:
-        visits = np.zeros((480, 640), np.int32)
-        sensor.in_bands(lambda v: v.__iadd__(1), visits, parallel=True)
-        assert (visits == 1).all()
-
-        def fail(v):
-            if (v == 7).any():
-                raise ValueError("band")
-
-        visits[-1, -1] = 7  # only the last band fails: one of the pool's, not the caller's
-        with pytest.raises(ValueError, match="band"):
-            sensor.in_bands(fail, visits, parallel=True)
-    finally:
-        cv2.setNumThreads(threads)
