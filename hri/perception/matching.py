@@ -121,9 +121,10 @@ def parallel_map(fn, items: list) -> list:
 # matching, 200 interleaved calls at load average ~8, median 68 against 53 ms (issue 19, item 1).
 PIECES_PER_THREAD = 3
 # Rows per piece at least: 128 splits the benchmark's 1-in-1 frame (972 queries) into 6 pieces, 3
-# per thread (256 gave 3, two on one thread and one on the other): matching stage wall 33.4 against
-# 40.3 ms, CPU 11.3 against 10.9 (medians of 80 interleaved, load 12; the same matches). The 6-in-6
-# frame (1633 queries) gets 6 pieces either way.
+# per thread (256 gave 3, two on one thread and one on the other: on a free machine 2/3 of the
+# search on one thread instead of 1/2); the 6-in-6 frame (1633 queries) gets 6 pieces either way.
+# The same matches. Interleaved at load 12-13 the wall figures contradict each other: matching
+# stage 33.4 against 40.3 ms (80 calls each), 37.0 against 32.3 (30 detector runs each); idle not measured.
 MIN_ROWS_PER_PIECE = 128
 
 
