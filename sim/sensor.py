@@ -172,6 +172,13 @@ _LATERAL_SIGMA = lateral_sigma_px(_THETA).astype(np.float32)
 # costs the same either way (5.99 against 6.08 ms, 5.89 against 5.79, medians of 60, load 15).
 # Every operation used rounds an element the same wherever it falls (above): bands change no bit.
 _BAND_ELEMENTS = 40_000  # ~60 rows of 640: 8 bands of 640x480 (the figures above)
+# Tried and dropped (issue 19, item 4, 2026-12-18): the bands of the incidence index, the axial
+# noise and the RGB noise's look-up and addition shared between OpenCV's 2 threads (the draws kept
+# in the caller: every bit the serial one's). sim.benchmark --against the serial code, load 10-13
+# on the 2 cores: single_object noise 1.07 / 1.07 / 1.24x the wall time and 1.25 / 1.13 / 1.19x the
+# process's CPU (--frames 30, 30, 60), six_objects 1.13 / 0.97 / 1.70x wall and 1.30 / 1.14 /
+# 1.40x CPU: the second thread's share and the hand-overs cost more than it saves on a busy
+# machine (the calling thread's own CPU fell from 6.4-7.7 to 4.2-7.0 ms; an idle machine not measured).
 
 
 def in_bands(fn, *arrays: np.ndarray) -> None:

@@ -1,7 +1,8 @@
 """Descriptor matching with Lowe's ratio test (Algorithm 1, line 19), two strategies.
 
 Float descriptors (sift, kaze, asift over sift) use a FLANN index (``float_index``: randomised
-kd-trees by default, or a hierarchical k-means tree); binary ones (akaze, brisk, orb) the
+kd-trees by default, or a hierarchical k-means tree) or exact search by one matrix product
+(``"exact"``); binary ones (akaze, brisk, orb) the
 Hamming distance, brute force (``binary_index="bf"``, exact) or FLANN's
 LSH (``"lsh"``, approximate).
 
@@ -47,7 +48,7 @@ from hri.errors import InputError
 from hri.perception.features import Features
 
 STRATEGIES = ("per_template", "shared")
-FLOAT_INDEXES = ("kdtree", "kmeans")
+FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # Default float index "kdtree" (4 trees, 32 checks). "kmeans" (32 branches, 32 checks; issue 19,
 # item 1) searches the benchmark's 6-in-6 frame (1633 queries into 5443 SIFT descriptors, one
 # thread) in about 15-25 % less CPU (matching stage 24-27 vs 29-30 ms) and keeps 96-98 % of the
@@ -66,6 +67,20 @@ FLOAT_INDEXES = ("kdtree", "kmeans")
 # kd search (16-48 of 128 dimensions, the 128-D distances re-ranked) and the full 128-D PCA rotation
 # kept no more of the exact search's matches per unit of search time on that frame (FLANN's cost
 # follows the checks, hardly the dimension), so they were not built.
+# "exact" (`_ExactKnn`, issue 19 item 1, 2026-12-18) is faster than the kd forest only for small
+# indexes: the benchmark's frames (972 and 1633 SIFT queries) against its first 1..6 templates,
+# matching-stage CPU exact / kd forest, interleaved, load ~8: 871 descriptors 0.64-0.66x, 1324
+# 0.83-0.87x, 1633 1.03-1.06x, 2151 1.33x, 5443 1.97-2.10x (the GEMM grows with the descriptors,
+# FLANN's 32 checks hardly). It is not the default, not even for small indexes: it keeps FEWER
+# ratio-test matches (1-in-1 frame: 159 against the forest's 172, 158 in common; the forest misses
+# true second neighbours, and the k-th distance bound is then looser, which lets weaker matches
+# pass), and that costs limits. Validation seed 1, full grids, against the kd forest: rotation
+# suite, six_objects, exact everywhere: sift 47.9 / 49.2 deg yaw / pitch against 50.4 / 49.2, asift
+# 62.9 / 57.5 against 64.2 / 59.2; scenes/single_object.toml: sift 52.5 / 55.0 and asift 65.0 /
+# 65.0 both ways; with exact up to 1500 descriptors (one or two templates) and the forest above:
+# sweep suite (development population) sift max yaw at 0.5 m 60 -> 50 deg, recognition 0.630 ->
+# 0.593, kaze 50 -> 40 deg; multi_object the same detections. (Exact search with a looser ratio
+# might recover them; not tried.)
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
@@ -105,9 +120,15 @@ def parallel_map(fn, items: list) -> list:
 # same matches but was slower, the numpy of one worker holding the GIL the other needs: 6-in-6
 # matching, 200 interleaved calls at load average ~8, median 68 against 53 ms (issue 19, item 1).
 PIECES_PER_THREAD = 3
+# Rows per piece at least: 128 splits the benchmark's 1-in-1 frame (972 queries) into 6 pieces, 3
+# per thread (256 gave 3, two on one thread and one on the other: on a free machine 2/3 of the
+# search on one thread instead of 1/2); the 6-in-6 frame (1633 queries) gets 6 pieces either way.
+# The same matches. Interleaved at load 12-13 the wall figures contradict each other: matching
+# stage 33.4 against 40.3 ms (80 calls each), 37.0 against 32.3 (30 detector runs each); idle not measured.
+MIN_ROWS_PER_PIECE = 128
 
 
-def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
+def _parallel_rows(search, q: np.ndarray, min_rows: int = MIN_ROWS_PER_PIECE):
     """``search(q)`` -> (indices, distances), with the rows split into up to `PIECES_PER_THREAD`
     pieces of at least ``min_rows`` rows per cv2.getNumThreads() thread (`parallel_map`; each
     row's search is independent of the others, so the result is the same as one call's)."""
@@ -118,9 +139,63 @@ def _parallel_rows(search, q: np.ndarray, min_rows: int = 256):
     return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
 
 
+# Columns per block of `_ExactKnn`'s two-stage selection (16 of 16, 32, 64: the fastest on the
+# benchmark's 1-in-1 and 6-in-6 frames, the same neighbours; issue 19, item 1).
+EXACT_BLOCK = 16
+
+
+@functools.lru_cache(maxsize=1)
+def _blas():
+    """numpy's (and OpenCV's) BLAS libraries, for `_ExactKnn`'s one-thread limit (threadpoolctl)."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController().select(user_api="blas")
+
+
+class _ExactKnn:
+    """Exact float kNN: squared L2 distances of a block of queries to every indexed descriptor from
+    one float32 GEMM (``q.(-2 t) + ||t||^2``; ``||q||^2``, the same for a row, added to the k kept),
+    then per row the k smallest in two stages: the minimum of each block of `EXACT_BLOCK` columns
+    (column c in block c mod the number of blocks), the k blocks of smallest minima (they hold the
+    k nearest: a column outside them has k smaller minima below it), the k smallest of those
+    blocks' columns. Equal distances are ordered by index (which of several equal to the k-th
+    is returned is fixed by the data, not chosen). SIFT's descriptors are integers up to 255 (OpenCV
+    rounds them), so every float32 sum is an exact integer below 2^24 and the distances are
+    exact; other float descriptors are ranked to float32 rounding, as FLANN's."""
+
+    def __init__(self, descriptors: np.ndarray):
+        t = np.ascontiguousarray(descriptors, np.float32)
+        self.blocks = -(-len(t) // EXACT_BLOCK)
+        padded = self.blocks * EXACT_BLOCK
+        self.t_T = np.zeros((t.shape[1], padded), np.float32)  # -2 t, transposed (exact: a power of two)
+        self.t_T[:, :len(t)] = -2.0 * t.T
+        self.t_sq = np.full(padded, np.inf, np.float32)  # padding columns: never nearer than a real one
+        self.t_sq[:len(t)] = np.einsum("ij,ij->i", t, t)
+
+    def search(self, q: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """(indices (N, k), squared distances (N, k) float32), each row sorted by distance; k at
+        most the number of indexed descriptors."""
+        q = np.ascontiguousarray(q, np.float32)
+        n, nb = len(q), self.blocks
+        d = q @ self.t_T
+        d += self.t_sq
+        kb = min(k, nb)
+        if kb < nb:
+            best = np.argpartition(d.reshape(n, EXACT_BLOCK, nb).min(axis=1), kb - 1, axis=1)[:, :kb]
+        else:
+            best = np.broadcast_to(np.arange(nb), (n, nb))
+        cols = (best[:, :, None] + nb * np.arange(EXACT_BLOCK)).reshape(n, -1)
+        v = np.take_along_axis(d, cols, axis=1)
+        top = np.argpartition(v, k - 1, axis=1)[:, :k]
+        idx, v = np.take_along_axis(cols, top, axis=1), np.take_along_axis(v, top, axis=1)
+        order = np.lexsort((idx, v), axis=1)
+        v = np.take_along_axis(v, order, axis=1) + np.einsum("ij,ij->i", q, q)[:, None]
+        return np.take_along_axis(idx, order, axis=1), v
+
+
 class _KnnIndex:
-    """kNN over one descriptor array: kd-trees or a k-means tree (float), brute-force Hamming or
-    LSH (binary)."""
+    """kNN over one descriptor array: exact by GEMM, kd-trees or a k-means tree (float),
+    brute-force Hamming or LSH (binary)."""
 
     def __init__(self, descriptors: np.ndarray, binary: bool, binary_index: str, float_index: str, trees: int,
                  branching: int, checks: int, seed: int):
@@ -128,10 +203,12 @@ class _KnnIndex:
         self.binary = binary
         self.binary_index = binary_index
         self.checks = checks
-        self._flann = None
+        self._flann = self._exact = None
         if len(descriptors) == 0:
             return
-        if not binary:
+        if not binary and float_index == "exact":
+            self._exact = _ExactKnn(descriptors)
+        elif not binary:
             cv2.setRNGSeed(seed)  # FLANN's randomised trees and k-means centres draw from OpenCV's RNG
             params = ({"algorithm": 1, "trees": trees} if float_index == "kdtree" else
                       {"algorithm": 2, "branching": branching, "iterations": KMEANS_ITERATIONS})
@@ -150,7 +227,11 @@ class _KnnIndex:
         dist = np.full((n, k), np.inf)
         if n == 0 or k_eff == 0:
             return idx, dist
-        if self._flann is not None:
+        if self._exact is not None:
+            with _blas().limit(limits=1):  # one BLAS thread per piece: OpenBLAS's own threads would spin on the other's core
+                i, d = _parallel_rows(lambda part: self._exact.search(part, k_eff), q)
+            d = np.sqrt(np.maximum(d.astype(float), 0.0))
+        elif self._flann is not None:
             i, d = _parallel_rows(lambda part: self._flann.knnSearch(part, k_eff, params={"checks": max(self.checks, k_eff)}), q)
             d = d.astype(float)
             if not self.binary:
@@ -241,9 +322,9 @@ class FeatureMatcher:
     ``same_point_px``: template pixels within which two neighbours count as the same point
     (divided by the pyramid level, see the module docstring). ``flann_trees``/``flann_checks``:
     search effort: trees of the kd forest / descriptors compared per query (kd forest, k-means tree, LSH).
-    ``float_index``: FLANN's index for float descriptors, ``"kdtree"`` (randomised kd forest of
-    ``flann_trees`` trees) or ``"kmeans"`` (hierarchical k-means tree, ``flann_branching``
-    children per node); None (default): kdtree (`FLOAT_INDEXES` says why).
+    ``float_index``: the index for float descriptors, ``"kdtree"`` (FLANN's randomised kd forest of
+    ``flann_trees`` trees), ``"kmeans"`` (FLANN's hierarchical k-means tree, ``flann_branching``
+    children per node) or ``"exact"`` (`_ExactKnn`); None (default): kdtree (`FLOAT_INDEXES` says why).
     ``seed`` makes the randomised trees and k-means centres reproducible.
     """
 

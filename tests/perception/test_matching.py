@@ -112,10 +112,11 @@ def test_identity_view_matches_survive_distractors_from_other_views(strategy, rn
     assert np.all(pooled.template_idx >= 40)
 
 
-@pytest.mark.parametrize("float_index", ["kdtree", "kmeans"])
+@pytest.mark.parametrize("float_index", ["kdtree", "kmeans", "exact"])
 def test_float_indexes_find_near_copies_and_are_reproducible(float_index, rng):
-    """Both FLANN float indexes find a frame of noisy copies of a template's descriptors (each
-    copy's true neighbour far nearer than any other), and give the same matches for one seed."""
+    """The float indexes (FLANN's two, exact search) find a frame of noisy copies of a template's
+    descriptors (each copy's true neighbour far nearer than any other), and give the same matches
+    for one seed."""
     desc = (rng.random((1500, 128)) * 100).astype(np.float32)
     template = feats(rng.uniform(0, 500, (1500, 2)), desc)
     frame = feats(np.zeros((400, 2)), desc[:400] + rng.normal(scale=1.0, size=(400, 128)).astype(np.float32))
@@ -134,7 +135,7 @@ def test_rows_split_over_threads_give_one_call_s_result():
     """`_parallel_rows` with 2 threads (several pieces per thread) returns the rows in order, as one call."""
     import cv2
 
-    from hri.perception.matching import _parallel_rows
+    from hri.perception.matching import MIN_ROWS_PER_PIECE, _parallel_rows
 
     q = np.arange(3000 * 4, dtype=np.float32).reshape(3000, 4)
     calls = []
@@ -149,5 +150,33 @@ def test_rows_split_over_threads_give_one_call_s_result():
         idx, dist = _parallel_rows(search, q)
     finally:
         cv2.setNumThreads(threads)
-    assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= 256
+    assert len(calls) > 2 and sum(calls) == 3000 and min(calls) >= MIN_ROWS_PER_PIECE
     assert np.array_equal(idx, q[:, :2].astype(np.int64)) and np.array_equal(dist, q[:, 2:] * 2)
+
+
+@pytest.mark.parametrize("n_data, k", [(1, 1), (15, 3), (16, 16), (17, 8), (1000, 3), (1203, 9)])
+def test_exact_search_returns_the_true_nearest_neighbours(n_data, k, rng):
+    """`_ExactKnn` (through `_KnnIndex`) against brute-force float64 distances on SIFT-like integer
+    descriptors: the k nearest, their exact distances, in order, equal ones by index (a duplicate
+    template descriptor ties at every query); sizes that are and are not a multiple of
+    `EXACT_BLOCK`, k from 1 to every descriptor, in several row pieces."""
+    import cv2
+
+    from hri.perception.matching import _KnnIndex
+
+    data = rng.integers(0, 40, (n_data, 128)).astype(np.float32)
+    data[n_data // 2:n_data // 2 + 1] = data[:1]  # a duplicate: a tie at every query
+    q = np.vstack([data[: min(n_data, 300)] + rng.integers(-2, 3, (min(n_data, 300), 128)),
+                   rng.integers(0, 40, (600, 128))]).astype(np.float32)
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(2)  # 900 rows: three pieces of the exact search over two threads
+    try:
+        idx, dist = _KnnIndex(data, False, "bf", "exact", 4, 32, 32, 0).query(q, k)
+    finally:
+        cv2.setNumThreads(threads)
+    full = np.sqrt(((q[:, None, :].astype(float) - data[None].astype(float)) ** 2).sum(-1))
+    np.testing.assert_array_equal(dist, np.sort(full, axis=1)[:, :k])  # the k smallest, exactly, in order
+    np.testing.assert_array_equal(np.take_along_axis(full, idx, axis=1), dist)  # each index at its distance
+    assert all(len(set(row)) == k for row in idx.tolist())
+    tied = dist[:, 1:] == dist[:, :-1]
+    assert np.all(idx[:, 1:][tied] > idx[:, :-1][tied]) and (tied.any() or k == 1)  # equal distances by index
