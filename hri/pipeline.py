@@ -54,7 +54,8 @@ class PersonResult:
     """One person in one frame: a face (with its track), a body, or both.
 
     track_id: the face's track in `hri.uoi.UserOfInterest` (None without a face); facing: None
-    until the facing classifier has seen its n frames; speaking, speaking_score: Eq. 9's vote
+    until the facing classifier has seen its n frames; speaking, speaking_score: the shipped speaking rule's
+    (`hri.uoi.SHIPPED_SPEAKING`, lip motion)
     (None without a face); pointing_state: "<hand> <kind>" (e.g. "right outward"), "not pointing"
     or "no body found"; pointed: the pointed object's id (Algorithm 3, None when it meets none);
     gaze: the Eq. 17 vote over the track's last n frames (None without a face); gaze_distances_px:
@@ -164,7 +165,7 @@ class Pipeline:
     in angle to the pointing ray); gaze_cone_deg: the visual angle within which gazed objects count
     (`hri.gaze.GAZE_CONE_DEG`); gaze_method: the `GazeEstimator` method without a calibration
     (with one, "corners"); gaze_frames: n of Eq. 17; uoi: the users-of-interest tracker (default:
-    the shipped facing model and the paper's speaking vote); fuser: `hri.fusion.Fuser`.
+    the shipped facing model and speaking rule); fuser: `hri.fusion.Fuser`.
     """
 
     def __init__(self, templates: Sequence[Template], K, *, catalog: Mapping[str, Mapping[str, str]] | None = None,

@@ -1,7 +1,8 @@
 """`hri uoi`: users of interest (Algorithm 2: facing and speaking) in a user's own frame sequence.
 
 Registered in `evaluation/cli.py`. The frames are one video in time order: faces are tracked
-across them, facing needs the facing model's n frames and speaking the Eq. 9 vote's.
+across them, facing needs the facing model's n frames and speaking (the shipped lip motion,
+`hri.uoi.SHIPPED_SPEAKING`) a face the facing model has placed.
 """
 
 from __future__ import annotations

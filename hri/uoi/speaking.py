@@ -1,4 +1,8 @@
-"""Speaking state from lip motion (Algorithm 2, lines 14-33, and Eq. 9)."""
+"""Speaking state from the lips: the paper's rule (`SpeakingDetector`, Algorithm 2, lines 14-33, and
+Eq. 9) and the lip-motion rule the framework ships (`LipMotionDetector`, `SHIPPED_SPEAKING`).
+
+Use `make_speaking_detector()` for the shipped rule, `make_speaking_detector("paper")` for the paper's.
+"""
 
 from __future__ import annotations
 
@@ -82,3 +86,23 @@ class LipMotionDetector:
 
     def predict(self, lip_distances: np.ndarray) -> np.ndarray:
         return self.score(lip_distances) >= self.threshold
+
+
+# The rules by name (`make_speaking_detector`).
+SPEAKING_RULES = {"paper": SpeakingDetector, "lip_motion": LipMotionDetector}
+# The rule `UserOfInterest` uses by default, each with its default threshold (chosen before on the
+# stored speaking dataset's calibration half: theta_s 0.15, theta_m 1.0). Lip motion, not the paper's
+# rule: on the development population's Figure 23 scenes (uoi suite, every decided frame from frame 15;
+# per_group=full seed 1 with spread seeds 1 and 2: 1100 decided person-frames, the same for both
+# rules) the paper's rule was right in 0.969 (worst group 0.833, glasses_thin_slim_short; 34 wrong:
+# silent faces read open in light_backlit_window and glasses_thin_slim_short, speakers turned 42-49
+# deg read closed) and lip motion in 0.996 (worst 0.946, skin_I; 4 wrong: one speaker turned 49 deg,
+# one silent face whose first frame read 1.07 open). On the dataset's test half: 93.0 % and 95.0 %.
+SHIPPED_SPEAKING = "lip_motion"
+
+
+def make_speaking_detector(name: str = SHIPPED_SPEAKING) -> SpeakingDetector | LipMotionDetector:
+    """A speaking detector by rule name (`SPEAKING_RULES`), with its default thresholds; default the shipped rule."""
+    if name not in SPEAKING_RULES:
+        raise InputError(f"unknown speaking rule {name!r}; choose one of {', '.join(SPEAKING_RULES)}")
+    return SPEAKING_RULES[name]()

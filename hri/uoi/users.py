@@ -10,7 +10,7 @@ import numpy as np
 from hri.landmarks.face import FaceLandmarks
 from hri.uoi.facing import FACING_THRESHOLD, FacingClassifier
 from hri.uoi.features import lip_distance
-from hri.uoi.speaking import LipMotionDetector, SpeakingDetector
+from hri.uoi.speaking import LipMotionDetector, SpeakingDetector, make_speaking_detector
 
 
 @dataclass
@@ -22,7 +22,9 @@ class UserState:
     speaking: None (no decision) until the facing model has placed the mesh (it scores a track
     from its n_frames-th frame) and while it cannot place it (`FacingClassifier.unplaced`: a head in profile, whose
     mouth face mesh guesses).
-    speaking_score: the speaking detector's score (the Eq. 9 weighted vote in [0, 1] by default). center_px: face centre in the latest frame.
+    speaking_score: the speaking detector's score (by default the shipped lip motion's range of the lip
+    distance over its window, `hri.uoi.speaking.SHIPPED_SPEAKING`; the paper's rule: the Eq. 9 weighted
+    vote in [0, 1]). center_px: face centre in the latest frame.
     """
 
     track_id: int
@@ -52,8 +54,9 @@ class _Track:
 class UserOfInterest:
     """Streams frames of face landmarks and reports each face's facing, speaking and UOI state.
 
-    facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `SpeakingDetector`
-    (the paper's vote, default) or a `LipMotionDetector`.
+    facing: a fitted `FacingClassifier` (default: the shipped model). speaking: a `LipMotionDetector`
+    (default: the shipped rule, `hri.uoi.speaking.SHIPPED_SPEAKING`) or a `SpeakingDetector` (the
+    paper's vote; `make_speaking_detector("paper")`).
     facing_threshold: the facing probability a face needs (`hri.uoi.facing.FACING_THRESHOLD`).
     max_jump: a face matches the previous frame's track whose centre is nearest, if within this
     fraction of the face's width; max_missed: frames a track survives without a face.
@@ -63,7 +66,7 @@ class UserOfInterest:
                  max_jump: float = 1.0, max_missed: int = 5, facing_threshold: float = FACING_THRESHOLD):
         self.facing_threshold = facing_threshold
         self.facing = facing if facing is not None else FacingClassifier.load()
-        self.speaking = speaking if speaking is not None else SpeakingDetector()
+        self.speaking = speaking if speaking is not None else make_speaking_detector()
         self.max_jump = max_jump
         self.max_missed = max_missed
         self._tracks: list[_Track] = []

@@ -116,3 +116,44 @@ def test_lip_motion_ignores_a_constant_bias_and_bridges_closures():
     assert det.score(talking) == pytest.approx(0.45)
     with pytest.raises(InputError, match="n_frames must be >= 2"):
         LipMotionDetector(n_frames=1)
+
+
+# Lip distances face mesh read in the development population's Figure 23 scenes (uoi suite,
+# per_group=full, seed 1): a silent face turned to the robot in light_backlit_window, whose mesh
+# jitters open and shut, and a speaker 1.05 m away turned 49 deg from the camera in skin_I, whose
+# mouth the mesh mostly reads closed (frames without the face left out, as a track would).
+BACKLIT_SILENT = [0.28, 0.03, 0.23, 0.10, 0.38, 0.02, 0.21, 0.02, 0.22, 0.02, 0.28, 0.20, 0.02, 0.45, 0.03]
+TURNED_SPEAKER = [0.05, 0.05, 0.08, 0.17, 0.21, 0.15, 0.03, 0.22, 0.14, 0.08, 0.05, 0.06, 1.01, 0.07, 1.54]
+
+
+def test_the_shipped_lip_motion_reads_the_scenes_the_paper_rule_misreads():
+    from hri.uoi import make_speaking_detector
+
+    shipped, paper = make_speaking_detector(), make_speaking_detector("paper")
+    assert not shipped.predict(np.array(BACKLIT_SILENT)) and paper.predict(np.array(BACKLIT_SILENT))
+    assert shipped.predict(np.array(TURNED_SPEAKER)) and not paper.predict(np.array(TURNED_SPEAKER))
+    assert shipped.score(np.array(TURNED_SPEAKER)) == pytest.approx(1.54 - 0.03)
+
+
+def test_speaking_rules_by_name_and_the_shipped_one():
+    from hri.uoi import SHIPPED_SPEAKING, SPEAKING_RULES, LipMotionDetector, make_speaking_detector
+
+    assert SHIPPED_SPEAKING in SPEAKING_RULES and isinstance(make_speaking_detector(), LipMotionDetector)
+    paper = make_speaking_detector("paper")
+    assert isinstance(paper, SpeakingDetector) and paper.theta_s == SpeakingDetector().theta_s
+    with pytest.raises(InputError, match="unknown speaking rule 'lips'; choose one of paper, lip_motion"):
+        make_speaking_detector("lips")
+
+
+def test_lip_motion_decides_from_two_frames_and_rejects_bad_input():
+    from hri.uoi import LipMotionDetector
+
+    det = LipMotionDetector()
+    assert not det.predict(np.array([0.02])) and det.predict(np.array([0.02, 1.5]))  # one frame: no motion yet
+    assert list(det.predict(np.array([[0.0, 0.5, 0.1], [0.0, 2.0, 0.1]]))) == [False, True]
+    assert det.score(np.r_[3.0, np.zeros(det.n_frames)]) == 0.0  # the opening older than n frames is forgotten
+    for bad in (np.zeros(0), np.zeros((2, 2, 2))):
+        with pytest.raises(InputError, match="lip distances must have shape"):
+            det.score(bad)
+    with pytest.raises(InputError, match="theta_m must be > 0"):
+        LipMotionDetector(theta_m=0.0)

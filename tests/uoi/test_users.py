@@ -46,3 +46,17 @@ def test_tracks_follow_faces_and_facing_waits_for_n_frames(facing):
     assert all(s.facing and not s.speaking for s in swapped)
     uoi.reset()
     assert [s.track_id for s in uoi.update(_frame(2, 0.0, False, 0.0, False))] == [0, 1]
+
+
+def test_a_silent_face_the_mesh_reads_slightly_open_is_not_speaking_by_default(facing):
+    from hri.uoi import LipMotionDetector, make_speaking_detector
+
+    def frame(t):  # one face turned to the camera, its mouth read 2.5-3.5 mm open and still (~0.3-0.45 lip distance)
+        return [landmarks(head_pose(0.0, distance_m=0.9), face_model_points(0.003 + 0.0005 * (-1) ** t))]
+
+    shipped, paper = UserOfInterest(facing=facing), UserOfInterest(facing=facing, speaking=make_speaking_detector("paper"))
+    assert isinstance(shipped.speaking, LipMotionDetector)
+    for t in range(8):
+        s, p = shipped.update(frame(t))[0], paper.update(frame(t))[0]
+    assert s.facing and (s.speaking, s.is_user_of_interest) == (False, False)
+    assert (p.speaking, p.is_user_of_interest) == (True, True)  # the paper's rule reads the static opening as speech

@@ -21,6 +21,10 @@ PAPER_TABLE4 = {  # accuracy %, ms per sample
 }
 
 
+def _pct(value) -> str:
+    return "n/a" if value is None or value != value else f"{100 * value:.1f} %"
+
+
 def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     """The Markdown section; writes its plots into `out_dir`."""
     import matplotlib
@@ -73,22 +77,28 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         lines += ["", "![speaking accuracy (Figure 21)](uoi_speaking.png)"]
     scen = [r for r in rows if r["kind"] == "scenario"]
     if scen:
-        undecided = summary.get("speaking", {}).get("scene_undecided_frames", 0)
-        lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right. "
-                  f"Speaking undecided (a found face the facing model has not placed yet or cannot place, `FacingClassifier.unplaced`; "
-                  f"not scored below): {undecided} person-frames.", "",
-                  "| case | expected UOI | got | left: angle, facing, speaking | right: angle, facing, speaking |",
+        shipped = summary.get("speaking_shipped_method", "lip_motion")
+        motion, paper = summary.get("speaking_motion", {}), summary.get("speaking", {})
+        lines += ["", f"Figure 23 scenarios: {summary['scenarios_passed']} / {summary['scenarios_total']} right with the "
+                  f"shipped speaking rule (`{shipped}`, `hri.uoi.SHIPPED_SPEAKING`), "
+                  f"{summary.get('scenarios_passed_paper_rule', 'n/a')} with the paper's. Speaking, every decided frame from "
+                  f"{SPEAKING_SCORED_FROM} on: shipped {_pct(motion.get('scene_accuracy'))}, paper rule "
+                  f"{_pct(paper.get('scene_accuracy'))}. Undecided (a found face the facing model has not placed yet or "
+                  f"cannot place, `FacingClassifier.unplaced`; not scored): {motion.get('scene_undecided_frames', 0)} / "
+                  f"{paper.get('scene_undecided_frames', 0)} person-frames.", "",
+                  "| case | expected UOI | got | left: angle, facing, speaking (paper rule) | right: angle, facing, speaking (paper rule) |",
                   "|---|---|---|---|---|"]
         for r in scen:
             cells = [f"{r[f'{n}_facing_angle_deg']:.0f} deg, " + (
-                f"{r[f'{n}_facing']}, {r[f'{n}_speaking']}" if r[f"{n}_detected"] else "no face") for n in PEOPLE]
+                f"{r[f'{n}_facing']}, {r[f'{n}_speaking']} ({r.get(f'{n}_paper_speaking')})" if r[f"{n}_detected"] else "no face")
+                for n in PEOPLE]
             lines.append(f"| {r['case_id']} ({r.get('population_group') or '-'}) | {r['expected'] or 'none'} | "
                          f"{r['got'] or 'none'} {'ok' if r['passed'] else 'WRONG'} | {cells[0]} | {cells[1]} |")
     if summary.get("population"):
         lines += ["", "### Per population group", "",
                   "Freshly rendered people of each group (its looks and light): the shipped facing model on "
                   f"{N_FACING_FRAMES}-frame re-renders (faces found in every frame) and on the scenes' people at "
-                  "their last frame (face found), the paper's speaking rule "
+                  "their last frame (face found), the shipped speaking rule and the paper's "
                   f"(`UserOfInterest`) on both people of the Figure 23 scenes at every frame from "
                   f"{SPEAKING_SCORED_FROM} on where face mesh found the face and the rule decided (as a tracker would; frames of one "
                   "scene are correlated, so the intervals are optimistic), and the scenes' users of interest. The stored "

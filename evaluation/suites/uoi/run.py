@@ -11,7 +11,7 @@ import numpy as np
 from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import FACE_OFFSET_M, match_face
-from evaluation.suites.uoi.cases import SCENARIO_FRAMES, SCENARIO_PLACES, SCENARIOS, SPEAKING_SCORED_FROM
+from evaluation.suites.uoi.cases import RULE_PREFIX, SCENARIO_FRAMES, SCENARIO_PLACES, SCENARIOS, SPEAKING_SCORED_FROM
 from evaluation.suites.uoi.data import (FACING_DATA, FACING_MODEL, N_FACING_FRAMES, SPEAKING_DATA, THETAS, THETAS_M,
                                         calibrate, load_facing_dataset, load_speaking_dataset, speaking_accuracy,
                                         speaking_split, split_70_30)
@@ -88,11 +88,15 @@ def _rerender_case(case: dict, ctx: Context) -> dict:
 
 
 def _scenario_case(case: dict, ctx: Context) -> dict:
+    """One Figure 23 scene through `UserOfInterest` once per speaking rule (`RULE_PREFIX`) on the same
+    faces: the users of interest and the person fields are the shipped rule's
+    (`hri.uoi.SHIPPED_SPEAKING`); each rule's speaking decisions are counted from SPEAKING_SCORED_FROM on."""
     from sim.face_motion import FaceScript
 
-    from hri.uoi import UserOfInterest
+    from hri.uoi import SHIPPED_SPEAKING, UserOfInterest, make_speaking_detector
 
     left_s, right_s, expected = SCENARIOS[case["scenario"]]
+    said = {"left": left_s["speaking"], "right": right_s["speaking"]}
     st = cached_stage(HEIGHTS_M[0], ctx, case)
     rng = np.random.default_rng(case["seed"])
     for name, (dist, bearing) in SCENARIO_PLACES.items():
@@ -102,41 +106,51 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     for name, s, other in (("left", left_s, "right"), ("right", right_s, "left")):
         look = "point" if s["look"] == "other" else "camera"
         scripts[name] = FaceScript(look=look, point=heads[other] if look == "point" else None, speaking=s["speaking"])
-    uoi = UserOfInterest(facing=_facing_model(ctx))
+    trackers = {rule: UserOfInterest(facing=_facing_model(ctx), speaking=make_speaking_detector(rule)) for rule in RULE_PREFIX}
     mesh = landmarker(ctx.options)
-    states, truths = {}, {}
-    speaking_right = {name: [] for name in PEOPLE}  # per frame from SPEAKING_SCORED_FROM with a decision: right?
-    undecided = {name: 0 for name in PEOPLE}  # frames from SPEAKING_SCORED_FROM with the face found, no decision
+    states, truths = {rule: {} for rule in RULE_PREFIX}, {}
+    # per rule and person: per frame from SPEAKING_SCORED_FROM with a decision, right?; frames with the face found, no decision
+    speaking_right = {rule: {name: [] for name in PEOPLE} for rule in RULE_PREFIX}
+    undecided = {rule: {name: 0 for name in PEOPLE} for rule in RULE_PREFIX}
+    trace = {name: [] for name in PEOPLE}  # per frame: None (face not found) or [track id, facing score, lip distance]
     for k, (frame, truth) in enumerate(st.motion.play(scripts, SCENARIO_FRAMES, case["seed"])):
         faces = call_face_landmarker(mesh, frame.rgb)
-        found = uoi.update(faces)
-        states = {}
-        for name, t in truth.items():
-            face = match_face(faces, t.head_center_px)
-            states[name] = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
-            if k + 1 >= SPEAKING_SCORED_FROM and states[name] is not None:  # a face not found: no decision
-                said = {"left": left_s, "right": right_s}[name]["speaking"]
-                if states[name].speaking is None:
-                    undecided[name] += 1
-                else:
-                    speaking_right[name].append(states[name].speaking == said)
+        matched = {name: match_face(faces, t.head_center_px) for name, t in truth.items()}
+        for rule, tracker in trackers.items():
+            found = tracker.update(faces)
+            for name, face in matched.items():
+                s = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
+                states[rule][name] = s
+                if k + 1 >= SPEAKING_SCORED_FROM and s is not None:  # a face not found: no decision
+                    if s.speaking is None:
+                        undecided[rule][name] += 1
+                    else:
+                        speaking_right[rule][name].append(s.speaking == said[name])
+        for name, s in states[SHIPPED_SPEAKING].items():
+            trace[name].append(None if s is None else [s.track_id, s.facing_score, s.lip_distance])
         truths = truth
     modules.close(mesh)
-    got = sorted(n for n, s in states.items() if s is not None and s.is_user_of_interest)
+    got = {rule: sorted(n for n, s in st_.items() if s is not None and s.is_user_of_interest) for rule, st_ in states.items()}
     row = {"case_id": case["case_id"], "kind": "scenario", "population_group": case.get("population_group"),
-           "scenario": case["scenario"], "expected": ",".join(expected), "got": ",".join(got),
-           "passed": got == sorted(expected),
-           **{f"{name}_speaking_right_frames": int(sum(v)) for name, v in speaking_right.items()},
-           **{f"{name}_speaking_scored_frames": len(v) for name, v in speaking_right.items()},
-           **{f"{name}_speaking_undecided_frames": n for name, n in undecided.items()}}
+           "scenario": case["scenario"], "expected": ",".join(expected), "speaking_rule": SHIPPED_SPEAKING,
+           "got": ",".join(got[SHIPPED_SPEAKING]), "passed": got[SHIPPED_SPEAKING] == sorted(expected),
+           "paper_got": ",".join(got["paper"]), "paper_passed": got["paper"] == sorted(expected),
+           **{f"{name}_frames": v for name, v in trace.items()}}
+    for rule, prefix in RULE_PREFIX.items():
+        for name in PEOPLE:
+            v = speaking_right[rule][name]
+            row.update({f"{name}_{prefix}speaking_right_frames": int(sum(v)), f"{name}_{prefix}speaking_scored_frames": len(v),
+                        f"{name}_{prefix}speaking_undecided_frames": undecided[rule][name]})
     for name in PEOPLE:
-        s, t = states.get(name), truths[name]
+        s, paper, t = states[SHIPPED_SPEAKING].get(name), states["paper"].get(name), truths[name]
         row.update({f"{name}_facing_angle_deg": t.facing_angle_deg, f"{name}_truth_facing": bool(t.facing),
                     f"{name}_detected": s is not None,
                     f"{name}_facing": None if s is None else s.facing,
                     f"{name}_facing_score": None if s is None else s.facing_score,
                     f"{name}_speaking": None if s is None else s.speaking,
-                    f"{name}_speaking_score": None if s is None else s.speaking_score})
+                    f"{name}_speaking_score": None if s is None else s.speaking_score,
+                    f"{name}_paper_speaking": None if paper is None else paper.speaking,
+                    f"{name}_paper_speaking_score": None if paper is None else paper.speaking_score})
     return row
 
 

@@ -1,0 +1,49 @@
+"""The uoi suite's Figure 23 scenes over a population: every group gets a scene whose speaking can be
+decided, and its speaking figures per rule."""
+
+from collections import Counter, defaultdict
+
+import pytest
+
+from evaluation.suite import SuiteOptions
+from evaluation.suites.uoi.cases import SCENARIOS, SPEAKING_SCENARIO, cases
+from evaluation.suites.uoi.summary import _scene_speaking, _scene_undecided
+
+DEV = "populations/development.toml"
+
+
+def _scenes(**extra):
+    return [c for c in cases(SuiteOptions(seed=1, extra={"population": DEV, **extra})) if c["kind"] == "scenario"]
+
+
+def test_a_spread_run_gives_every_group_a_decidable_scene_and_one_other():
+    scenes = _scenes()
+    per_group = defaultdict(list)
+    for c in scenes:
+        per_group[c["population_group"]].append(c["scenario"])
+    assert len(per_group) == 21 and len({c["case_id"] for c in scenes}) == len(scenes)
+    for got in per_group.values():
+        assert sorted(got)[0] == SPEAKING_SCENARIO and len(got) == 2 and got[0] != got[1]
+    others = Counter(c["scenario"] for c in scenes if c["scenario"] != SPEAKING_SCENARIO)
+    assert set(others) == set(SCENARIOS) - {SPEAKING_SCENARIO} and max(others.values()) - min(others.values()) <= 1
+
+
+def test_per_group_full_keeps_every_scenario_three_times_with_the_old_ids_and_seeds():
+    scenes = _scenes(per_group="full")
+    group = scenes[0]["population_group"]
+    mine = sorted(c["case_id"].split("/", 1)[1] for c in scenes if c["population_group"] == group)
+    assert mine == sorted(f"scenario:{name}:{i}" for name in SCENARIOS for i in range(3))
+
+
+def test_scene_speaking_counts_each_rule_and_skips_rows_without_its_keys():
+    row = {"left_speaking_right_frames": 3, "left_speaking_scored_frames": 4, "right_speaking_right_frames": 0,
+           "right_speaking_scored_frames": 0, "left_motion_speaking_right_frames": 4, "left_motion_speaking_scored_frames": 4,
+           "right_motion_speaking_right_frames": 2, "right_motion_speaking_scored_frames": 2,
+           "left_motion_speaking_undecided_frames": 0, "right_motion_speaking_undecided_frames": 2}
+    paper, motion = _scene_speaking([row], "paper"), _scene_speaking([row], "lip_motion")
+    assert (paper.value, paper.n) == (0.75, 4) and (motion.value, motion.n) == (1.0, 6)
+    assert _scene_undecided([row], "lip_motion") == 2 and _scene_undecided([row], "paper") == 0
+    empty = _scene_speaking([{}], "lip_motion")  # a group with no decided frame: no figure, not 0
+    assert empty.n == 0 and empty.value != empty.value
+    with pytest.raises(KeyError):
+        _scene_speaking([row], "lips")
