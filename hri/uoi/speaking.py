@@ -59,9 +59,9 @@ class SpeakingDetector:
 class LipMotionDetector:
     """Speaking when the lips MOVE: the range (max - min) of `lip_distance` over the last n frames.
 
-    Not the paper's rule: an alternative beside it that ignores a constant bias in the mouth
-    opening (a face-landmark model that reads a turned, silent mouth as slightly open) and still
-    bridges lip closures. theta_m: range threshold (units of `lip_distance`); the default 1.0 is the
+    Not the paper's rule; the rule the framework ships (`SHIPPED_SPEAKING`): it ignores a constant
+    bias in the mouth opening (a face-landmark model that reads a silent mouth as slightly open, or
+    jittering open and shut in a backlit face) and still bridges lip closures. theta_m: range threshold (units of `lip_distance`); the default 1.0 is the
     first best value (n = 15) on the same development calibration half as `SpeakingDetector`'s
     theta_s (95.9 %; 95.7 % at 1.1).
     Same interface as `SpeakingDetector`.
@@ -90,14 +90,19 @@ class LipMotionDetector:
 
 # The rules by name (`make_speaking_detector`).
 SPEAKING_RULES = {"paper": SpeakingDetector, "lip_motion": LipMotionDetector}
-# The rule `UserOfInterest` uses by default, each with its default threshold (chosen before on the
-# stored speaking dataset's calibration half: theta_s 0.15, theta_m 1.0). Lip motion, not the paper's
-# rule: on the development population's Figure 23 scenes (uoi suite, every decided frame from frame 15;
-# per_group=full seed 1 with spread seeds 1 and 2: 1100 decided person-frames, the same for both
-# rules) the paper's rule was right in 0.969 (worst group 0.833, glasses_thin_slim_short; 34 wrong:
-# silent faces read open in light_backlit_window and glasses_thin_slim_short, speakers turned 42-49
-# deg read closed) and lip motion in 0.996 (worst 0.946, skin_I; 4 wrong: one speaker turned 49 deg,
-# one silent face whose first frame read 1.07 open). On the dataset's test half: 93.0 % and 95.0 %.
+# The rule `UserOfInterest` uses by default, each rule with its default threshold (chosen before, on
+# the stored speaking dataset's calibration half: theta_s 0.15, theta_m 1.0; not re-chosen). Lip
+# motion, not the paper's rule: on the development population's Figure 23 scenes (uoi suite, every
+# decided person-frame from frame 15; per_group=full seeds 1 and 2 and spread seed 2, replayed from
+# the scenes' per-frame traces: 2104 decided frames, the same for both rules) the paper's rule was
+# right in 0.967 (worst group 0.880, light_backlit_window; per_group=full seed 1 / 2: 0.966 / 0.965,
+# worst 0.833 / 0.896) and lip motion in 0.996 (worst 0.962, skin_III; seed 1 / 2: 0.996 / 0.995,
+# worst 0.938 skin_I / 0.917 skin_III), and Figure 23's users of interest right in 391 / 399 and
+# 399 / 399 scenes. The paper's 69 wrong frames: 32 of silent faces turned to the robot whose mesh
+# jitters open (light_backlit_window, glasses_thin_slim_short, skin_V_backlit_glasses,
+# light_frontal_cool), 36 frames of speakers 1.05 m away turned 40-49 deg, read nearly closed, 1 facing speaker.
+# Lip motion's 9: 8 of those far turned speakers (44-49 deg, ranges 0.67-0.98) and one silent face
+# whose first frame read 1.07 open. On the dataset's test half: 93.0 % and 95.0 %.
 SHIPPED_SPEAKING = "lip_motion"
 
 

@@ -47,3 +47,16 @@ def test_scene_speaking_counts_each_rule_and_skips_rows_without_its_keys():
     assert empty.n == 0 and empty.value != empty.value
     with pytest.raises(KeyError):
         _scene_speaking([row], "lips")
+
+
+def test_a_scene_face_without_a_facing_decision_is_not_scored_as_a_facing_error():
+    from evaluation.suites.uoi.summary import _rendered_facing
+
+    def person(name, detected, facing, truth):
+        return {f"{name}_detected": detected, f"{name}_facing": facing, f"{name}_truth_facing": truth}
+
+    rows = [{"kind": "scenario", **person("left", True, None, False), **person("right", True, True, True)},
+            {"kind": "scenario", **person("left", False, None, False), **person("right", True, False, True)},
+            {"kind": "rerender", "detected": True, "correct": True}]
+    f = _rendered_facing(rows)
+    assert (f.value, f.n) == (2 / 3, 3)  # the young track (facing None) and the face not found are left out

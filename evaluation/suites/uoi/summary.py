@@ -29,10 +29,12 @@ def _scene_undecided(rows: list[dict], rule: str) -> int:
 
 def _rendered_facing(rows: list[dict]):
     """The shipped facing model on fresh renders, right or wrong: re-render sequences (faces found in
-    every frame) and the Figure 23 scenes' people at the last frame (face found)."""
+    every frame) and the Figure 23 scenes' people at the last frame where the model has scored the face
+    (found, and tracked for its n frames: a face first found in the last frame has no facing decision,
+    which is no error of the model; dev seed 1 spread, skin_V_backlit_glasses, a head in profile)."""
     flags = [r["correct"] for r in rows if r["kind"] == "rerender" and r["detected"]]
     flags += [r[f"{n}_facing"] == r[f"{n}_truth_facing"] for r in rows if r["kind"] == "scenario"
-              for n in PEOPLE if r[f"{n}_detected"]]
+              for n in PEOPLE if r[f"{n}_detected"] and r[f"{n}_facing"] is not None]
     return rate_figure(flags)
 
 
