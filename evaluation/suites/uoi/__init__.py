@@ -7,8 +7,8 @@ light) and stored under `hri/uoi/data/`; the shipped facing model and the speaki
 chosen on them. The suite then compares the six classifiers of Table 4 on a 70/30 split, measures
 speaking against sequence length and theta_s, and, over the run's population (default the test
 population, `evaluation.group_figures`), re-renders fresh sequences to check the shipped facing
-model and plays the three multi-party scenes of Figure 23 (users of interest, and the paper's
-speaking rule on both people), per group.
+model and plays the three multi-party scenes of Figure 23 (users of interest, and speaking on both
+people by the shipped lip motion, `hri.uoi.SHIPPED_SPEAKING`, and by the paper's rule), per group.
 
 Modules: `scene` (the two mannequins, rendered face sequences), `data` (the stored datasets and
 `hri uoi-data`), `cases`, `run`, `summary`, `report`.
