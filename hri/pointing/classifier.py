@@ -30,6 +30,13 @@ from hri.errors import InputError
 from hri.landmarks.types import BodyKeypoints, Keypoint
 from hri.pointing.geometry import forearm_angle_deg, pointing_line
 
+# The shipped rule (`SHIPPED_RULE`, PointingClassifier's defaults). PROVISIONAL, being chosen.
+SHIPPED_THETA_T_DEG = 20.0
+SHIPPED_RHO_T = 0.8
+SHIPPED_ONE_HAND_BY = "reach"
+SHIPPED_OCCLUDED_RATIO = 0.0
+SHIPPED_MARGIN_PX = 0.0
+
 
 @dataclass
 class HandPointing:
@@ -66,21 +73,27 @@ class PointingResult:
 
 
 class PointingClassifier:
-    """theta_t_deg: angle threshold (paper: 15); rho_t: forearm ratio threshold (paper: 0.8);
+    """theta_t_deg: angle threshold; rho_t: forearm ratio threshold; the defaults are the shipped
+    rule's (`SHIPPED_RULE`), `pointing_classifier("paper")` gives the paper's (15 deg, 0.8);
     min_visibility: keypoints below this visibility are treated as missing (0 = use every observed
     keypoint, as the paper did; MediaPipe's visibilities are unreliable on crossed arms);
     one_hand: the paper's assumption that one hand points at a time — when both forearms pass
-    theta_t only the larger theta_a counts;
+    theta_t only one counts, by one_hand_by: "theta" (the larger theta_a) or "reach" (the wrist
+    farther sideways from its elbow along the shoulder line, |wrist - elbow| sin theta_a for a
+    person facing the camera);
+    occluded_ratio: a hand not raised whose forearm (its less visible of elbow and wrist) is less
+    than occluded_ratio times as visible as the other forearm points straight (0 = off, the paper);
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
     fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
     foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
     duplicate_tol (shoulder widths, 0 = off) and duplicate_slack (forearm lengths): the duplicated
-    forearm rule (module docstring). Defaults chosen on the pointing suite's seeds 3-5, not on the
-    reported seeds 0-2."""
+    forearm rule (module docstring), chosen on the pointing suite's seeds 3-5."""
 
-    def __init__(self, theta_t_deg: float = 15.0, rho_t: float = 0.8, min_visibility: float = 0.0,
-                 one_hand: bool = True, line_end: str = "wrist", duplicate_tol: float = 0.35,
-                 duplicate_slack: float = 0.2):
+    def __init__(self, theta_t_deg: float = SHIPPED_THETA_T_DEG, rho_t: float = SHIPPED_RHO_T,
+                 min_visibility: float = 0.0, one_hand: bool = True, line_end: str = "wrist",
+                 duplicate_tol: float = 0.35, duplicate_slack: float = 0.2,
+                 one_hand_by: str = SHIPPED_ONE_HAND_BY, occluded_ratio: float = SHIPPED_OCCLUDED_RATIO,
+                 margin_px: float = SHIPPED_MARGIN_PX):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -88,11 +101,18 @@ class PointingClassifier:
         self.theta_t_deg, self.rho_t, self.min_visibility = theta_t_deg, rho_t, min_visibility
         if line_end not in ("wrist", "index"):
             raise InputError(f"PointingClassifier: line_end={line_end!r} must be 'wrist' or 'index'")
+        if one_hand_by not in ("theta", "reach"):
+            raise InputError(f"PointingClassifier: one_hand_by={one_hand_by!r} must be 'theta' or 'reach'")
+        if not 0.0 <= occluded_ratio < 1.0:
+            raise InputError(f"PointingClassifier: occluded_ratio={occluded_ratio} must be in [0, 1)")
         if duplicate_tol < 0 or duplicate_slack < 0:
             raise InputError(f"PointingClassifier: duplicate_tol={duplicate_tol} and duplicate_slack={duplicate_slack} "
                              "must be >= 0")
-        self.one_hand, self.line_end = one_hand, line_end
-        self.duplicate_tol, self.duplicate_slack = duplicate_tol, duplicate_slack
+        self.one_hand, self.line_end, self.one_hand_by = one_hand, line_end, one_hand_by
+        if not (np.isfinite(margin_px) and margin_px >= 0.0):
+            raise InputError(f"PointingClassifier: margin_px={margin_px} must be a finite number >= 0")
+        self.duplicate_tol, self.duplicate_slack, self.occluded_ratio = duplicate_tol, duplicate_slack, occluded_ratio
+        self.margin_px = float(margin_px)
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -102,19 +122,25 @@ class PointingClassifier:
         forearms mean a gesture only while no arm is raised sideways (the paper's Fig. 10b-c).
         """
         lat = _lateral_axis(body, self.min_visibility)
+        other = {"left": "right", "right": "left"}
         arms = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
         ok = {h: _observed(e, self.min_visibility) and _observed(w, self.min_visibility) for h, (e, w) in arms.items()}
         length = {h: float(np.linalg.norm(w.xy - e.xy)) if ok[h] else 0.0 for h, (e, w) in arms.items()}
         theta = {h: forearm_angle_deg(e.xy, w.xy) if ok[h] else float("nan") for h, (e, w) in arms.items()}
         rho = {h: length[h] / length[o] if ok[h] and ok[o] and length[o] > 0 else None
                for h, o in (("left", "right"), ("right", "left"))}
-        raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg) for h in arms}
+        # outside the theta_t cone about the image's down direction, by more than margin_px at the wrist
+        raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg and length[h] * np.sin(
+            np.radians(min(theta[h] - self.theta_t_deg, 90.0))) > self.margin_px) for h in arms}
         if all(raised.values()) and self.duplicate_tol > 0:
             dup = self.duplicated_forearm(body)
             if dup is not None:
                 raised[dup] = False
         if self.one_hand and all(raised.values()):
-            raised[min(raised, key=lambda h: theta[h])] = False
+            reach = {h: abs(float((arms[h][1].xy - arms[h][0].xy) @ lat)) for h in arms}
+            key = theta if self.one_hand_by == "theta" else reach
+            raised[min(raised, key=lambda h: key[h])] = False
+        vis = {h: min(e.visibility, w.visibility) for h, (e, w) in arms.items()}
         out = {}
         for hand in ("left", "right"):
             th = None if np.isnan(theta[hand]) else theta[hand]
@@ -123,7 +149,8 @@ class PointingClassifier:
                 direction = "left" if float((wrist.xy - elbow.xy) @ lat) > 0 else "right"
                 kind = "outward" if direction == hand else "across"
                 out[hand] = HandPointing(hand, True, True, th, rho[hand], direction, kind)
-            elif not any(raised.values()) and rho[hand] is not None and rho[hand] < self.rho_t:
+            elif not any(raised.values()) and rho[hand] is not None and (
+                    rho[hand] < self.rho_t or vis[hand] < self.occluded_ratio * vis[other[hand]]):
                 out[hand] = HandPointing(hand, True, True, th, rho[hand], "straight", "straight")
             else:
                 out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
@@ -203,3 +230,23 @@ def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> 
     if nu == 0.0 or nv == 0.0:
         return 0.0
     return float(np.degrees(np.arccos(np.clip(float(u @ v) / (nu * nv), -1.0, 1.0))))
+
+
+# The rules by name: the paper's (Section 3.5.1, the yardstick) and the shipped one.
+RULES: dict[str, dict] = {
+    "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0),
+    "margin": dict(theta_t_deg=SHIPPED_THETA_T_DEG, rho_t=SHIPPED_RHO_T, one_hand_by=SHIPPED_ONE_HAND_BY,
+                   occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX),
+}
+SHIPPED_RULE = "margin"
+
+
+def pointing_classifier(rule: str = SHIPPED_RULE, **kwargs) -> PointingClassifier:
+    """The PointingClassifier of a named rule (`RULES`: "paper" or the shipped "margin"); kwargs
+    set its other parameters (min_visibility, line_end, ...)."""
+    if rule not in RULES:
+        raise InputError(f"pointing_classifier: rule={rule!r}; choose one of {', '.join(RULES)}")
+    clash = sorted(set(kwargs) & set(RULES[rule]))
+    if clash:
+        raise InputError(f"pointing_classifier: {', '.join(clash)} is fixed by rule {rule!r}")
+    return PointingClassifier(**RULES[rule], **kwargs)

@@ -5,7 +5,7 @@ import pytest
 
 from hri.errors import InputError
 from hri.landmarks import BodyKeypoints, Keypoint
-from hri.pointing import PointingClassifier
+from hri.pointing import PointingClassifier, pointing_classifier
 
 
 def body(left_wrist=(200, 300), right_wrist=(100, 300), left_elbow=(200, 200), right_elbow=(100, 200),
@@ -17,7 +17,7 @@ def body(left_wrist=(200, 300), right_wrist=(100, 300), left_elbow=(200, 200), r
     return BodyKeypoints.from_dict({k: np.array(v, float) for k, v in pts.items()}, vis)
 
 
-CLF = PointingClassifier()
+CLF = pointing_classifier("paper")  # the paper's thresholds (15 deg, 0.8); the shipped rule: test_shipped_rule.py
 
 
 def test_arms_down_is_not_pointing():

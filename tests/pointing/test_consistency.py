@@ -31,8 +31,8 @@ def test_a_forearm_lying_on_the_other_raised_forearm_is_a_duplicate_and_does_not
     assert (r.pointing, r.hand, r.kind) == (True, "left", "across")
     assert not r.hands["right"].pointing
     assert r.hands["right"].theta_deg == pytest.approx(131.63, abs=0.01)
-    # without the rule the larger theta_a wins: the wrong hand
-    assert PointingClassifier(duplicate_tol=0.0).classify(dup).hand == "right"
+    # without the rule the paper's one-hand choice (the larger theta_a) takes the wrong hand
+    assert PointingClassifier(duplicate_tol=0.0, one_hand_by="theta").classify(dup).hand == "right"
 
 
 def test_one_segment_drawn_from_either_end_belongs_to_the_straighter_arm():

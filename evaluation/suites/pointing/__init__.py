@@ -13,7 +13,9 @@ jitter) or does not point. Every frame gives two samples, one per hand, labelled
 definitions: the pointing hand predicted pointing = TP, missed = FN; the other hand predicted
 pointing = FP, else TN. A frame where MediaPipe finds nobody predicts "not pointing" for both
 hands (it counts; the detection rate is reported separately). Scored twice: through real
-MediaPipe pose on the render, and from the projected ground-truth joints with N(0, 3 px) noise.
+MediaPipe pose on the render, and from the projected ground-truth joints with N(0, 3 px) noise;
+each with the shipped gesture rule (`hri.pointing.SHIPPED_RULE`, the headline and the gates) and
+the paper's (theta_t 15 deg, rho_t 0.8) beside it. Each row keeps the keypoints the rules saw.
 A MediaPipe joint outside the image is not observed (`PoseLandmarks.body` gives it visibility 0,
 which the classifier treats as missing). Two consistency rules, both with defaults chosen on seeds
 3-5 (not on the reported seeds): `PoseLandmarker.mirror_check` (an elbow or wrist less visible
@@ -27,7 +29,8 @@ quadrilaterals in the image. Correct = the predicted object is the pointed one (
 or no object found counts as wrong). Four rules: the main one (`ooi_accuracy`) is
 `nearest_object` on the line from the elbow through the index fingertip
 (`PointingClassifier(line_end="index")`): the object whose centre is at the smallest angle from
-the ray; the paper's (`ooi_accuracy_paper`) is Algorithm 3 on the elbow -> wrist line (Eq. 12);
+the ray; the paper's (`ooi_accuracy_paper`) is Algorithm 3 on the elbow -> wrist line (Eq. 12)
+of the paper's gesture rule (the others use the shipped gesture rule);
 also Algorithm 3 on the elbow -> index line (`ooi_accuracy_index`) and `nearest_object` on the
 elbow -> wrist line (`ooi_accuracy_angle_wrist`). The main rule was chosen on validation cases
 (seeds 1-6 of these OOI cases), not on the reported ones.
@@ -39,10 +42,13 @@ object, `--set per_group=full` for every group the whole grid); `by_group.<g>.<m
 (`mediapipe.<d>.accuracy`) and `ooi_accuracy` (`evaluation.group_figures`). The timing frames use
 the default mannequin.
 
-Summary keys: `mediapipe.<d>.accuracy|precision|recall` and `keypoints.<d>...` with the distance
-as one key (summary["mediapipe"]["1.22"]; the gate key "pointing.mediapipe.1.22.accuracy" finds it),
+Summary keys: `rule` (the shipped gesture rule's name), `mediapipe.<d>.accuracy|precision|recall`
+and `keypoints.<d>...` (the shipped rule) with the distance as one key (summary["mediapipe"]["1.22"];
+the gate key "pointing.mediapipe.1.22.accuracy" finds it), the paper's rule under
+`paper.mediapipe.<d>...` / `paper.keypoints.<d>...` (per group `paper.mediapipe.<d>.accuracy`),
 the same numbers grouped per distance under `table5["1.22"]` for the report, `ooi_accuracy`
-(MediaPipe, main rule), `ooi_accuracy_paper` (MediaPipe, Algorithm 3), timings.
+(MediaPipe, main rule), `ooi_accuracy_paper` (MediaPipe, the paper's gesture rule and Algorithm 3),
+timings.
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ from evaluation.group_figures import group_section
 from evaluation.suites.pointing.cases import DISTANCES, dkey
 from evaluation.suites.pointing.run import KEYPOINT_NOISE_PX
 from evaluation.suites.pointing.scene import CAMERA, OOI_OBJECTS, OOI_PERSON_M, OOI_TABLE_M
-from evaluation.suites.pointing.summary import GROUP_GOALS, GROUP_METRICS, OOI_RULES
+from evaluation.suites.pointing.summary import GROUP_GOALS, GROUP_METRICS, OOI_RULES, PAPER_GROUP_METRICS
 
 # The paper's Table 5: distance -> (accuracy, precision, recall).
 PAPER_TABLE5 = {"4.88": (1.0, 1.0, 1.0), "3.66": (0.995, 1.0, 0.99), "2.44": (0.995, 1.0, 0.99), "1.22": (0.995, 1.0, 0.99)}
@@ -21,6 +21,9 @@ PAPER_TABLE5 = {"4.88": (1.0, 1.0, 1.0), "3.66": (0.995, 1.0, 0.99), "2.44": (0.
 def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     """The Markdown section; writes its plots into `out_dir`."""
     from hri.landmarks.pose import MIRROR_CHECK_VISIBILITY
+    from hri.pointing import RULES
+
+    shipped = summary["rule"]
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -36,21 +39,27 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "other raised forearm is MediaPipe explaining one forearm twice and does not point "
         "(`PointingClassifier.duplicated_forearm`). "
         "*Keypoints*: projected "
-        f"ground-truth joints with N(0, {KEYPOINT_NOISE_PX:g} px) noise. Thresholds theta_t = 15 deg, rho_t = 0.8. "
+        f"ground-truth joints with N(0, {KEYPOINT_NOISE_PX:g} px) noise. "
+        f"Gesture rules: the shipped `{shipped}` (`hri.pointing.SHIPPED_RULE`, chosen on the development "
+        f"population: {_rule(RULES[shipped])}; the headline and the gates) and the paper's ({_rule(RULES['paper'])}). "
         "A MediaPipe joint outside the image is not observed (visibility 0): a hand whose elbow or wrist is "
         "outside never points (at 1.22 m the hanging wrists are below the image).",
         "",
-        "| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe acc | prec | rec | detected | "
-        "median joint err (px) | Keypoints acc | prec | rec |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        f"| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe `{shipped}` acc | prec | rec | "
+        "MediaPipe paper rule acc | detected | median joint err (px) | Keypoints `{shipped}` acc | prec | rec | "
+        "Keypoints paper rule acc |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for d in DISTANCES:
         k = dkey(d)
         pa = PAPER_TABLE5[k]
-        m, g = summary["table5"][k]["mediapipe"], summary["table5"][k]["keypoints"]
+        t = summary["table5"][k]
+        m, g = t["mediapipe"], t["keypoints"]
         lines.append(f"| {k} | {pa[0]:g} | {pa[1]:g} | {pa[2]:g} | {_f(m['accuracy'])} | {_f(m['precision'])} | "
-                     f"{_f(m['recall'])} | {_f(m['detection_rate'])} | {_f(summary['keypoint_error_px_median'][k], 1)} | "
-                     f"{_f(g['accuracy'])} | {_f(g['precision'])} | {_f(g['recall'])} |")
+                     f"{_f(m['recall'])} | {_f(t['paper_mediapipe']['accuracy'])} | {_f(m['detection_rate'])} | "
+                     f"{_f(summary['keypoint_error_px_median'][k], 1)} | "
+                     f"{_f(g['accuracy'])} | {_f(g['precision'])} | {_f(g['recall'])} | "
+                     f"{_f(t['paper_keypoints']['accuracy'])} |")
     lines += ["", "Frames whose landmarks came from the mirrored image (nobody found otherwise, or kept by the mirror "
               "check) or a zoomed window (`PoseLandmarker.search`): "
               + ", ".join(f"{dkey(d)} m {_f(summary['table5'][dkey(d)]['mediapipe']['retry_rate'])}" for d in DISTANCES)
@@ -94,7 +103,19 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
               "Table 5 accuracy (MediaPipe, both hand samples of a frame) per distance and the pointed object "
               "(main rule) for each group's person and light; the gates hold the worst group."]
     lines += [""] + group_section(summary, GROUP_METRICS, out_dir, "pointing", GROUP_GOALS)
+    lines += ["", "The paper's gesture rule, worst group per distance: " + "; ".join(
+        f"{_f(summary.get(f'worst_group.{m.key}'))} ({summary.get(f'worst_group_name.{m.key}')})"
+        for m in PAPER_GROUP_METRICS) + " (`paper.mediapipe.<d>.accuracy` under `by_group` / `worst_group`)."]
     return "\n".join(lines)
+
+
+def _rule(params: dict) -> str:
+    """A gesture rule's thresholds in words."""
+    text = f"theta_t = {params['theta_t_deg']:g} deg, rho_t = {params['rho_t']:g}, one hand by the larger "
+    text += "theta_a" if params["one_hand_by"] == "theta" else "sideways reach"
+    if params["occluded_ratio"]:
+        text += f", straight also when a forearm is under {params['occluded_ratio']:g} times as visible as the other"
+    return text
 
 
 def _f(x, nd: int = 3) -> str:

@@ -1,6 +1,9 @@
 """One pointing case: render the case's person and gesture, find the body (`find_body`), classify
-both hands from MediaPipe and from noisy ground-truth keypoints, and pick the pointed object
-(four rules); the timing cases render RGB only (`run_case`)."""
+both hands from MediaPipe and from noisy ground-truth keypoints with the shipped gesture rule
+(`hri.pointing.SHIPPED_RULE`, keys `mp_*`, `kp_*`) and the paper's (`paper_mp_*`, `paper_kp_*`),
+pick the pointed object (four rules), and keep the keypoints each rule saw (`mp_keypoints`,
+`kp_keypoints`, `true_px`, ...) so a rule can be re-scored on the stored rows; the timing cases
+render RGB only (`run_case`)."""
 
 from __future__ import annotations
 
@@ -21,14 +24,32 @@ def find_body(rgb, ctx: Context):
     """(one person's BodyKeypoints or None, how they were found) with the chosen body landmarker
     (``--set body_landmarker=NAME``): the built-in MediaPipe landmarker's `PoseLandmarker.search`
     ("full", "mirror", "zoom", ...), any other landmarker's first person ("detect")."""
+    body, _, how = find_person(rgb, ctx)
+    return body, how
+
+
+def find_person(rgb, ctx: Context):
+    """`find_body` with MediaPipe's metric world landmarks of the BodyKeypoints joints
+    (name -> (3,) metres, `PoseLandmarks.world_m`; None from any other landmarker):
+    (BodyKeypoints or None, world or None, how)."""
     from hri.interfaces import call_body_landmarker
-    from hri.landmarks.pose import PoseLandmarker
+    from hri.landmarks.pose import MEDIAPIPE_INDEX, PoseLandmarker
 
     landmarker = modules.module(ctx, "body_landmarker")
     if isinstance(landmarker, PoseLandmarker):
-        return landmarker.search(rgb)
+        found, how = landmarker.search_landmarks(rgb)
+        if found is None:
+            return None, None, how
+        return found.body(), {n: found.world_m[i] for n, i in MEDIAPIPE_INDEX.items()}, how
     bodies = call_body_landmarker(landmarker, rgb)
-    return (bodies[0], "detect") if bodies else (None, "none")
+    return (bodies[0], None, "detect") if bodies else (None, None, "none")
+
+
+def _keypoint_record(body) -> dict:
+    """name -> [x_px, y_px, visibility] of every BodyKeypoints joint present (the row's record of
+    what the classifier saw, for re-scoring a rule on stored rows)."""
+    names = (*body.names(), "left_index", "right_index")
+    return {n: [k.x_px, k.y_px, k.visibility] for n in names if (k := getattr(body, n)) is not None}
 
 
 def run_case(case: dict, ctx: Context) -> dict:
@@ -36,9 +57,10 @@ def run_case(case: dict, ctx: Context) -> dict:
     if case["part"] == "timing":
         return _timing_case(case, ctx)
     from hri.landmarks import BodyKeypoints, Keypoint
-    from hri.pointing import PointingClassifier, nearest_object, object_angles, object_of_interest
+    from hri.pointing import nearest_object, object_angles, object_of_interest, pointing_classifier
 
-    clf, clf_index = PointingClassifier(), PointingClassifier(line_end="index")
+    # the shipped gesture rule (the headline), the paper's beside it, the shipped one with the index line
+    clf, clf_paper, clf_index = pointing_classifier(), pointing_classifier("paper"), pointing_classifier(line_end="index")
     ooi = case["part"] == "ooi"
     world, person = case_world(case, ctx)
     distance = OOI_PERSON_M if ooi else case["distance_m"]
@@ -51,7 +73,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     t0 = time.perf_counter()
     frame = world.render(seed=case["seed"], noise=True, depth_and_masks=False)  # RGB and the objects' corners
     t1 = time.perf_counter()
-    body, found_by = find_body(frame.rgb, ctx)
+    body, world_m, found_by = find_person(frame.rgb, ctx)
     found = [] if body is None else [body]
     t2 = time.perf_counter()
     truth = person.truth(frame)
@@ -64,25 +86,35 @@ def run_case(case: dict, ctx: Context) -> dict:
     t3 = time.perf_counter()
     results["mp"] = clf.classify(found[0]) if found else None
     t4 = time.perf_counter()
+    paper = {"kp": clf_paper.classify(noisy), "mp": clf_paper.classify(found[0]) if found else None}
     index_lines = {"kp": clf_index.classify(noisy), "mp": clf_index.classify(found[0]) if found else None}
     row = dict(case_id=case["case_id"], part=case["part"], population_group=case.get("population_group"),
                distance_m=distance, preset=truth.preset,
                hand=truth.pointing_hand, bent=truth.bent, detected=bool(found), found_by=found_by,
                render_ms=(t1 - t0) * 1000, pose_ms=(t2 - t1) * 1000, classify_ms=(t4 - t3) * 1000)
-    for src, res in results.items():
-        for h in HANDS:
-            row[f"{src}_{h}_pointing"] = bool(res and res.hands[h].pointing)
-        row[f"{src}_hand"] = res.hand if res else None
-        row[f"{src}_kind"] = res.kind if res else None
+    for prefix, by_src in (("", results), ("paper_", paper)):
+        for src, res in by_src.items():
+            for h in HANDS:
+                row[f"{prefix}{src}_{h}_pointing"] = bool(res and res.hands[h].pointing)
+            row[f"{prefix}{src}_hand"] = res.hand if res else None
+            row[f"{prefix}{src}_kind"] = res.kind if res else None
     if found:
         for j in ("left_elbow", "right_elbow", "left_wrist", "right_wrist", "nose"):
             row[f"err_{j}_px"] = float(np.linalg.norm(getattr(found[0], j).xy - truth.points_px[j]))
+    # what the classifier saw, to re-score a rule on the stored rows: MediaPipe's keypoints (and
+    # metric world landmarks), the noisy ground truth, and the true joints in pixels and camera metres
+    row["mp_keypoints"] = _keypoint_record(found[0]) if found else None
+    row["mp_world_m"] = {n: [float(v) for v in p] for n, p in world_m.items()} if world_m else None
+    row["kp_keypoints"] = _keypoint_record(noisy)
+    arm = (*BodyKeypoints.names(), "left_index_tip", "right_index_tip")
+    row["true_px"] = {n: [float(v) for v in truth.points_px[n]] for n in arm}
+    row["true_cam_m"] = {n: [float(v) for v in truth.points_cam[n]] for n in arm}
     if ooi:
         quads = {name: t.corners_px for name, t in frame.objects.items()}
         row["target"] = case["target"]
         for src in results:
-            wrist, index = results[src], index_lines[src]
-            row[f"{src}_ooi_paper"] = object_of_interest(wrist.line, quads) if wrist and wrist.pointing else None
+            wrist, index, pw = results[src], index_lines[src], paper[src]
+            row[f"{src}_ooi_paper"] = object_of_interest(pw.line, quads) if pw and pw.pointing else None  # the paper's throughout
             row[f"{src}_ooi_index"] = object_of_interest(index.line, quads) if index and index.pointing else None
             row[f"{src}_ooi_angle_wrist"] = nearest_object(wrist.line, quads) if wrist and wrist.pointing else None
             row[f"{src}_ooi"] = nearest_object(index.line, quads) if index and index.pointing else None

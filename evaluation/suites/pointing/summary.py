@@ -1,6 +1,7 @@
-"""The pointing suite's figures: Table 5 per distance (MediaPipe and noisy keypoints), the object
-of interest under four rules, timings, keypoint errors, and per population group
-(`GROUP_METRICS`, `evaluation.group_figures.group_summary_keys`)."""
+"""The pointing suite's figures: Table 5 per distance (MediaPipe and noisy keypoints) with the
+shipped gesture rule and the paper's, the object of interest under four rules, timings, keypoint
+errors, and per population group (`GROUP_METRICS` gated, `PAPER_GROUP_METRICS` beside them;
+`evaluation.group_figures.group_summary_keys`)."""
 
 from __future__ import annotations
 
@@ -11,11 +12,12 @@ from evaluation.group_figures import GroupMetric, group_summary_keys, rate_figur
 from evaluation.suite import SuiteOptions
 from evaluation.suites.pointing.cases import DISTANCES, HANDS, dkey
 from evaluation.suites.pointing.scene import OOI_OBJECTS
+from hri.pointing import SHIPPED_RULE
 
 # Object-of-interest rules: (description, suffix of the summary key ooi_accuracy<suffix>).
 OOI_RULES = (
     ("nearest object by angle, elbow -> index line (main)", ""),
-    ("Algorithm 3, elbow -> wrist line (the paper's)", "_paper"),
+    ("Algorithm 3, elbow -> wrist line, the paper's gesture rule (the paper's)", "_paper"),
     ("Algorithm 3, elbow -> index line", "_index"),
     ("nearest object by angle, elbow -> wrist line", "_angle_wrist"),
 )
@@ -27,14 +29,17 @@ def summarize(rows: list[dict], options: SuiteOptions) -> dict:
     rows = [r for r in rows if r["part"] != "timing"]
     t5 = [r for r in rows if r["part"] == "table5"]
     # "mediapipe": the chosen body landmarker's figures (the key the gates use), named in "modules"
-    out: dict = {"mediapipe": {}, "keypoints": {}, "table5": {},
+    # the shipped gesture rule's figures at the top ("mediapipe", "keypoints"), the paper's under "paper"
+    out: dict = {"rule": SHIPPED_RULE, "mediapipe": {}, "keypoints": {}, "table5": {},
+                 "paper": {"mediapipe": {}, "keypoints": {}},
                  "modules": {"body_landmarker": modules.name(options, "body_landmarker")}}
     for d in DISTANCES:
         sel = [r for r in t5 if abs(r["distance_m"] - d) < 1e-6]
         for src, name in (("mp", "mediapipe"), ("kp", "keypoints")):
-            stats = _table5_stats(sel, src)
-            out["table5"].setdefault(dkey(d), {})[name] = stats
+            stats, paper = _table5_stats(sel, src), _table5_stats(sel, "paper_" + src)
+            out["table5"].setdefault(dkey(d), {}).update({name: stats, f"paper_{name}": paper})
             out[name][dkey(d)] = stats
+            out["paper"][name][dkey(d)] = paper
     ooi = [r for r in rows if r["part"] == "ooi"]
     if ooi:
         out["ooi_frames"] = len(ooi)
@@ -66,7 +71,7 @@ def summarize(rows: list[dict], options: SuiteOptions) -> dict:
                        for j in ("left_elbow", "right_elbow", "left_wrist", "right_wrist")], 50)
         for d in DISTANCES}
     out["frames"] = len(t5)
-    out.update(group_summary_keys(rows, options, GROUP_METRICS))
+    out.update(group_summary_keys(rows, options, GROUP_METRICS + PAPER_GROUP_METRICS))
     return out
 
 
@@ -97,7 +102,8 @@ def _table5_stats(rows: list[dict], src: str) -> dict:
 
 
 def _hand_samples(rows: list[dict], src: str = "mp") -> list[bool]:
-    """Right or wrong of every hand sample (two per frame) of Table-5 rows, as `_table5_stats` counts them."""
+    """Right or wrong of every hand sample (two per frame) of Table-5 rows, as `_table5_stats` counts
+    them; src "mp" / "kp" (the shipped rule) or "paper_mp" / "paper_kp"."""
     return [(r["hand"] == h) == r[f"{src}_{h}_pointing"] for r in rows for h in HANDS]
 
 
@@ -112,6 +118,10 @@ GROUP_METRICS = tuple(
 ) + (GroupMetric("ooi_accuracy", "object of interest", "higher",
                  lambda rows: rate_figure(r["mp_ooi"] == r["target"] for r in rows if r["part"] == "ooi")),)
 GROUP_GOALS = {**{f"mediapipe.{dkey(d)}.accuracy": 0.99 for d in DISTANCES}, "ooi_accuracy": 0.95}  # issue 14
+# The paper's gesture rule per group, beside the shipped one (reported, not gated).
+PAPER_GROUP_METRICS = tuple(
+    GroupMetric(f"paper.mediapipe.{dkey(d)}.accuracy", f"paper rule, Table 5 accuracy {dkey(d)} m", "higher",
+                lambda rows, d=d: rate_figure(_hand_samples(_at(rows, d), "paper_mp"))) for d in DISTANCES)
 
 
 def _expected_kind(preset: str) -> str:

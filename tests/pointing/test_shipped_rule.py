@@ -1,0 +1,68 @@
+"""The shipped gesture rule (`hri.pointing.SHIPPED_RULE`) beside the paper's: a relaxed arm the
+paper's 15 deg reads as pointing, the forearm MediaPipe loses behind a hand held at the camera,
+the one-hand choice, and bad rule input."""
+
+import pytest
+
+from evaluation.suites.pointing import build_world
+from hri.errors import InputError
+from hri.landmarks import BodyKeypoints
+from hri.pointing import RULES, SHIPPED_RULE, PointingClassifier, pointing_classifier
+from tests.pointing.test_classifier import body
+
+PAPER, SHIPPED = pointing_classifier("paper"), pointing_classifier()
+
+
+def test_the_default_classifier_is_the_shipped_rule_and_the_paper_rule_is_the_papers():
+    default = PointingClassifier()
+    for key, value in RULES[SHIPPED_RULE].items():
+        assert getattr(default, key) == value
+    assert (PAPER.theta_t_deg, PAPER.rho_t, PAPER.one_hand_by, PAPER.occluded_ratio) == (15.0, 0.8, "theta", 0.0)
+    assert SHIPPED.theta_t_deg > PAPER.theta_t_deg
+
+
+def test_a_relaxed_arm_seen_with_the_body_turned_is_not_pointing():
+    # the mannequin's resting arms (elbow flexed 12-18 deg, body turned 20 deg): the left forearm's
+    # image angle is 17.9 deg from the true joints, over the paper's 15 deg
+    world, person = build_world(False)
+    try:
+        person.place(3.66, yaw_deg=-20.0)
+        person.set_arm_preset("not_pointing", jitter_deg=12.0, seed=25)
+        frame = world.render(seed=0, noise=False)
+        keypoints = BodyKeypoints.from_dict(person.truth(frame).points_px)
+    finally:
+        world.close()
+    paper = PAPER.classify(keypoints)
+    assert paper.pointing and paper.hand == "left" and 15.0 < paper.hands["left"].theta_deg < SHIPPED.theta_t_deg
+    assert not SHIPPED.classify(keypoints).pointing
+
+
+def test_a_forearm_far_less_visible_than_the_other_points_straight():
+    # MediaPipe draws an arm held at the camera full length and hanging, but hardly visible
+    vis = {n: 0.9 for n in BodyKeypoints.names()} | {"left_elbow": 0.1, "left_wrist": 0.2}
+    hidden = body(vis=vis)  # both forearms 100 px long and hanging
+    r = SHIPPED.classify(hidden)
+    assert (r.pointing, r.hand, r.kind) == (True, "left", "straight")
+    assert not PAPER.classify(hidden).pointing
+    # both forearms equally (un)sure: no gesture
+    assert not SHIPPED.classify(body(vis={n: 0.2 for n in BodyKeypoints.names()})).pointing
+
+
+def test_one_hand_by_reach_keeps_the_forearm_reaching_farther_sideways():
+    # MediaPipe's hanging right wrist thrown sideways on a short forearm (80 deg, 30 px) beside the
+    # pointing left arm (65 deg, 100 px): the larger angle is the wrong arm, the reach the right one
+    b = body(right_wrist=(100 - 29.5, 205), left_wrist=(200 + 90.6, 242))
+    assert PointingClassifier(one_hand_by="theta").classify(b).hand == "right"
+    assert PointingClassifier(one_hand_by="reach").classify(b).hand == "left"
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: pointing_classifier("nope"), "rule='nope'"),
+    (lambda: pointing_classifier("paper", theta_t_deg=20.0), "theta_t_deg is fixed"),
+    (lambda: PointingClassifier(one_hand_by="longest"), "one_hand_by"),
+    (lambda: PointingClassifier(occluded_ratio=1.0), "occluded_ratio"),
+    (lambda: PointingClassifier(occluded_ratio=-0.1), "occluded_ratio"),
+])
+def test_bad_rule_input_raises_input_error(call, match):
+    with pytest.raises(InputError, match=match):
+        call()
