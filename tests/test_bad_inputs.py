@@ -104,6 +104,7 @@ CASES = [
     ("point-object-3-numbers", ["point", "--rgb", "{d}/ok.png", "--object", "a=1,2,3"], "8 finite pixel numbers"),
     ("point-object-NaN", ["point", "--rgb", "{d}/ok.png", "--object", "a=nan,0,1,0,1,1,0,1"], "8 finite pixel numbers"),
     ("point-theta-500", ["point", "--rgb", "{d}/ok.png", "--theta-t", "500"], "theta_t_deg"),
+    ("point-unknown-gesture-rule", ["point", "--rgb", "{d}/ok.png", "--gesture", "nope"], "--gesture 'nope'"),
     ("fuse-scenario-missing-keys", ["fuse", "--scenario", "{d}/scenario_bad.toml"], "missing key"),
     ("fuse-scenario-is-a-folder", ["fuse", "--scenario", "{d}"], "cannot read scenario file"),
     ("fuse-scene-texture-folder", ["fuse", "--scene", "{d}/texdir/scene.toml", "--command", "pick it up"], "texture file not found"),

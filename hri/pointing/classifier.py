@@ -1,6 +1,6 @@
 """Pointing state, hand, direction and line from body keypoints (Section 3.5, Eq. 10 and 12).
 
-Rules (the paper's): a forearm whose theta_a (Eq. 10, elbow->wrist against the image's down
+The paper's rules: a forearm whose theta_a (Eq. 10, elbow->wrist against the image's down
 direction) exceeds theta_t points, outward or across (left/right of the body from the wrist's
 side of the elbow, measured along the shoulder line). When neither forearm does, a forearm much
 shorter in the image than the other (rho_a = |forearm| / |other forearm| < rho_t) points
@@ -11,6 +11,17 @@ A keypoint with visibility 0 is not observed (the pose adapter gives 0 to a join
 image, whose position is the model's extrapolation) and is treated as missing whatever
 min_visibility: a hand whose elbow or wrist is not observed never points, and its forearm has no
 measured length, so neither hand gets rho_a.
+
+The shipped rule (`SHIPPED_RULE` "margin", `PointingClassifier()`; the paper's is
+`pointing_classifier("paper")`, the yardstick the suites report beside it) keeps the paper's
+tests with four changes, each chosen on the development population (the constants below):
+theta_t 20 deg instead of 15 (a relaxed arm seen with the body turned leans up to 18 deg in the
+image, so the paper's 15 deg reads it as pointing even from the true joints); the wrist must lie
+margin_px outside the theta_t cone (distance-aware: the angle a forearm needs grows as it gets
+shorter in the image, where keypoint noise moves its angle more); rho_t 0.75; a forearm whose
+elbow or wrist is far less visible than the other forearm's (occluded_ratio) points straight
+(MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
+length); and with both forearms raised the one reaching farther sideways counts (one_hand_by).
 
 Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
 and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
@@ -30,12 +41,29 @@ from hri.errors import InputError
 from hri.landmarks.types import BodyKeypoints, Keypoint
 from hri.pointing.geometry import forearm_angle_deg, pointing_line
 
-# The shipped rule (`SHIPPED_RULE`, PointingClassifier's defaults). PROVISIONAL, being chosen.
+# The shipped rule (`SHIPPED_RULE`, PointingClassifier's defaults), chosen on the development
+# population only (populations/development.toml): the pointing suite's Table-5 frames of seed 1
+# with --set per_group=full, groups 1-16 (6144 frames), and of seeds 1 and 2 spread (768), re-scored
+# on their stored keypoints. MediaPipe wrong hand samples (noisy ground truth in brackets), each
+# step added to the one before: the paper's rule 104 (141); theta_t 20: 73 (47); rho_t 0.75: 84 (21);
+# margin 5 px: 84 (8); occluded 0.4: 59 (8); one hand by reach: 45 (8).
+# theta_t: the true image angle of the mannequin's resting forearms reaches 18.4 deg (elbow flexed
+# 12-18 deg, body turned up to 20 deg), of its sideways pointing forearms 21.5 deg at least (1.22 m;
+# 35 deg from 2.44 m on); 18 / 22 deg: 49 / 45 wrong.
 SHIPPED_THETA_T_DEG = 20.0
-SHIPPED_RHO_T = 0.8
+# rho_t: 0.7 / 0.8 with the rest of the shipped rule: 46 (4) / 44 (35) wrong; 0.75 keeps the noisy
+# keypoints' resting forearms (3 px on a 45 px forearm at 4.88 m) off the straight gesture.
+SHIPPED_RHO_T = 0.75
+# One hand by reach: MediaPipe throws a hanging wrist sideways on a short forearm (a steep angle, a
+# short reach) beside the pointing arm; by theta_a 57 wrong.
 SHIPPED_ONE_HAND_BY = "reach"
-SHIPPED_OCCLUDED_RATIO = 0.0
-SHIPPED_MARGIN_PX = 0.0
+# occluded_ratio: MediaPipe's elbow / wrist visibility of a forearm held toward the camera is at
+# most 0.33 while it draws the forearm hanging and full length (rho 0.8-1.0); 0.3 / 0.5: 47 / 51.
+SHIPPED_OCCLUDED_RATIO = 0.4
+# margin_px: the wrist at least this far outside the theta_t cone (a larger angle on a shorter,
+# farther forearm: 6.4 deg more on a 45 px forearm at 4.88 m, 1.4 deg on 200 px at 1.22 m);
+# 3 / 7 px: 44 (14) / 44 (7) wrong.
+SHIPPED_MARGIN_PX = 5.0
 
 
 @dataclass

@@ -27,8 +27,11 @@ def parse_object_spec(spec: str) -> tuple[str, np.ndarray]:
 def point_command(
     rgb: Annotated[Path, typer.Option("--rgb", help="Colour image with one person.")],
     obj: Annotated[list[str], typer.Option("--object", help="NAME=x1,y1,...,x4,y4: an object's quadrilateral in pixels (repeatable).")] = [],  # noqa: B006
-    theta_t: Annotated[float, typer.Option(help="Forearm angle threshold theta_t (degrees).")] = 15.0,
-    rho_t: Annotated[float, typer.Option(help="Forearm length ratio threshold rho_t.")] = 0.8,
+    gesture: Annotated[str, typer.Option("--gesture", help=(
+        "Gesture rule (hri.pointing.RULES): the shipped one (default, hri.pointing.SHIPPED_RULE) or 'paper' "
+        "(theta_t 15 deg, rho_t 0.8)."))] = "",
+    theta_t: Annotated[float | None, typer.Option(help="Forearm angle threshold theta_t (degrees); default the rule's.")] = None,
+    rho_t: Annotated[float | None, typer.Option(help="Forearm length ratio threshold rho_t; default the rule's.")] = None,
     rule: Annotated[str, typer.Option(help=(
         "Pointed-object rule: 'paper' (Algorithm 3 on the elbow-wrist line) or 'nearest' (the object "
         "nearest in angle to the elbow-index-fingertip ray)."))] = "paper",
@@ -38,12 +41,18 @@ def point_command(
     """Pointing state, hand, direction and the object of interest (paper Section 3.5) via MediaPipe pose."""
     from hri.interfaces import BODY_LANDMARKERS, call_body_landmarker
     from hri.perception.template import read_rgb
-    from hri.pointing import PointingClassifier, nearest_object, object_angles, object_distances, object_of_interest
+    from hri.pointing import (RULES, SHIPPED_RULE, PointingClassifier, nearest_object, object_angles, object_distances,
+                              object_of_interest)
 
     if rule not in ("paper", "nearest"):
         raise InputError(f"--rule {rule!r}: choose 'paper' or 'nearest'")
+    gesture = gesture or SHIPPED_RULE
+    if gesture not in RULES:
+        raise InputError(f"--gesture {gesture!r}: choose one of {', '.join(RULES)}")
     quads = dict(parse_object_spec(s) for s in obj)
-    classifier = PointingClassifier(theta_t_deg=theta_t, rho_t=rho_t, line_end="wrist" if rule == "paper" else "index")
+    params = dict(RULES[gesture])
+    params.update({k: v for k, v in (("theta_t_deg", theta_t), ("rho_t", rho_t)) if v is not None})
+    classifier = PointingClassifier(**params, line_end="wrist" if rule == "paper" else "index")
     image = read_rgb(rgb, "--rgb")
     landmarker = BODY_LANDMARKERS.create(body_landmarker)
     try:

@@ -74,7 +74,10 @@ def test_a_correct_skeleton_is_untouched():
         r, r0 = clf.classify(b), off.classify(b)
         assert (r.pointing, r.hand, r.direction, r.kind) == (r0.pointing, r0.hand, r0.direction, r0.kind)
         assert r.pointing
-    assert clf.classify(cases[2]).hand == "right"  # the larger theta_a (108 deg), as without the rule
+    # both raised: the paper's choice is the larger theta_a (108 deg), the shipped one the farther
+    # sideways reach (100 px against 90)
+    assert PointingClassifier(one_hand_by="theta").classify(cases[2]).hand == "right"
+    assert clf.classify(cases[2]).hand == "left"
 
 
 def test_the_rule_needs_observed_shoulders_and_forearms():
