@@ -22,7 +22,7 @@ from hri.pointing.geometry import (
 from hri.pointing.target import nearest_object, object_angles, object_distances, object_of_interest
 
 __all__ = [
-    "RULES", "SHIPPED_RULE", "HandPointing", "PointingClassifier", "PointingResult", "forearm_angle_deg", "minimum_object_distance",
-    "nearest_object", "object_angles", "object_distances", "object_of_interest", "pointing_classifier", "pointing_line", "quad_segments",
-    "ray_angle_deg", "segment_parameters",
+    "RULES", "SHIPPED_RULE", "HandPointing", "PointingClassifier", "PointingResult", "forearm_angle_deg",
+    "minimum_object_distance", "nearest_object", "object_angles", "object_distances", "object_of_interest",
+    "pointing_classifier", "pointing_line", "quad_segments", "ray_angle_deg", "segment_parameters",
 ]

@@ -30,7 +30,8 @@ def point_command(
     gesture: Annotated[str, typer.Option("--gesture", help=(
         "Gesture rule (hri.pointing.RULES): the shipped one (default, hri.pointing.SHIPPED_RULE) or 'paper' "
         "(theta_t 15 deg, rho_t 0.8)."))] = "",
-    theta_t: Annotated[float | None, typer.Option(help="Forearm angle threshold theta_t (degrees); default the rule's.")] = None,
+    theta_t: Annotated[float | None, typer.Option(
+        help="Forearm angle threshold theta_t (degrees); default the rule's.")] = None,
     rho_t: Annotated[float | None, typer.Option(help="Forearm length ratio threshold rho_t; default the rule's.")] = None,
     rule: Annotated[str, typer.Option(help=(
         "Pointed-object rule: 'paper' (Algorithm 3 on the elbow-wrist line) or 'nearest' (the object "

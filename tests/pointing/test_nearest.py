@@ -9,7 +9,8 @@ import pytest
 from hri.errors import InputError
 from hri.landmarks import BodyKeypoints
 from hri.landmarks.pose import MEDIAPIPE_INDEX, MIRROR_INDEX, N_LANDMARKS, PoseLandmarks
-from hri.pointing import PointingClassifier, nearest_object, object_angles, object_of_interest, ray_angle_deg
+from hri.pointing import (PointingClassifier, nearest_object, object_angles, object_of_interest, pointing_classifier,
+                          ray_angle_deg)
 
 
 def square(cx, cy, half=5.0):
@@ -89,10 +90,11 @@ def test_a_hand_with_an_unobserved_wrist_never_points():
 
 
 def test_an_unobserved_forearm_gives_no_rho():
-    # left forearm 79 px, right 100 px: rho_left = 0.79 < 0.8 points straight while both are observed,
-    # not when the right wrist is outside the image (its length is not measured)
-    assert PointingClassifier().classify(_body({}, left_wrist=(200, 279))).kind == "straight"
-    r = PointingClassifier().classify(_body({"right_wrist": 0.0}, left_wrist=(200, 279)))
+    # left forearm 79 px, right 100 px: rho_left = 0.79 < 0.8 (the paper's rho_t) points straight while
+    # both are observed, not when the right wrist is outside the image (its length is not measured)
+    paper = pointing_classifier("paper")
+    assert paper.classify(_body({}, left_wrist=(200, 279))).kind == "straight"
+    r = paper.classify(_body({"right_wrist": 0.0}, left_wrist=(200, 279)))
     assert not r.pointing and r.hands["left"].rho is None and r.hands["right"].rho is None
     assert r.hands["left"].visible and not r.hands["right"].visible
 

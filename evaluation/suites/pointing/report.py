@@ -46,7 +46,7 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "outside never points (at 1.22 m the hanging wrists are below the image).",
         "",
         f"| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe `{shipped}` acc | prec | rec | "
-        "MediaPipe paper rule acc | detected | median joint err (px) | Keypoints `{shipped}` acc | prec | rec | "
+        f"MediaPipe paper rule acc | detected | median joint err (px) | Keypoints `{shipped}` acc | prec | rec | "
         "Keypoints paper rule acc |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -111,7 +111,10 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
 
 def _rule(params: dict) -> str:
     """A gesture rule's thresholds in words."""
-    text = f"theta_t = {params['theta_t_deg']:g} deg, rho_t = {params['rho_t']:g}, one hand by the larger "
+    text = f"theta_t = {params['theta_t_deg']:g} deg"
+    if params["margin_px"]:
+        text += f" with the wrist {params['margin_px']:g} px outside that cone"
+    text += f", rho_t = {params['rho_t']:g}, one hand by the larger "
     text += "theta_a" if params["one_hand_by"] == "theta" else "sideways reach"
     if params["occluded_ratio"]:
         text += f", straight also when a forearm is under {params['occluded_ratio']:g} times as visible as the other"

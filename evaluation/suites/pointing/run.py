@@ -60,7 +60,8 @@ def run_case(case: dict, ctx: Context) -> dict:
     from hri.pointing import nearest_object, object_angles, object_of_interest, pointing_classifier
 
     # the shipped gesture rule (the headline), the paper's beside it, the shipped one with the index line
-    clf, clf_paper, clf_index = pointing_classifier(), pointing_classifier("paper"), pointing_classifier(line_end="index")
+    clf, clf_paper = pointing_classifier(), pointing_classifier("paper")
+    clf_index = pointing_classifier(line_end="index")
     ooi = case["part"] == "ooi"
     world, person = case_world(case, ctx)
     distance = OOI_PERSON_M if ooi else case["distance_m"]
@@ -109,12 +110,17 @@ def run_case(case: dict, ctx: Context) -> dict:
     arm = (*BodyKeypoints.names(), "left_index_tip", "right_index_tip")
     row["true_px"] = {n: [float(v) for v in truth.points_px[n]] for n in arm}
     row["true_cam_m"] = {n: [float(v) for v in truth.points_cam[n]] for n in arm}
+    # the pointing forearm inside the image (the paper scored "reliable frames"; at 1.22 m a wide or
+    # short person's pointing wrist can leave the frame and MediaPipe then marks it not observed)
+    row["pointing_arm_in_view"] = (None if truth.pointing_hand is None else
+                                   all(truth.in_view[f"{truth.pointing_hand}_{j}"] for j in ("elbow", "wrist")))
     if ooi:
         quads = {name: t.corners_px for name, t in frame.objects.items()}
         row["target"] = case["target"]
         for src in results:
             wrist, index, pw = results[src], index_lines[src], paper[src]
-            row[f"{src}_ooi_paper"] = object_of_interest(pw.line, quads) if pw and pw.pointing else None  # the paper's throughout
+            # the paper's throughout: its gesture rule and Algorithm 3
+            row[f"{src}_ooi_paper"] = object_of_interest(pw.line, quads) if pw and pw.pointing else None
             row[f"{src}_ooi_index"] = object_of_interest(index.line, quads) if index and index.pointing else None
             row[f"{src}_ooi_angle_wrist"] = nearest_object(wrist.line, quads) if wrist and wrist.pointing else None
             row[f"{src}_ooi"] = nearest_object(index.line, quads) if index and index.pointing else None
