@@ -14,11 +14,9 @@ measured length, so neither hand gets rho_a.
 
 The shipped rule (`SHIPPED_RULE` "margin", `PointingClassifier()`; the paper's is
 `pointing_classifier("paper")`, the yardstick the suites report beside it) keeps the paper's
-tests with four changes, each chosen on the development population (the constants below):
-theta_t 20 deg instead of 15 (a relaxed arm seen with the body turned leans up to 18 deg in the
-image, so the paper's 15 deg reads it as pointing even from the true joints); the wrist must lie
-margin_px outside the theta_t cone (distance-aware: the angle a forearm needs grows as it gets
-shorter in the image, where keypoint noise moves its angle more); rho_t 0.75; a forearm whose
+thresholds with three changes, each chosen on the development population (the constants below):
+the wrist must lie margin_px outside the theta_t cone (distance-aware: the angle a forearm needs
+grows as it gets shorter in the image, where keypoint noise moves its angle more); a forearm whose
 elbow or wrist is far less visible than the other forearm's (occluded_ratio) points straight
 (MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
 length); and with both forearms raised the one reaching farther sideways counts (one_hand_by).
@@ -43,27 +41,26 @@ from hri.pointing.geometry import forearm_angle_deg, pointing_line
 
 # The shipped rule (`SHIPPED_RULE`, PointingClassifier's defaults), chosen on the development
 # population only (populations/development.toml): the pointing suite's Table-5 frames of seed 1
-# with --set per_group=full, groups 1-16 (6144 frames), and of seeds 1 and 2 spread (768), re-scored
-# on their stored keypoints. MediaPipe wrong hand samples (noisy ground truth in brackets), each
-# step added to the one before: the paper's rule 104 (141); theta_t 20: 73 (47); rho_t 0.75: 84 (21);
-# margin 5 px: 84 (8); occluded 0.4: 59 (8); one hand by reach: 45 (8).
-# theta_t: the true image angle of the mannequin's resting forearms reaches 18.4 deg (elbow flexed
-# 12-18 deg, body turned up to 20 deg), of its sideways pointing forearms 21.5 deg at least (1.22 m;
-# 35 deg from 2.44 m on); 18 / 22 deg: 49 / 45 wrong.
-SHIPPED_THETA_T_DEG = 20.0
-# rho_t: 0.7 / 0.8 with the rest of the shipped rule: 46 (4) / 44 (35) wrong; 0.75 keeps the noisy
-# keypoints' resting forearms (3 px on a 45 px forearm at 4.88 m) off the straight gesture.
-SHIPPED_RHO_T = 0.75
+# with --set per_group=full (21 groups, 8064 frames) and of seeds 1 and 2 spread (768), re-scored
+# on their stored keypoints, and the fusion suite (seed 1). MediaPipe wrong hand samples (noisy
+# ground truth in brackets): the paper's rule 210 (181), the shipped one 167 (129).
+# theta_t stays the paper's 15 deg: 20 deg gave Table 5 128 wrong, but the fusion suite's people
+# pointing at objects on a table in front of them lean their forearms only 20-25 deg in the image
+# (pointed object 1.0 -> 0.5, end to end 0.9375 -> 0.75); the relaxed arms of the Table-5
+# mannequin lean up to 18.4 deg (true joints), which the margin below partly absorbs.
+SHIPPED_THETA_T_DEG = 15.0
+SHIPPED_RHO_T = 0.8  # the paper's; 0.75 only helped with theta_t 20
 # One hand by reach: MediaPipe throws a hanging wrist sideways on a short forearm (a steep angle, a
-# short reach) beside the pointing arm; by theta_a 57 wrong.
+# short reach) beside the pointing arm. With the margin: 167 wrong; by reach without it 273.
 SHIPPED_ONE_HAND_BY = "reach"
 # occluded_ratio: MediaPipe's elbow / wrist visibility of a forearm held toward the camera is at
-# most 0.33 while it draws the forearm hanging and full length (rho 0.8-1.0); 0.3 / 0.5: 47 / 51.
+# most 0.33 while it draws the forearm hanging and full length (rho 0.8-1.0); 0.4 was best of
+# 0.3 / 0.4 / 0.5 (with theta_t 20: 47 / 45 / 51 wrong).
 SHIPPED_OCCLUDED_RATIO = 0.4
-# margin_px: the wrist at least this far outside the theta_t cone (a larger angle on a shorter,
-# farther forearm: 6.4 deg more on a 45 px forearm at 4.88 m, 1.4 deg on 200 px at 1.22 m);
-# 3 / 7 px: 44 (14) / 44 (7) wrong.
-SHIPPED_MARGIN_PX = 5.0
+# margin_px: the wrist at least this far outside the theta_t cone (distance-aware: 2.9 deg more on
+# a 60 px forearm at 3.66 m, 0.9 deg on 200 px at 1.22 m); the fusion suite's table pointing (20.3
+# deg on a 46 px forearm, 4.2 px outside the cone) keeps its gesture with 3 px, not with 5.
+SHIPPED_MARGIN_PX = 3.0
 
 
 @dataclass

@@ -8,7 +8,7 @@ import pytest
 
 from evaluation.suites.pointing import build_world
 from hri.landmarks.pose import PoseLandmarker
-from hri.pointing import PointingClassifier, object_of_interest
+from hri.pointing import PointingClassifier, object_of_interest, pointing_classifier
 
 
 @pytest.fixture(scope="module")
@@ -187,7 +187,10 @@ def test_mirror_check_recovers_an_arm_pointing_at_the_camera(landmarker):
     finally:
         unchecked.close()
     assert how0 == "full" and arm_confidence(first) < min(landmarker.mirror_check, arm_confidence(lm))
-    assert not PointingClassifier().classify(first.body()).pointing
+    assert not pointing_classifier("paper").classify(first.body()).pointing
+    # the shipped rule reads even the unchecked arm right: drawn hanging, but far less visible than the other
+    r0 = PointingClassifier().classify(first.body())
+    assert (r0.pointing, r0.hand, r0.kind) == (True, "left", "straight")
 
 
 def test_bad_mirror_check_is_refused():

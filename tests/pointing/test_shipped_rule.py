@@ -1,7 +1,8 @@
 """The shipped gesture rule (`hri.pointing.SHIPPED_RULE`) beside the paper's: a relaxed arm the
-paper's 15 deg reads as pointing, the forearm MediaPipe loses behind a hand held at the camera,
-the one-hand choice, and bad rule input."""
+paper's rule reads as pointing, the pixel margin, the forearm MediaPipe loses behind a hand held
+at the camera, the one-hand choice, and bad rule input."""
 
+import numpy as np
 import pytest
 
 from evaluation.suites.pointing import build_world
@@ -17,24 +18,34 @@ def test_the_default_classifier_is_the_shipped_rule_and_the_paper_rule_is_the_pa
     default = PointingClassifier()
     for key, value in RULES[SHIPPED_RULE].items():
         assert getattr(default, key) == value
-    assert (PAPER.theta_t_deg, PAPER.rho_t, PAPER.one_hand_by, PAPER.occluded_ratio) == (15.0, 0.8, "theta", 0.0)
-    assert SHIPPED.theta_t_deg > PAPER.theta_t_deg
+    assert (PAPER.theta_t_deg, PAPER.rho_t, PAPER.one_hand_by, PAPER.occluded_ratio, PAPER.margin_px) == \
+        (15.0, 0.8, "theta", 0.0, 0.0)
+    assert SHIPPED.margin_px > 0
 
 
-def test_a_relaxed_arm_seen_with_the_body_turned_is_not_pointing():
-    # the mannequin's resting arms (elbow flexed 12-18 deg, body turned 20 deg): the left forearm's
-    # image angle is 17.9 deg from the true joints, over the paper's 15 deg
+def test_a_relaxed_arm_just_over_theta_t_on_a_short_forearm_is_not_pointing():
+    # the mannequin's resting arms at 4.88 m (elbow flexed, body turned 20 deg): the left forearm
+    # leans over the paper's 15 deg in the image from the true joints, its wrist < margin_px outside
     world, person = build_world(False)
     try:
-        person.place(3.66, yaw_deg=-20.0)
+        person.place(4.88, yaw_deg=-20.0)
         person.set_arm_preset("not_pointing", jitter_deg=12.0, seed=25)
         frame = world.render(seed=0, noise=False)
         keypoints = BodyKeypoints.from_dict(person.truth(frame).points_px)
     finally:
         world.close()
     paper = PAPER.classify(keypoints)
-    assert paper.pointing and paper.hand == "left" and 15.0 < paper.hands["left"].theta_deg < SHIPPED.theta_t_deg
+    assert paper.pointing and paper.hand == "left" and paper.hands["left"].theta_deg > 15.0
     assert not SHIPPED.classify(keypoints).pointing
+
+
+def test_the_margin_is_in_pixels_at_the_wrist():
+    # 20 deg forearms: 5 deg outside the cone, 100 px long -> 8.7 px outside (points); 30 px -> 2.6 px (does not)
+    s, c = np.sin(np.radians(20.0)), np.cos(np.radians(20.0))
+    long_arm = body(right_wrist=(100 - 100 * s, 200 + 100 * c))
+    short_arm = body(right_wrist=(100 - 30 * s, 200 + 30 * c), left_wrist=(200, 230))
+    assert SHIPPED.classify(long_arm).hand == "right"
+    assert PAPER.classify(short_arm).hand == "right" and not SHIPPED.classify(short_arm).hands["right"].pointing
 
 
 def test_a_forearm_far_less_visible_than_the_other_points_straight():
@@ -62,6 +73,8 @@ def test_one_hand_by_reach_keeps_the_forearm_reaching_farther_sideways():
     (lambda: PointingClassifier(one_hand_by="longest"), "one_hand_by"),
     (lambda: PointingClassifier(occluded_ratio=1.0), "occluded_ratio"),
     (lambda: PointingClassifier(occluded_ratio=-0.1), "occluded_ratio"),
+    (lambda: PointingClassifier(margin_px=float("nan")), "margin_px"),
+    (lambda: PointingClassifier(margin_px=-1.0), "margin_px"),
 ])
 def test_bad_rule_input_raises_input_error(call, match):
     with pytest.raises(InputError, match=match):
