@@ -1,6 +1,6 @@
 """Pointing state, hand, direction and line from body keypoints (Section 3.5, Eq. 10 and 12).
 
-Rules (the paper's): a forearm whose theta_a (Eq. 10, elbow->wrist against the image's down
+The paper's rules: a forearm whose theta_a (Eq. 10, elbow->wrist against the image's down
 direction) exceeds theta_t points, outward or across (left/right of the body from the wrist's
 side of the elbow, measured along the shoulder line). When neither forearm does, a forearm much
 shorter in the image than the other (rho_a = |forearm| / |other forearm| < rho_t) points
@@ -11,6 +11,15 @@ A keypoint with visibility 0 is not observed (the pose adapter gives 0 to a join
 image, whose position is the model's extrapolation) and is treated as missing whatever
 min_visibility: a hand whose elbow or wrist is not observed never points, and its forearm has no
 measured length, so neither hand gets rho_a.
+
+The shipped rule (`SHIPPED_RULE` "margin", `PointingClassifier()`; the paper's is
+`pointing_classifier("paper")`, the yardstick the suites report beside it) keeps the paper's
+thresholds with three changes, each chosen on the development population (the constants below):
+the wrist must lie margin_px outside the theta_t cone (distance-aware: the angle a forearm needs
+grows as it gets shorter in the image, where keypoint noise moves its angle more); a forearm whose
+elbow or wrist is far less visible than the other forearm's (occluded_ratio) points straight
+(MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
+length); and with both forearms raised the one reaching farther sideways counts (one_hand_by).
 
 Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
 and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
@@ -29,6 +38,29 @@ import numpy as np
 from hri.errors import InputError
 from hri.landmarks.types import BodyKeypoints, Keypoint
 from hri.pointing.geometry import forearm_angle_deg, pointing_line
+
+# The shipped rule (`SHIPPED_RULE`, PointingClassifier's defaults), chosen on the development
+# population only (populations/development.toml): the pointing suite's Table-5 frames of seed 1
+# with --set per_group=full (21 groups, 8064 frames) and of seeds 1 and 2 spread (768), re-scored
+# on their stored keypoints, and the fusion suite (seed 1). MediaPipe wrong hand samples (noisy
+# ground truth in brackets): the paper's rule 210 (181), the shipped one 167 (129).
+# theta_t stays the paper's 15 deg: 20 deg gave Table 5 128 wrong, but the fusion suite's people
+# pointing at objects on a table in front of them lean their forearms only 20-25 deg in the image
+# (pointed object 1.0 -> 0.5, end to end 0.9375 -> 0.75); the relaxed arms of the Table-5
+# mannequin lean up to 18.4 deg (true joints), which the margin below partly absorbs.
+SHIPPED_THETA_T_DEG = 15.0
+SHIPPED_RHO_T = 0.8  # the paper's; 0.75 only helped with theta_t 20
+# One hand by reach: MediaPipe throws a hanging wrist sideways on a short forearm (a steep angle, a
+# short reach) beside the pointing arm. With the margin: 167 wrong; by reach without it 273.
+SHIPPED_ONE_HAND_BY = "reach"
+# occluded_ratio: MediaPipe's elbow / wrist visibility of a forearm held toward the camera is at
+# most 0.33 while it draws the forearm hanging and full length (rho 0.8-1.0); 0.4 was best of
+# 0.3 / 0.4 / 0.5 (with theta_t 20: 47 / 45 / 51 wrong).
+SHIPPED_OCCLUDED_RATIO = 0.4
+# margin_px: the wrist at least this far outside the theta_t cone (distance-aware: 2.9 deg more on
+# a 60 px forearm at 3.66 m, 0.9 deg on 200 px at 1.22 m); the fusion suite's table pointing (20.3
+# deg on a 46 px forearm, 4.2 px outside the cone) keeps its gesture with 3 px, not with 5.
+SHIPPED_MARGIN_PX = 3.0
 
 
 @dataclass
@@ -66,21 +98,27 @@ class PointingResult:
 
 
 class PointingClassifier:
-    """theta_t_deg: angle threshold (paper: 15); rho_t: forearm ratio threshold (paper: 0.8);
+    """theta_t_deg: angle threshold; rho_t: forearm ratio threshold; the defaults are the shipped
+    rule's (`SHIPPED_RULE`), `pointing_classifier("paper")` gives the paper's (15 deg, 0.8);
     min_visibility: keypoints below this visibility are treated as missing (0 = use every observed
     keypoint, as the paper did; MediaPipe's visibilities are unreliable on crossed arms);
     one_hand: the paper's assumption that one hand points at a time — when both forearms pass
-    theta_t only the larger theta_a counts;
+    theta_t only one counts, by one_hand_by: "theta" (the larger theta_a) or "reach" (the wrist
+    farther sideways from its elbow along the shoulder line, |wrist - elbow| sin theta_a for a
+    person facing the camera);
+    occluded_ratio: a hand not raised whose forearm (its less visible of elbow and wrist) is less
+    than occluded_ratio times as visible as the other forearm points straight (0 = off, the paper);
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
     fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
     foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
     duplicate_tol (shoulder widths, 0 = off) and duplicate_slack (forearm lengths): the duplicated
-    forearm rule (module docstring). Defaults chosen on the pointing suite's seeds 3-5, not on the
-    reported seeds 0-2."""
+    forearm rule (module docstring), chosen on the pointing suite's seeds 3-5."""
 
-    def __init__(self, theta_t_deg: float = 15.0, rho_t: float = 0.8, min_visibility: float = 0.0,
-                 one_hand: bool = True, line_end: str = "wrist", duplicate_tol: float = 0.35,
-                 duplicate_slack: float = 0.2):
+    def __init__(self, theta_t_deg: float = SHIPPED_THETA_T_DEG, rho_t: float = SHIPPED_RHO_T,
+                 min_visibility: float = 0.0, one_hand: bool = True, line_end: str = "wrist",
+                 duplicate_tol: float = 0.35, duplicate_slack: float = 0.2,
+                 one_hand_by: str = SHIPPED_ONE_HAND_BY, occluded_ratio: float = SHIPPED_OCCLUDED_RATIO,
+                 margin_px: float = SHIPPED_MARGIN_PX):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -88,11 +126,18 @@ class PointingClassifier:
         self.theta_t_deg, self.rho_t, self.min_visibility = theta_t_deg, rho_t, min_visibility
         if line_end not in ("wrist", "index"):
             raise InputError(f"PointingClassifier: line_end={line_end!r} must be 'wrist' or 'index'")
+        if one_hand_by not in ("theta", "reach"):
+            raise InputError(f"PointingClassifier: one_hand_by={one_hand_by!r} must be 'theta' or 'reach'")
+        if not 0.0 <= occluded_ratio < 1.0:
+            raise InputError(f"PointingClassifier: occluded_ratio={occluded_ratio} must be in [0, 1)")
         if duplicate_tol < 0 or duplicate_slack < 0:
             raise InputError(f"PointingClassifier: duplicate_tol={duplicate_tol} and duplicate_slack={duplicate_slack} "
                              "must be >= 0")
-        self.one_hand, self.line_end = one_hand, line_end
-        self.duplicate_tol, self.duplicate_slack = duplicate_tol, duplicate_slack
+        self.one_hand, self.line_end, self.one_hand_by = one_hand, line_end, one_hand_by
+        if not (np.isfinite(margin_px) and margin_px >= 0.0):
+            raise InputError(f"PointingClassifier: margin_px={margin_px} must be a finite number >= 0")
+        self.duplicate_tol, self.duplicate_slack, self.occluded_ratio = duplicate_tol, duplicate_slack, occluded_ratio
+        self.margin_px = float(margin_px)
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -102,19 +147,25 @@ class PointingClassifier:
         forearms mean a gesture only while no arm is raised sideways (the paper's Fig. 10b-c).
         """
         lat = _lateral_axis(body, self.min_visibility)
+        other = {"left": "right", "right": "left"}
         arms = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
         ok = {h: _observed(e, self.min_visibility) and _observed(w, self.min_visibility) for h, (e, w) in arms.items()}
         length = {h: float(np.linalg.norm(w.xy - e.xy)) if ok[h] else 0.0 for h, (e, w) in arms.items()}
         theta = {h: forearm_angle_deg(e.xy, w.xy) if ok[h] else float("nan") for h, (e, w) in arms.items()}
         rho = {h: length[h] / length[o] if ok[h] and ok[o] and length[o] > 0 else None
                for h, o in (("left", "right"), ("right", "left"))}
-        raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg) for h in arms}
+        # outside the theta_t cone about the image's down direction, by more than margin_px at the wrist
+        raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg and length[h] * np.sin(
+            np.radians(min(theta[h] - self.theta_t_deg, 90.0))) > self.margin_px) for h in arms}
         if all(raised.values()) and self.duplicate_tol > 0:
             dup = self.duplicated_forearm(body)
             if dup is not None:
                 raised[dup] = False
         if self.one_hand and all(raised.values()):
-            raised[min(raised, key=lambda h: theta[h])] = False
+            reach = {h: abs(float((arms[h][1].xy - arms[h][0].xy) @ lat)) for h in arms}
+            key = theta if self.one_hand_by == "theta" else reach
+            raised[min(raised, key=lambda h: key[h])] = False
+        vis = {h: min(e.visibility, w.visibility) for h, (e, w) in arms.items()}
         out = {}
         for hand in ("left", "right"):
             th = None if np.isnan(theta[hand]) else theta[hand]
@@ -123,7 +174,8 @@ class PointingClassifier:
                 direction = "left" if float((wrist.xy - elbow.xy) @ lat) > 0 else "right"
                 kind = "outward" if direction == hand else "across"
                 out[hand] = HandPointing(hand, True, True, th, rho[hand], direction, kind)
-            elif not any(raised.values()) and rho[hand] is not None and rho[hand] < self.rho_t:
+            elif not any(raised.values()) and rho[hand] is not None and (
+                    rho[hand] < self.rho_t or vis[hand] < self.occluded_ratio * vis[other[hand]]):
                 out[hand] = HandPointing(hand, True, True, th, rho[hand], "straight", "straight")
             else:
                 out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
@@ -203,3 +255,23 @@ def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> 
     if nu == 0.0 or nv == 0.0:
         return 0.0
     return float(np.degrees(np.arccos(np.clip(float(u @ v) / (nu * nv), -1.0, 1.0))))
+
+
+# The rules by name: the paper's (Section 3.5.1, the yardstick) and the shipped one.
+RULES: dict[str, dict] = {
+    "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0),
+    "margin": dict(theta_t_deg=SHIPPED_THETA_T_DEG, rho_t=SHIPPED_RHO_T, one_hand_by=SHIPPED_ONE_HAND_BY,
+                   occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX),
+}
+SHIPPED_RULE = "margin"
+
+
+def pointing_classifier(rule: str = SHIPPED_RULE, **kwargs) -> PointingClassifier:
+    """The PointingClassifier of a named rule (`RULES`: "paper" or the shipped "margin"); kwargs
+    set its other parameters (min_visibility, line_end, ...)."""
+    if rule not in RULES:
+        raise InputError(f"pointing_classifier: rule={rule!r}; choose one of {', '.join(RULES)}")
+    clash = sorted(set(kwargs) & set(RULES[rule]))
+    if clash:
+        raise InputError(f"pointing_classifier: {', '.join(clash)} is fixed by rule {rule!r}")
+    return PointingClassifier(**RULES[rule], **kwargs)
