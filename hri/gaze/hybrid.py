@@ -1,12 +1,15 @@
-"""The shipped eyes: the mean of the image-refined and the learned iris centres and eye corners.
+"""The shipped eyes: per eye, the mean of the image-refined and the learned iris centre and eye
+corners, or the learned ones alone where the refinement has failed.
 
 `hri.gaze.refine_eyes` (hand-set pixel classes) places the pupils finely where its classes hold
-(0.3-1.0 px in the easy development groups) but fails by 10-25 px on dark skin, dim, side and back
-light and glasses; `hri.gaze.learned_eyes` (a small CNN on rendered eyes) is coarser (1.5-1.9 px)
-but never fails that badly in the simulation, and fails on the real photographs (corners and
-pupils off on Grace Hopper, 31.4 deg from the camera, the astronaut 14.6). Their mean halves either
-one's failure. `shipped_eyes(face, rgb)` is the function the framework calls; `blend_eyes` blends
-two already computed refinements. Works on any RGB image.
+(0.3-1.0 px in the easy development groups) but fails by 10-35 px on dark skin in side light (the
+eye in shadow), dim and back light and glasses; `hri.gaze.learned_eyes` (a small CNN on rendered
+eyes) is coarser (1.5-1.9 px) but never fails that badly in the simulation. Their mean halves
+either one's error; where the refined pupil lies further than FALLBACK_WIDTHS eye widths from the
+learned one the refinement is taken to have failed and that eye is the learned one's (an eye the
+refinement leaves to MediaPipe, its iris under `hri.gaze.iris.MIN_IRIS_RADIUS_PX`, is always the
+mean). `shipped_eyes(face, rgb)` is the function the framework calls; `blend_eyes` blends two
+already computed refinements. Works on any RGB image.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import numpy as np
 from hri.errors import InputError
 from hri.gaze.corners import EYES
 from hri.gaze.eye_net import learned_eyes
+from hri.gaze.iris import MIN_IRIS_RADIUS_PX, iris_radii_px
 from hri.gaze.opening import refine_eyes
 from hri.landmarks.face import FaceLandmarks
 
@@ -30,24 +34,45 @@ from hri.landmarks.face import FaceLandmarks
 # 0.75: 4.20 / 4.59, 13.4, 1.00 and 5.00 / 4.34, 17.7, 0.97; 0.25 / 0.25: 3.76 / 4.82, 26.5, 0.90
 # and 6.03 / 5.33, 18.7, 0.90 (grid 0.25-0.75 in both; none better on both seeds in every figure).
 LEARNED_WEIGHT = 0.5
+# An eye whose refined pupil lies further than this many eye widths (its learned corners' distance)
+# from the learned pupil is the learned one's (iris centre and corners): the refinement has lost
+# the pupil (on the development population, seed 1, the refined pupil of skin_VI_side's shadowed
+# eye is a median 0.57 eye widths off, the learned 0.12; in the easy groups both 0.01-0.03).
+# Chosen on the development population, validation seeds 1 and 2 (gaze suite, headline band, the
+# MediaPipe faces and both refinements stored once, scored with the shipped estimator), with the
+# eye_net.pt of this commit (`hri.gaze.eye_net`); see `hri.gaze.shipped` for the figures.
+FALLBACK_WIDTHS = 0.1
 _EYE_POINTS = [k for eye in EYES for k in eye]  # the rows blended: each eye's two corners and iris centre
 
 
-def blend_eyes(refined: FaceLandmarks, learned: FaceLandmarks, weight: float = LEARNED_WEIGHT) -> FaceLandmarks:
-    """`refined` with its iris centres and eye corners moved `weight` of the way to `learned`'s
-    (the same face's `refine_eyes` and `learned_eyes`); every other landmark is `refined`'s."""
+def blend_eyes(refined: FaceLandmarks, learned: FaceLandmarks, weight: float = LEARNED_WEIGHT,
+               fallback: float | None = FALLBACK_WIDTHS, mesh: FaceLandmarks | None = None) -> FaceLandmarks:
+    """`refined` with each eye's iris centre and corners moved `weight` of the way to `learned`'s
+    (the same face's `refine_eyes` and `learned_eyes`), or all the way where the two pupils lie
+    more than `fallback` eye widths apart (None: never). mesh: the face mesh landmarks both came
+    from; an eye whose MediaPipe iris radius is under MIN_IRIS_RADIUS_PX there (the refinement
+    left its pupil alone) is never moved all the way. Every other landmark is `refined`'s."""
     a, b = np.asarray(refined.points_px, dtype=np.float64), np.asarray(learned.points_px, dtype=np.float64)
     if a.shape != b.shape or tuple(refined.image_size) != tuple(learned.image_size):
         raise InputError(f"blend_eyes: the two refinements differ ({a.shape} on {refined.image_size} vs "
                          f"{b.shape} on {learned.image_size}); give the same face's refine_eyes and learned_eyes")
     if not 0.0 <= weight <= 1.0:
         raise InputError(f"blend_eyes: weight must lie in [0, 1], got {weight}")
+    if fallback is not None and not fallback > 0.0:
+        raise InputError(f"blend_eyes: fallback must be a positive number of eye widths or None, got {fallback}")
+    refined_ran = np.ones(2, bool) if mesh is None else iris_radii_px(mesh) >= MIN_IRIS_RADIUS_PX
     pts = a.copy()
-    pts[_EYE_POINTS, :2] = (1.0 - weight) * a[_EYE_POINTS, :2] + weight * b[_EYE_POINTS, :2]
+    for (c0, c1, iris), ran in zip(EYES, refined_ran):
+        rows = [c0, c1, iris]
+        w = weight
+        if fallback is not None and ran:
+            width = np.linalg.norm(b[c0, :2] - b[c1, :2])
+            w = 1.0 if np.linalg.norm(a[iris, :2] - b[iris, :2]) > fallback * width else weight
+        pts[rows, :2] = (1.0 - w) * a[rows, :2] + w * b[rows, :2]
     return dataclasses.replace(refined, points_px=pts)
 
 
 def shipped_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     """`face` (face mesh landmarks of `rgb`, (H, W, 3) uint8) with the shipped method's iris
     centres and eye corners: `blend_eyes` of `refine_eyes` and `learned_eyes`."""
-    return blend_eyes(refine_eyes(face, rgb), learned_eyes(face, rgb))
+    return blend_eyes(refine_eyes(face, rgb), learned_eyes(face, rgb), mesh=face)

@@ -145,6 +145,13 @@ def eye_references(face: FaceLandmarks, rgb: np.ndarray) -> tuple[EyeReference, 
                  for c in (LEFT_EYE_CONTOUR, RIGHT_EYE_CONTOUR))
 
 
+def iris_radii_px(face: FaceLandmarks) -> np.ndarray:
+    """(2,) MediaPipe's iris radius (px) of the (person's left, right) eye: the mean distance of each
+    iris's four ring landmarks from its centre landmark."""
+    pts = np.asarray(face.points_px, dtype=np.float64)[:, :2]
+    return np.array([np.linalg.norm(pts[c + 1 : c + 5] - pts[c], axis=1).mean() for c in (LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER)])
+
+
 def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_SCALE,
                 refs: tuple[EyeReference, EyeReference] | None = None) -> FaceLandmarks:
     """A copy of `face` whose two iris centres (landmarks 468 and 473) sit on the pupil of each eye
@@ -159,8 +166,8 @@ def refine_iris(face: FaceLandmarks, rgb: np.ndarray, disc_scale: float = DISC_S
     gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
     pts = np.array(face.points_px, dtype=np.float64)
     refs = eye_references(face, rgb) if refs is None else refs
-    for (centre, contour), ref in zip(((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)), refs):
-        radius = np.linalg.norm(pts[centre + 1 : centre + 5, :2] - pts[centre, :2], axis=1).mean()
+    radii = iris_radii_px(face)
+    for (centre, contour), ref, radius in zip(((LEFT_IRIS_CENTER, LEFT_EYE_CONTOUR), (RIGHT_IRIS_CENTER, RIGHT_EYE_CONTOUR)), refs, radii):
         if radius < MIN_IRIS_RADIUS_PX:
             continue
         lids = pts[list(contour), :2]

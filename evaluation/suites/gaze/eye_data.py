@@ -25,6 +25,13 @@ POPULATION = Path(__file__).resolve().parents[3] / "populations" / "development.
 PATCH_MARGIN = 1.5  # the stored patch is this many times the crop (room for the shift / scale / turn)
 # Training: chosen on the development data only (a held-out seed, `--holdout`), within the session's CPU budget.
 EPOCHS, BATCH, LR = 10, 64, 2e-3
+# Re-lighting and occlusion the development renders lack (`augment`): gamma up to GAMMA_MAX
+# (dim light), a linear shading across the crop (side light) on SHADE_P of the crops, down to
+# 1 - SHADE_DEPTH; glasses rims RIM_PX crop pixels thick across the upper lid / brow and the lower
+# lid (RIM_BANDS, eye widths from the eye's centre line) on RIM_P of the crops.
+GAMMA_MAX = 2.2
+SHADE_P, SHADE_DEPTH = 0.5, 0.8
+RIM_BANDS, RIM_P, RIM_PX = ((-0.6, -0.2), (0.3, 0.65)), (0.35, 0.25), (1, 7)
 
 
 def _patch_geometry():
@@ -100,8 +107,9 @@ def load(data: Path, seeds: list[int] | None = None) -> tuple[np.ndarray, np.nda
 def augment(patch: np.ndarray, pts: np.ndarray, rng: np.random.Generator, train: bool = True):
     """(crop uint8 (h, w, 3), (3, 2) truth in crop pixels): the net's crop cut from a stored patch,
     with train=True randomly shifted (+-0.25 x, +-0.2 y eye widths: a mesh that far off), scaled
-    (0.8-1.25), turned (+-8 deg) and re-lit (brightness 0.3-1.4, gamma 0.6-1.7, channel gain
-    0.8-1.2, noise 0-6 levels, blur), so the net meets more than the development colours."""
+    (0.8-1.25), turned (+-8 deg), re-lit (brightness 0.3-1.4, gamma 0.6-GAMMA_MAX, channel gain
+    0.8-1.2, a shading gradient, noise 0-6 levels, blur) and given glasses rims (`_draw_rim`), so
+    the net meets more than the development colours and frames."""
     from hri.gaze.eye_net import CROP_SIZE
 
     ph, pw = patch.shape[:2]
@@ -115,13 +123,50 @@ def augment(patch: np.ndarray, pts: np.ndarray, rng: np.random.Generator, train:
     A = np.hstack([R, (np.array(CROP_SIZE) / 2.0 + (dx, dy) - R @ (pw / 2.0, ph / 2.0))[:, None]])
     crop = cv2.warpAffine(patch, A, CROP_SIZE, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     if train:
-        x = (crop.astype(np.float32) / 255.0) ** rng.uniform(0.6, 1.7)
+        x = (crop.astype(np.float32) / 255.0) ** rng.uniform(0.6, GAMMA_MAX)
         x = x * rng.uniform(0.3, 1.4) * rng.uniform(0.8, 1.2, size=3) * 255.0
+        if rng.random() < SHADE_P:
+            x = x * _shading(rng)[..., None]
+        for band, p in zip(RIM_BANDS, RIM_P):
+            if rng.random() < p:
+                _draw_rim(x, band, rng)
         if rng.random() < 0.3:
             x = cv2.GaussianBlur(x, (0, 0), rng.uniform(0.3, 1.2))
         x = x + rng.normal(0.0, rng.uniform(0.0, 6.0), size=x.shape)
         crop = np.clip(np.round(x), 0, 255).astype(np.uint8)
     return crop, pts @ A[:, :2].T + A[:, 2]
+
+
+def _shading(rng: np.random.Generator) -> np.ndarray:
+    """(h, w) light falling off linearly across the crop in a random direction: 1 on the lit
+    side, down to 1 - up to SHADE_DEPTH on the other (side light, a nose's shadow)."""
+    from hri.gaze.eye_net import CROP_SIZE
+
+    w, h = CROP_SIZE
+    a = rng.uniform(0.0, 2.0 * np.pi)
+    y, x = np.mgrid[0:h, 0:w].astype(np.float32)
+    t = (x - w / 2.0) * np.cos(a) + (y - h / 2.0) * np.sin(a)
+    t = (t - t.min()) / max(float(np.ptp(t)), 1e-6)
+    return (1.0 - rng.uniform(0.0, SHADE_DEPTH) * t).astype(np.float32)
+
+
+def _draw_rim(x: np.ndarray, band: tuple[float, float], rng: np.random.Generator) -> None:
+    """Draw one glasses rim on the float crop `x` (h, w, 3) in place: a gently curved band across
+    the crop, its middle `band` (eye widths from the eye's centre line, + down), RIM_PX thick,
+    of a random colour (dark frames to gold), sometimes with a highlight along it."""
+    from hri.gaze.eye_net import CROP_SIZE, SPAN
+
+    w, h = CROP_SIZE
+    eye_w = w / SPAN
+    xs = np.arange(-4, w + 5, 2.0)
+    y0 = h / 2.0 + rng.uniform(*band) * eye_w
+    ys = y0 + rng.uniform(-0.15, 0.15) * (xs - w / 2.0) + rng.uniform(-0.006, 0.006) * (xs - w / 2.0) ** 2
+    pts = np.round(np.stack([xs, ys], axis=1) * 4).astype(np.int32)  # 2 fractional bits
+    colour = tuple(float(c) for c in rng.uniform(0.03, 0.9) * rng.uniform(0.6, 1.0, size=3) * 255.0)
+    thick = int(rng.integers(RIM_PX[0], RIM_PX[1] + 1))
+    cv2.polylines(x, [pts], False, colour, thick, cv2.LINE_AA, shift=2)
+    if rng.random() < 0.3:
+        cv2.polylines(x, [pts - (0, 4 * thick // 3)], False, (255.0, 255.0, 255.0), 1, cv2.LINE_AA, shift=2)
 
 
 def _batch(patches, truth, idx, rng, train):

@@ -54,7 +54,7 @@ def read_photo(rgb: np.ndarray, find_faces, facing) -> dict:
     row["facing"] = bool(facing.predict(np.stack([face.mesh] * facing.n_frames))[0])
     K = photo_intrinsics(rgb.shape[1], rgb.shape[0])
     refined, learned = refine_eyes(face, rgb), learned_eyes(face, rgb)
-    for pre, eyes in (("", blend_eyes(refined, learned)), ("refined_", refined), ("learned_", learned)):
+    for pre, eyes in (("", blend_eyes(refined, learned, mesh=face)), ("refined_", refined), ("learned_", learned)):
         g = shipped_estimator(K).estimate(eyes)
         row[pre + "camera_angle_deg"] = camera_angle_deg(g.origin_cam, g.direction_cam)
         row[pre + "mutual_gaze"] = bool(looks_at_camera(g.origin_cam, g.direction_cam))

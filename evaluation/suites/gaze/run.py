@@ -230,7 +230,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     _one_thread(ctx)
     calib_refined = None if calib is None else refine_eyes(calib, frame.rgb)
     calib_learned = None if calib is None else learned_eyes(calib, frame.rgb)
-    calib_hybrid = None if calib is None else blend_eyes(calib_refined, calib_learned)
+    calib_hybrid = None if calib is None else blend_eyes(calib_refined, calib_learned, mesh=calib)
     calib_px = _true_eyes(person, frame, height)
     faces, refined, learned, hybrid, truths, true_px = [], [], [], [], [], []
     for frame, truth in motion.play({"user": look_script(case, head, cam, target)}, N_FRAMES, case["seed"] + 1):
@@ -239,7 +239,7 @@ def run_case(case: dict, ctx: Context) -> dict:
             faces.append(face)
             refined.append(refine_eyes(face, frame.rgb))
             learned.append(learned_eyes(face, frame.rgb))
-            hybrid.append(blend_eyes(refined[-1], learned[-1]))
+            hybrid.append(blend_eyes(refined[-1], learned[-1], mesh=face))
             true_px.append(_true_eyes(person, frame, height))
         truths.append(truth["user"])
     t = truths[-1]
