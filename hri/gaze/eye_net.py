@@ -11,16 +11,20 @@ replaced). Works on any RGB image; nothing here knows about the simulation.
 
 The shipped weights (WEIGHTS, 72k parameters) were made by
 `PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data make --seeds 100-103 --out /tmp/eyenet/data`
-then `... eye_data train --data /tmp/eyenet/data --seeds 100-102 --out hri/gaze/eye_net.pt` (10 epochs,
-batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 9 min on the shared CPU):
-rendered gaze-suite frames of the development population (populations/development.toml) at seeds
-100-102, 6882 eyes (every eye of every frame whose face MediaPipe found) with the true pupil and
-corner pixels, augmented (brightness, gamma, colour gain, noise, blur, shift, scale, turn). On
-the held-out seed 103 (2294 eyes, un-augmented crops) the median error is 0.86 crop px for the
-pupil (90th percentile 2.36) and 0.76 for the corners (2.14); a crop pixel is 1.3 image pixels
-at 1 m. Worst group there: skin_VI_side, pupil 3.4, corners 1.6 crop px. A second pass on a crop
-re-centred on the predicted corners gained 0.02 crop px (not used). Cost: 3.2 ms CPU per face (two
-eyes, one thread).
+then `... eye_data train --data /tmp/eyenet/data --seeds 100-102 --holdout 103 --out hri/gaze/eye_net.pt`
+(10 epochs, batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 15 min on the
+shared CPU): rendered gaze-suite frames of the development population
+(populations/development.toml) at seeds 100-102, 6882 eyes (every eye of every frame whose face
+MediaPipe found) with the true pupil and corner pixels, augmented (brightness, gamma, colour gain,
+side-light shading, glasses rims across the brow and the lower lid, noise, blur, shift, scale,
+turn: `evaluation.suites.gaze.eye_data.augment`). On the held-out seed 103 (2294 eyes,
+un-augmented crops) the median error is 1.11 crop px for the pupil (90th percentile 2.76) and 0.88
+for the corners (2.71); a crop pixel is 1.3 image pixels at 1 m. The weights before the shading
+and the rims did better there (0.86 / 2.36 and 0.76 / 2.14) but put the corners of the Grace
+Hopper photograph (`evaluation.suites.gaze.photos`) on her dark cat-eye rims, 31.4 deg off the
+camera; these read her 6.5 deg off it (the astronaut 17.1 against 14.6; her irises are too small
+for the refinement, `hri.gaze.hybrid` keeps the mean there). Cost: 3.2 ms CPU per face (two eyes,
+one thread).
 """
 
 from __future__ import annotations

@@ -33,6 +33,7 @@ from hri.landmarks.face import FaceLandmarks
 # 4.81 / 4.58, 15.0, 0.88 (the gazed object no better than the refined eyes' 0.88 / 0.85); 0.75 /
 # 0.75: 4.20 / 4.59, 13.4, 1.00 and 5.00 / 4.34, 17.7, 0.97; 0.25 / 0.25: 3.76 / 4.82, 26.5, 0.90
 # and 6.03 / 5.33, 18.7, 0.90 (grid 0.25-0.75 in both; none better on both seeds in every figure).
+# Those figures are of the earlier eye_net.pt, before FALLBACK_WIDTHS; not re-chosen since.
 LEARNED_WEIGHT = 0.5
 # An eye whose refined pupil lies further than this many eye widths (its learned corners' distance)
 # from the learned pupil is the learned one's (iris centre and corners): the refinement has lost
@@ -40,9 +41,11 @@ LEARNED_WEIGHT = 0.5
 # eye is a median 0.57 eye widths off, the learned 0.12; in the easy groups both 0.01-0.03).
 # Chosen on the development population, validation seeds 1 and 2 (gaze suite, headline band, the
 # MediaPipe faces and both refinements stored once, scored with the shipped estimator), with the
-# eye_net.pt of this commit (`hri.gaze.eye_net`); see `hri.gaze.shipped` for the figures.
+# eye_net.pt of this commit (`hri.gaze.eye_net`): seeds 1 / 2, calibrated median, worst group: 4.07 / 5.14
+# deg, 15.2 / 20.6 at 0.1; scored without the small-iris rule: 4.09 / 5.03, 15.2 / 20.6 at 0.1, 4.25 / 5.27,
+# 17.7 / 19.4 at 0.15, 4.48 / 5.51, 18.7 / 19.9 at 0.25; without the fallback 4.57 / 5.80,
+# 25.9 / 19.9 (more in `hri.gaze.shipped`).
 FALLBACK_WIDTHS = 0.1
-_EYE_POINTS = [k for eye in EYES for k in eye]  # the rows blended: each eye's two corners and iris centre
 
 
 def blend_eyes(refined: FaceLandmarks, learned: FaceLandmarks, weight: float = LEARNED_WEIGHT,

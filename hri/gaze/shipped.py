@@ -1,7 +1,8 @@
 """The gaze method the framework ships, fixed in advance: `SHIPPED_METHOD`.
 
-"corners_hybrid": iris centres and eye corners `hri.gaze.shipped_eyes` (the mean of the ones found
-on the image by `hri.gaze.refine_eyes` and the learned ones of `hri.gaze.learned_eyes`), each
+"corners_hybrid": iris centres and eye corners `hri.gaze.shipped_eyes` (per eye the mean of the
+ones found on the image by `hri.gaze.refine_eyes` and the learned ones of `hri.gaze.learned_eyes`,
+the learned ones alone where the refined pupil strays from the learned one), each
 iris read against its eye's corners with only the head rotation used (`GazeEstimator(method=
 "corners")`), voted over frames (Eq. 17). With a calibration frame (one look at the camera) the
 user's own face model and eyeball centres are used (`hri.gaze.calibrate_user`); without one, the
@@ -45,6 +46,23 @@ the refined eyes with the learned eye swapped in where the two pupils disagree b
 eye widths (the best limit on the development seeds; Grace Hopper 31.4). The refined eyes with
 only the learned pupil swapped in: best at 0.05-0.1 eye widths (4.08 / 4.47, 27.1 and 5.63 / 4.55,
 22.5 at 0.1), the astronaut then 19.1 deg.
+
+Per-eye fallback and retrained net (development population only; the MediaPipe faces, eye crops
+and truth of validation seeds 1 and 2 stored once, every candidate scored with this estimator on
+the whole suite's grid). Diagnosis of the worst groups with the true pupils and / or corners put
+in (the suite's `diag_*`): skin_VI_side (dark skin, side light) at 25.2 deg (seed 1) was its
+pupils (the refined pupil of the shadowed eye a median 0.57 eye widths off; 6.1 deg with the true
+pupils, 26.6 with the true corners, 1.9 with both); with both true, every group is within 3.5 deg
+(head pose and face model are not what fails). The learned eye is taken where the refined pupil
+strays from it (`hri.gaze.hybrid.FALLBACK_WIDTHS`), and the net was retrained with side-light
+shading and glasses rims (`hri.gaze.eye_net`), which it needs for the photographs: the fallback
+on the earlier net read seed 1 / 2 at 3.57 / 3.97 deg (worst 12.0 / 13.8) but Grace Hopper at
+31.4 deg. Calibrated / uncalibrated median, worst group calibrated, gazed object, far band:
+seed 1 3.97 / 4.59, 25.2 skin_VI_side, 0.95, 7.98 -> 4.07 / 4.57, 15.2 skin_VI_side, 0.99, 6.84;
+seed 2 5.28 / 4.96, 15.1 skin_V_backlit_glasses, 0.93, 7.12 -> 5.14 / 4.61, 20.6 skin_VI_side,
+0.97, 6.22 (without the small-iris rule, fallback at 0.15 eye widths: 4.25 / 4.59, 17.7 and 5.27 / 4.72, 19.4; at 0.25: 4.48 /
+5.07, 18.7 and 5.51 / 4.97, 19.9; the pupil alone swapped: worse worst groups, 26.0 and 20.4).
+Photographs: astronaut 10.0, Grace Hopper 6.5 deg from the camera (8.4 and 13.5 before).
 
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """

@@ -22,7 +22,7 @@ from hri.landmarks.face import FaceLandmarks  # noqa: E402
 # >= 100): a light face in default light and a dark face in side light.
 GROUPS = ("skin_II", "skin_VI_side")
 # The learned eyes' error on these frames (worse eye of the two), with the shipped weights: pupils
-# 0.4 / 3.5 px, corners 1.4 / 2.9 px (MediaPipe's: pupils 2.7 / 12.8, corners 4.5 / 18.0).
+# 1.9 / 2.3 px, corners 0.7 / 2.8 px (MediaPipe's: pupils 2.7 / 12.8, corners 4.5 / 18.0).
 MAX_PUPIL_PX = MAX_CORNER_PX = 5.0
 
 

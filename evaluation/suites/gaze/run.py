@@ -9,7 +9,7 @@ frame; the gaze is voted over n = 5 frames (Eq. 17) and scored against the manne
 rays. Every variant is scored twice: calibrated on one frame in which the person looks at the
 camera (`<variant>_*` keys) and without it (`uncal_<variant>_*`: the generic face model and
 `hri.gaze.uncalibrated_eyes`). `corners_learned` is corners_refined on the eyes of
-`hri.gaze.learned_eyes` (a small CNN), `corners_hybrid` (shipped) on their mean with the refined
+`hri.gaze.learned_eyes` (a small CNN), `corners_hybrid` (shipped) on their per-eye blend with the refined
 ones (`hri.gaze.shipped_eyes`). Diagnostics: the refined pupils' and corners' pixel errors against
 the mannequin's true ones (`learned_*`, `hybrid_*` for the other eyes), and the shipped method's
 error with the true pupils, the true corners or both put in its eyes (`diag_*`).
@@ -37,7 +37,7 @@ THETA_D_M = 0.08  # 3D: object centre within this distance of the 3D gaze ray
 VARIANTS = ("paper", "paper_calibrated", "sphere_calibrated", "corners_calibrated", "corners_refined", "corners_learned",
             "corners_hybrid")
 # The variants read on their own eyes (the rest on MediaPipe's): the eyes refined on the image
-# (`hri.gaze.refine_eyes`), the learned ones (`hri.gaze.learned_eyes`) and their mean (`hri.gaze.blend_eyes`).
+# (`hri.gaze.refine_eyes`), the learned ones (`hri.gaze.learned_eyes`) and their per-eye blend (`hri.gaze.blend_eyes`).
 OWN_EYES = ("corners_refined", "corners_learned", "corners_hybrid")
 AWAY_M = (0.15, 0.30)  # "away": a point 0.28 m ahead of the eyes, this far to one side and above them (no object near)
 # The suite's geometry (camera tilt, object row) was set on a 1.85 m mannequin: a group at the
