@@ -12,9 +12,9 @@ replaced). Works on any RGB image; nothing here knows about the simulation.
 The shipped weights (WEIGHTS, 72k parameters) were made by
 `PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data make --seeds 100-103 --out /tmp/eyenet/data`
 then `... eye_data train --data /tmp/eyenet/data --seeds 100-102 --holdout 103 --out hri/gaze/eye_net.pt`
-(10 epochs, batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 15 min on the
-shared CPU): rendered gaze-suite frames of the development population
-(populations/development.toml) at seeds 100-102, 6882 eyes (every eye of every frame whose face
+(10 epochs, batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 13-15 min on the
+shared CPU; two runs gave the same file, sha256 a52df0c4f7de...): rendered gaze-suite frames of the
+development population (populations/development.toml) at seeds 100-102, 6882 eyes (every eye of every frame whose face
 MediaPipe found) with the true pupil and corner pixels, augmented (brightness, gamma, colour gain,
 side-light shading, glasses rims across the brow and the lower lid, noise, blur, shift, scale,
 turn: `evaluation.suites.gaze.eye_data.augment`). On the held-out seed 103 (2294 eyes,
