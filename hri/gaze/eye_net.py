@@ -23,7 +23,7 @@ for the corners (2.71); a crop pixel is 1.3 image pixels at 1 m. The weights bef
 and the rims did better there (0.86 / 2.36 and 0.76 / 2.14) but put the corners of the Grace
 Hopper photograph (`evaluation.suites.gaze.photos`) on her dark cat-eye rims, 31.4 deg off the
 camera; these read her 6.5 deg off it (the astronaut 17.1 against 14.6; her irises are too small
-for the refinement, `hri.gaze.hybrid` keeps the mean there). Cost: 3.2 ms CPU per face (two eyes,
+for the refinement, `hri.gaze.hybrid` keeps the blend there). Cost: 3.2 ms CPU per face (two eyes,
 one thread).
 """
 

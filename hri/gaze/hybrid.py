@@ -1,14 +1,15 @@
-"""The shipped eyes: per eye, the mean of the image-refined and the learned iris centre and eye
-corners, or the learned ones alone where the refinement has failed.
+"""The shipped eyes: per eye, a blend of the image-refined and the learned iris centre and eye
+corners (LEARNED_WEIGHT of the way to the learned), or the learned ones alone where the
+refinement has failed.
 
 `hri.gaze.refine_eyes` (hand-set pixel classes) places the pupils finely where its classes hold
 (0.3-1.0 px in the easy development groups) but fails by 10-35 px on dark skin in side light (the
 eye in shadow), dim and back light and glasses; `hri.gaze.learned_eyes` (a small CNN on rendered
-eyes) is coarser (1.5-1.9 px) but never fails that badly in the simulation. Their mean halves
+eyes) is coarser (1.5-2.1 px) but never fails that badly in the simulation. The blend tempers
 either one's error; where the refined pupil lies further than FALLBACK_WIDTHS eye widths from the
 learned one the refinement is taken to have failed and that eye is the learned one's (an eye the
 refinement leaves to MediaPipe, its iris under `hri.gaze.iris.MIN_IRIS_RADIUS_PX`, is always the
-mean). `shipped_eyes(face, rgb)` is the function the framework calls; `blend_eyes` blends two
+blend). `shipped_eyes(face, rgb)` is the function the framework calls; `blend_eyes` blends two
 already computed refinements. Works on any RGB image.
 """
 
@@ -25,26 +26,21 @@ from hri.gaze.iris import MIN_IRIS_RADIUS_PX, iris_radii_px
 from hri.gaze.opening import refine_eyes
 from hri.landmarks.face import FaceLandmarks
 
-# The learned eyes' weight in the mean (iris centres and corners alike). Chosen offline on the
-# development population (populations/development.toml), validation seeds 1 and 2, gaze suite
-# headline band (120 cases each), shipped estimator; calibrated / uncalibrated median error, worst
-# group (calibrated), gazed object: weight 0.5: seed 1 3.97 / 4.59 deg, 25.2, 0.95; seed 2
-# 5.28 / 4.96, 15.1, 0.93. Iris / corner weights 0.25 / 0.75: 3.93 / 4.57, 19.4, 0.88 and
-# 4.81 / 4.58, 15.0, 0.88 (the gazed object no better than the refined eyes' 0.88 / 0.85); 0.75 /
-# 0.75: 4.20 / 4.59, 13.4, 1.00 and 5.00 / 4.34, 17.7, 0.97; 0.25 / 0.25: 3.76 / 4.82, 26.5, 0.90
-# and 6.03 / 5.33, 18.7, 0.90 (grid 0.25-0.75 in both; none better on both seeds in every figure).
-# Those figures are of the earlier eye_net.pt, before FALLBACK_WIDTHS; not re-chosen since.
-LEARNED_WEIGHT = 0.5
+# The learned eyes' weight in the blend (iris centres and corners alike) where the two agree.
+# Chosen offline on the development population (populations/development.toml), validation seeds 1
+# and 2, gaze suite (the MediaPipe faces and both refinements stored once, scored with the shipped
+# estimator), with the eye_net.pt of this commit and FALLBACK_WIDTHS 0.1; calibrated median error,
+# headline band, seed 1 / seed 2, and worst group: 0.0 4.16 / 4.98 deg, 16.2 / 17.9; 0.15 3.80 /
+# 4.60, 16.1 / 15.7; 0.25 3.50 / 4.18, 15.2 / 15.8; 0.35 3.79 / 4.49, 15.2 / 16.7; 0.5 4.07 / 5.14,
+# 15.2 / 20.6; 0.65 4.48 / 4.92, 15.4 / 23.3. (The earlier net, no fallback: 0.5 best, 3.97 / 5.28.)
+LEARNED_WEIGHT = 0.25
 # An eye whose refined pupil lies further than this many eye widths (its learned corners' distance)
 # from the learned pupil is the learned one's (iris centre and corners): the refinement has lost
 # the pupil (on the development population, seed 1, the refined pupil of skin_VI_side's shadowed
 # eye is a median 0.57 eye widths off, the learned 0.12; in the easy groups both 0.01-0.03).
-# Chosen on the development population, validation seeds 1 and 2 (gaze suite, headline band, the
-# MediaPipe faces and both refinements stored once, scored with the shipped estimator), with the
-# eye_net.pt of this commit (`hri.gaze.eye_net`): seeds 1 / 2, calibrated median, worst group: 4.07 / 5.14
-# deg, 15.2 / 20.6 at 0.1; scored without the small-iris rule: 4.09 / 5.03, 15.2 / 20.6 at 0.1, 4.25 / 5.27,
-# 17.7 / 19.4 at 0.15, 4.48 / 5.51, 18.7 / 19.9 at 0.25; without the fallback 4.57 / 5.80,
-# 25.9 / 19.9 (more in `hri.gaze.shipped`).
+# Chosen with LEARNED_WEIGHT on the same data: seed 1 / 2 calibrated median, worst group: 0.07
+# 3.76 / 4.32 deg, 15.2 / 20.6; 0.1 3.50 / 4.18, 15.2 / 15.8; 0.15 3.58 / 4.19, 18.6 / 15.8; no
+# fallback (weight 0.5) 4.57 / 5.80, 25.9 / 19.9 (more in `hri.gaze.shipped`).
 FALLBACK_WIDTHS = 0.1
 
 
@@ -77,5 +73,5 @@ def blend_eyes(refined: FaceLandmarks, learned: FaceLandmarks, weight: float = L
 
 def shipped_eyes(face: FaceLandmarks, rgb: np.ndarray) -> FaceLandmarks:
     """`face` (face mesh landmarks of `rgb`, (H, W, 3) uint8) with the shipped method's iris
-    centres and eye corners: `blend_eyes` of `refine_eyes` and `learned_eyes`."""
+    centres and eye corners: `blend_eyes` of `refine_eyes` and `learned_eyes` (`face` the mesh)."""
     return blend_eyes(refine_eyes(face, rgb), learned_eyes(face, rgb), mesh=face)

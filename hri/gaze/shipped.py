@@ -57,12 +57,13 @@ pupils, 26.6 with the true corners, 1.9 with both); with both true, every group 
 strays from it (`hri.gaze.hybrid.FALLBACK_WIDTHS`), and the net was retrained with side-light
 shading and glasses rims (`hri.gaze.eye_net`), which it needs for the photographs: the fallback
 on the earlier net read seed 1 / 2 at 3.57 / 3.97 deg (worst 12.0 / 13.8) but Grace Hopper at
-31.4 deg. Calibrated / uncalibrated median, worst group calibrated, gazed object, far band:
-seed 1 3.97 / 4.59, 25.2 skin_VI_side, 0.95, 7.98 -> 4.07 / 4.57, 15.2 skin_VI_side, 0.99, 6.84;
-seed 2 5.28 / 4.96, 15.1 skin_V_backlit_glasses, 0.93, 7.12 -> 5.14 / 4.61, 20.6 skin_VI_side,
-0.97, 6.22 (without the small-iris rule, fallback at 0.15 eye widths: 4.25 / 4.59, 17.7 and 5.27 / 4.72, 19.4; at 0.25: 4.48 /
-5.07, 18.7 and 5.51 / 4.97, 19.9; the pupil alone swapped: worse worst groups, 26.0 and 20.4).
-Photographs: astronaut 10.0, Grace Hopper 6.5 deg from the camera (8.4 and 13.5 before).
+31.4 deg. The blend's weight was re-chosen with them (`hri.gaze.hybrid.LEARNED_WEIGHT`, 0.25).
+Calibrated / uncalibrated median, worst group calibrated, gazed object, far band: seed 1 3.97 /
+4.59, 25.2 skin_VI_side, 0.95, 7.98 -> 3.50 / 4.43, 15.2 skin_VI_side, 0.99, 7.07; seed 2 5.28 /
+4.96, 15.1 skin_V_backlit_glasses, 0.93, 7.12 -> 4.18 / 4.47, 15.8 skin_V_backlit_glasses, 0.97,
+5.59 (the weight 0.5 kept: 4.07 / 4.57, 15.2 and 5.14 / 4.61, 20.6). The worst groups left are
+the learned net's: skin_VI_side's shadowed eye (its pupil 5-7 px off) and skin_V_backlit_glasses'
+corners (4-6 px). Photographs: astronaut 10.0, Grace Hopper 6.5 deg from the camera (8.4 and 13.5 before).
 
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """

@@ -39,16 +39,16 @@ def test_an_eye_whose_refined_pupil_strays_from_the_learned_one_takes_the_learne
     refined[r_iris, 0] += 0.05 * 40.0  # the right: 0.05 eye widths, within FALLBACK_WIDTHS
     refined[[l0, l1, r0, r1], 1] += 2.0
     refined = dataclasses.replace(learned, points_px=refined)
-    out = blend_eyes(refined, learned, mesh=learned).points_px
+    out = blend_eyes(refined, learned, 0.5, mesh=learned).points_px
     left, right = list(EYES[0]), list(EYES[1])
     assert np.allclose(out[left, :2], learned.points_px[left, :2])
     assert np.allclose(out[right, :2], 0.5 * (refined.points_px[right, :2] + learned.points_px[right, :2]))
     # without the fallback both eyes are the mean
-    mean = blend_eyes(refined, learned, fallback=None).points_px
+    mean = blend_eyes(refined, learned, 0.5, fallback=None).points_px
     assert np.allclose(mean[left, :2], 0.5 * (refined.points_px[left, :2] + learned.points_px[left, :2]))
     # an eye the refinement left to MediaPipe (iris too small to refine) is never replaced
     small = _eye_face(iris_radius_px=3.0)
-    kept = blend_eyes(refined, learned, mesh=small).points_px
+    kept = blend_eyes(refined, learned, 0.5, mesh=small).points_px
     assert np.allclose(kept[left, :2], mean[left, :2])
     with pytest.raises(InputError, match="fallback"):
         blend_eyes(refined, learned, fallback=0.0)
@@ -56,13 +56,13 @@ def test_an_eye_whose_refined_pupil_strays_from_the_learned_one_takes_the_learne
 
 def test_blend_moves_only_the_eye_points_the_weight_of_the_way():
     a, b = _faces()
-    out = blend_eyes(a, b)
+    out = blend_eyes(a, b, 0.5, fallback=None)
     assert np.allclose(out.points_px[EYE_ROWS, :2], 0.5 * (a.points_px[EYE_ROWS, :2] + b.points_px[EYE_ROWS, :2]))
     rest = np.setdiff1d(np.arange(478), EYE_ROWS)
     assert np.array_equal(out.points_px[rest], a.points_px[rest])
     assert np.array_equal(out.points_px[:, 2], a.points_px[:, 2])
-    assert np.allclose(blend_eyes(a, b, 0.0).points_px, a.points_px)
-    assert np.allclose(blend_eyes(a, b, 1.0).points_px[EYE_ROWS, :2], b.points_px[EYE_ROWS, :2])
+    assert np.allclose(blend_eyes(a, b, 0.0, fallback=None).points_px, a.points_px)
+    assert np.allclose(blend_eyes(a, b, 1.0, fallback=None).points_px[EYE_ROWS, :2], b.points_px[EYE_ROWS, :2])
 
 
 def test_blend_refuses_two_different_faces_and_a_weight_off_zero_to_one():
@@ -75,7 +75,7 @@ def test_blend_refuses_two_different_faces_and_a_weight_off_zero_to_one():
         blend_eyes(a, b, 1.5)
 
 
-def test_shipped_eyes_on_a_photograph_are_per_eye_the_mean_or_the_learned_eye():
+def test_shipped_eyes_on_a_photograph_are_per_eye_the_blend_or_the_learned_eye():
     from evaluation.suites.gaze.photos import load_photo
     from hri.landmarks.face import FaceMeshLandmarker
 
@@ -87,10 +87,10 @@ def test_shipped_eyes_on_a_photograph_are_per_eye_the_mean_or_the_learned_eye():
         mesh.close()
     refined, learned, shipped = refine_eyes(face, rgb), learned_eyes(face, rgb), shipped_eyes(face, rgb)
     assert np.abs(np.asarray(refined.points_px) - learned.points_px)[EYE_ROWS, :2].max() > 1.0  # they disagree here
-    from hri.gaze.hybrid import FALLBACK_WIDTHS
+    from hri.gaze.hybrid import FALLBACK_WIDTHS, LEARNED_WEIGHT
 
     for c0, c1, iris in EYES:
         rows = [c0, c1, iris]
         r, l, s = (np.asarray(f.points_px)[rows, :2] for f in (refined, learned, shipped))
         apart = np.linalg.norm(r[2] - l[2]) > FALLBACK_WIDTHS * np.linalg.norm(l[0] - l[1])
-        assert np.allclose(s, l if apart else 0.5 * (r + l))
+        assert np.allclose(s, l if apart else (1.0 - LEARNED_WEIGHT) * r + LEARNED_WEIGHT * l)
