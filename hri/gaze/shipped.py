@@ -63,7 +63,8 @@ Calibrated / uncalibrated median, worst group calibrated, gazed object, far band
 4.96, 15.1 skin_V_backlit_glasses, 0.93, 7.12 -> 4.18 / 4.47, 15.8 skin_V_backlit_glasses, 0.97,
 5.59 (the weight 0.5 kept: 4.07 / 4.57, 15.2 and 5.14 / 4.61, 20.6). The worst groups left are
 the learned net's: skin_VI_side's shadowed eye (its pupil 5-7 px off) and skin_V_backlit_glasses'
-corners (4-6 px). Photographs: astronaut 10.0, Grace Hopper 6.5 deg from the camera (8.4 and 13.5 before).
+corners (4-6 px). Photographs: astronaut 6.1, Grace Hopper 6.5 deg from the camera (8.4 and 13.5
+before; 10.0 and 6.5 with the weight 0.5).
 
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """
