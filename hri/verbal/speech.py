@@ -3,7 +3,9 @@
 pocketsphinx's general English language model does poorly on short robot commands, so the
 recognizer decodes with a trigram model (absolute discounting with back-off, ARPA format) estimated
 from sentences of the command generator's training families, over only the words those sentences
-use. Audio is mixed to mono, resampled to 16 kHz with soxr, padded with silence and dithered.
+use, with pronunciation variants for the British LOT and TRAP vowels the en-us acoustic model
+otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
+mono, resampled to 16 kHz with soxr, padded with silence and dithered.
 """
 
 from __future__ import annotations
@@ -38,6 +40,32 @@ def lot_vowel_variants(word: str, pronunciations: list[str]) -> list[str]:
             rounded = " ".join("AO" if p == "AA" else p for p in phones.split())
             if rounded not in out:
                 out.append(rounded)
+    return out
+
+
+def trap_vowel_variants(pron: dict[str, list[str]]) -> dict[str, list[str]]:
+    """``pron`` (word -> pronunciations) with, for each word spelled with "a", each pronunciation's
+    AE also as AA, unless that is already a pronunciation of a word in ``pron`` (black keeps only
+    B L AE K: B L AA K is block). British English says the TRAP vowel of that, hand or back open,
+    which the en-us acoustic model hears as AA: espeak-ng's British voice "en" had "give me that"
+    decoded as "give me a box" and "bring me that" as "bring the box".
+
+    Chosen on development utterances (espeak-ng voices en, en-us, en-us+f3; mean over five dither
+    seeds; sentence exact rate / WER, without -> with): the fusion suite's 69 commands 0.78 / 7.4 %
+    -> 0.88 / 3.4 %; 45 training-family commands (generator seed 100, speeds 140-180) 0.51 / 13.7 %
+    -> 0.55 / 11.2 %; 45 validation-family commands under a model that never saw their families
+    0.08 / 31.3 % -> 0.12 / 30.2 %. It costs en-us a few "the" heard as "that" (training-family
+    en-us WER 5.4 -> 7.8 %) while it halves the British voice's (18.2 -> 10.0 %)."""
+    taken = {p for phones in pron.values() for p in phones}
+    out = {}
+    for word, phones in pron.items():
+        out[word] = list(phones)
+        if "a" not in word:
+            continue
+        for p in phones:
+            opened = " ".join("AA" if x == "AE" else x for x in p.split())
+            if opened not in taken and opened not in out[word]:
+                out[word].append(opened)
     return out
 
 
@@ -152,7 +180,7 @@ def _language_model(sentences: list[list[str]], full_dict: Path) -> dict:
         pron.setdefault(word, [phones])
     words = sorted({w for s in sentences for w in s if w in pron})
     known = set(words)
-    pron = {w: lot_vowel_variants(w, pron[w]) for w in words}
+    pron = trap_vowel_variants({w: lot_vowel_variants(w, pron[w]) for w in words})
     sentences = [s for s in sentences if all(w in known for w in s)]
     if not sentences:
         raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")

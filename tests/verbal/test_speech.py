@@ -8,7 +8,7 @@ import pytest
 
 from evaluation.speech_synth import espeak_available, synthesize
 from hri.errors import InputError
-from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants
+from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants, trap_vowel_variants
 
 
 @pytest.fixture(scope="module")
@@ -112,3 +112,20 @@ def test_a_transcript_does_not_depend_on_what_was_decoded_before(espeak):
     fresh = [SpeechRecognizer().transcribe(*a) for a in audio]
     busy = SpeechRecognizer()
     assert [busy.transcribe(*a) for a in audio[::-1]][::-1] == fresh
+
+
+def test_trap_vowel_gets_the_open_variant_unless_another_word_says_it():
+    pron = {"that": ["DH AE T", "DH AH T"], "black": ["B L AE K"], "block": ["B L AA K"], "red": ["R EH D"],
+            "hand": ["HH AE N D", "HH AA N D"]}
+    out = trap_vowel_variants(pron)
+    assert out["that"] == ["DH AE T", "DH AH T", "DH AA T"]
+    assert out["black"] == ["B L AE K"]  # B L AA K is block
+    # no "a" in the spelling, no AE, or the variant already there: unchanged
+    assert out["block"] == ["B L AA K"] and out["red"] == ["R EH D"] and out["hand"] == ["HH AE N D", "HH AA N D"]
+
+
+def test_the_british_voice_says_that_and_is_heard_so(espeak, recognizer):
+    """espeak-ng's British voice opens the vowel of "that"; without the AA variant this command
+    decoded as "give me a box", which in the fusion suite filtered the gazed objects to a box."""
+    assert "that(3) DH AA T" in recognizer._language["dict"].splitlines()
+    assert recognizer.transcribe(*synthesize("give me that", voice="en", speed=160)) == "give me that"
