@@ -5,7 +5,8 @@ recognizer decodes with a trigram model (absolute discounting with back-off, ARP
 from sentences of the command generator's training families, over only the words those sentences
 use, with pronunciation variants for the British LOT and TRAP vowels the en-us acoustic model
 otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
-mono, resampled to 16 kHz with soxr, padded with silence and dithered.
+mono, resampled to 16 kHz with soxr (a high-pitched voice read lowered in frequency,
+`HIGH_PITCH_HZ`), padded with silence and dithered.
 """
 
 from __future__ import annotations
@@ -24,8 +25,20 @@ import numpy as np
 from hri.errors import InputError
 from hri.interfaces import SPEECH_RECOGNIZERS
 from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
+from hri.verbal.pitch import median_pitch_hz
 
 MODEL_RATE = 16000
+# A voice pitched above HIGH_PITCH_HZ is decoded read at HIGH_PITCH_WARP of its sample rate (every
+# frequency, pitch and formants, lowered that much: vocal tract length normalisation by resampling),
+# as the en-us acoustic model misheard espeak-ng's female voice en-us+f3 (median pitch 213-245 Hz;
+# en and en-us 103-115 Hz; the threshold between them is not tuned): "bring me the red book" as
+# "bring me the middle", box as knife. The factor was chosen on development utterances of
+# en-us+f3, mean over dither seeds 0-2, sentence exact rate / WER, as is -> 0.8 / 0.85 / 0.9: the
+# fusion suite's commands 0.77 / 7.4 % -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %; 15 training-family
+# commands 0.51 / 15.5 % -> 0.51 / 12.9 %, 0.69 / 7.4 %, 0.64 / 9.2 %; 15 validation-family commands
+# (model without their families) 0.09 / 30.1 % -> 0.13 / 30.1 %, 0.13 / 25.2 %, 0.07 / 26.2 %.
+HIGH_PITCH_HZ = 165.0
+HIGH_PITCH_WARP = 0.85
 # Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
 EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
@@ -223,7 +236,7 @@ class SpeechRecognizer:
             "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
             "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
             "pad_s": pad_s, "dither": dither, "seed": seed,
-            "code": cache.file_digest(__file__, here / "dataset.py")})
+            "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py")})
         self._tmp = None
         self._decoder = None
 
@@ -240,10 +253,15 @@ class SpeechRecognizer:
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
-        is recognised. Depends on the audio alone (not on earlier calls)."""
+        is recognised. Depends on the audio alone (not on earlier calls). A voice pitched above
+        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded with its frequencies times
+        `HIGH_PITCH_WARP`."""
         import soxr
 
         samples, rate = load_audio((samples, rate_hz))
+        pitch = median_pitch_hz(samples, rate)
+        if pitch is not None and pitch > HIGH_PITCH_HZ:
+            rate = int(round(rate * HIGH_PITCH_WARP))
         if rate != MODEL_RATE:
             samples = soxr.resample(samples, rate, MODEL_RATE)
         pad = np.zeros(int(self.pad_s * MODEL_RATE), np.float32)

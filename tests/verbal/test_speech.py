@@ -129,3 +129,27 @@ def test_the_british_voice_says_that_and_is_heard_so(espeak, recognizer):
     decoded as "give me a box", which in the fusion suite filtered the gazed objects to a box."""
     assert "that(3) DH AA T" in recognizer._language["dict"].splitlines()
     assert recognizer.transcribe(*synthesize("give me that", voice="en", speed=160)) == "give me that"
+
+
+def test_median_pitch_of_a_pulse_train_and_of_silence():
+    from hri.verbal.pitch import median_pitch_hz
+
+    rate = 16000
+    t = np.arange(rate) / rate
+    buzz = np.sign(np.sin(2 * np.pi * 220.0 * t)) * (0.5 + 0.5 * np.sin(2 * np.pi * 3 * t) ** 2)
+    assert median_pitch_hz(buzz, rate) == pytest.approx(220.0, rel=0.02)
+    assert median_pitch_hz(np.zeros(rate), rate) is None
+    assert median_pitch_hz(np.random.default_rng(0).normal(0, 0.1, rate), rate) is None  # noise is not voiced
+    assert median_pitch_hz(buzz[:100], rate) is None  # shorter than a frame
+
+
+def test_a_high_voice_is_decoded_lowered_in_frequency(espeak, recognizer):
+    """espeak-ng's female voice: as is, the en-us model heard "bring me the middle"."""
+    from hri.verbal.pitch import median_pitch_hz
+    from hri.verbal.speech import HIGH_PITCH_HZ
+
+    high, rate = synthesize("bring me the red book", voice="en-us+f3", speed=160)
+    low, _ = synthesize("bring me the red book", voice="en-us", speed=160)
+    assert median_pitch_hz(high, rate) > HIGH_PITCH_HZ > median_pitch_hz(low, rate)
+    assert recognizer.transcribe(high, rate) == "bring me the red book"
+    assert recognizer.transcribe(low, rate) == "bring me the red book"
