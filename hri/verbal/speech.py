@@ -3,7 +3,10 @@
 pocketsphinx's general English language model does poorly on short robot commands, so the
 recognizer decodes with a trigram model (absolute discounting with back-off, ARPA format) estimated
 from sentences of the command generator's training families, over only the words those sentences
-use. Audio is mixed to mono, resampled to 16 kHz with soxr, padded with silence and dithered.
+use, with pronunciation variants for the British LOT and TRAP vowels the en-us acoustic model
+otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
+mono, resampled to 16 kHz with soxr (a high-pitched voice read lowered in frequency,
+`HIGH_PITCH_HZ`), padded with silence and dithered.
 """
 
 from __future__ import annotations
@@ -22,8 +25,20 @@ import numpy as np
 from hri.errors import InputError
 from hri.interfaces import SPEECH_RECOGNIZERS
 from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
+from hri.verbal.pitch import median_pitch_hz
 
 MODEL_RATE = 16000
+# A voice pitched above HIGH_PITCH_HZ is decoded read at HIGH_PITCH_WARP of its sample rate (every
+# frequency, pitch and formants, lowered that much: vocal tract length normalisation by resampling),
+# as the en-us acoustic model misheard espeak-ng's female voice en-us+f3 (median pitch 213-245 Hz;
+# en and en-us 103-115 Hz; the threshold between them is not tuned): "bring me the red book" as
+# "bring me the middle", box as knife. The factor was chosen on development utterances of
+# en-us+f3, mean over dither seeds 0-2, sentence exact rate / WER, as is -> 0.8 / 0.85 / 0.9: the
+# fusion suite's commands 0.77 / 7.4 % -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %; 15 training-family
+# commands 0.51 / 15.5 % -> 0.51 / 12.9 %, 0.69 / 7.4 %, 0.64 / 9.2 %; 15 validation-family commands
+# (model without their families) 0.09 / 30.1 % -> 0.13 / 30.1 %, 0.13 / 25.2 %, 0.07 / 26.2 %.
+HIGH_PITCH_HZ = 165.0
+HIGH_PITCH_WARP = 0.85
 # Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
 EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
@@ -38,6 +53,32 @@ def lot_vowel_variants(word: str, pronunciations: list[str]) -> list[str]:
             rounded = " ".join("AO" if p == "AA" else p for p in phones.split())
             if rounded not in out:
                 out.append(rounded)
+    return out
+
+
+def trap_vowel_variants(pron: dict[str, list[str]]) -> dict[str, list[str]]:
+    """``pron`` (word -> pronunciations) with, for each word spelled with "a", each pronunciation's
+    AE also as AA, unless that is already a pronunciation of a word in ``pron`` (black keeps only
+    B L AE K: B L AA K is block). British English says the TRAP vowel of that, hand or back open,
+    which the en-us acoustic model hears as AA: espeak-ng's British voice "en" had "give me that"
+    decoded as "give me a box" and "bring me that" as "bring the box".
+
+    Chosen on development utterances (espeak-ng voices en, en-us, en-us+f3; mean over five dither
+    seeds; sentence exact rate / WER, without -> with): the fusion suite's 69 commands 0.78 / 7.4 %
+    -> 0.88 / 3.4 %; 45 training-family commands (generator seed 100, speeds 140-180) 0.51 / 13.7 %
+    -> 0.55 / 11.2 %; 45 validation-family commands under a model that never saw their families
+    0.08 / 31.3 % -> 0.12 / 30.2 %. It costs en-us a few "the" heard as "that" (training-family
+    en-us WER 5.4 -> 7.8 %) while it halves the British voice's (18.2 -> 10.0 %)."""
+    taken = {p for phones in pron.values() for p in phones}
+    out = {}
+    for word, phones in pron.items():
+        out[word] = list(phones)
+        if "a" not in word:
+            continue
+        for p in phones:
+            opened = " ".join("AA" if x == "AE" else x for x in p.split())
+            if opened not in taken and opened not in out[word]:
+                out[word].append(opened)
     return out
 
 
@@ -152,7 +193,7 @@ def _language_model(sentences: list[list[str]], full_dict: Path) -> dict:
         pron.setdefault(word, [phones])
     words = sorted({w for s in sentences for w in s if w in pron})
     known = set(words)
-    pron = {w: lot_vowel_variants(w, pron[w]) for w in words}
+    pron = trap_vowel_variants({w: lot_vowel_variants(w, pron[w]) for w in words})
     sentences = [s for s in sentences if all(w in known for w in s)]
     if not sentences:
         raise InputError("speech language model: no sentence has every word in the pronunciation dictionary")
@@ -195,7 +236,7 @@ class SpeechRecognizer:
             "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
             "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
             "pad_s": pad_s, "dither": dither, "seed": seed,
-            "code": cache.file_digest(__file__, here / "dataset.py")})
+            "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py")})
         self._tmp = None
         self._decoder = None
 
@@ -212,10 +253,15 @@ class SpeechRecognizer:
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
-        is recognised. Depends on the audio alone (not on earlier calls)."""
+        is recognised. Depends on the audio alone (not on earlier calls). A voice pitched above
+        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded with its frequencies times
+        `HIGH_PITCH_WARP`."""
         import soxr
 
         samples, rate = load_audio((samples, rate_hz))
+        pitch = median_pitch_hz(samples, rate)
+        if pitch is not None and pitch > HIGH_PITCH_HZ:
+            rate = int(round(rate * HIGH_PITCH_WARP))
         if rate != MODEL_RATE:
             samples = soxr.resample(samples, rate, MODEL_RATE)
         pad = np.zeros(int(self.pad_s * MODEL_RATE), np.float32)

@@ -8,7 +8,7 @@ import pytest
 
 from evaluation.speech_synth import espeak_available, synthesize
 from hri.errors import InputError
-from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants
+from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants, trap_vowel_variants
 
 
 @pytest.fixture(scope="module")
@@ -112,3 +112,44 @@ def test_a_transcript_does_not_depend_on_what_was_decoded_before(espeak):
     fresh = [SpeechRecognizer().transcribe(*a) for a in audio]
     busy = SpeechRecognizer()
     assert [busy.transcribe(*a) for a in audio[::-1]][::-1] == fresh
+
+
+def test_trap_vowel_gets_the_open_variant_unless_another_word_says_it():
+    pron = {"that": ["DH AE T", "DH AH T"], "black": ["B L AE K"], "block": ["B L AA K"], "red": ["R EH D"],
+            "hand": ["HH AE N D", "HH AA N D"]}
+    out = trap_vowel_variants(pron)
+    assert out["that"] == ["DH AE T", "DH AH T", "DH AA T"]
+    assert out["black"] == ["B L AE K"]  # B L AA K is block
+    # no "a" in the spelling, no AE, or the variant already there: unchanged
+    assert out["block"] == ["B L AA K"] and out["red"] == ["R EH D"] and out["hand"] == ["HH AE N D", "HH AA N D"]
+
+
+def test_the_british_voice_says_that_and_is_heard_so(espeak, recognizer):
+    """espeak-ng's British voice opens the vowel of "that"; without the AA variant this command
+    decoded as "give me a box", which in the fusion suite filtered the gazed objects to a box."""
+    assert "that(3) DH AA T" in recognizer._language["dict"].splitlines()
+    assert recognizer.transcribe(*synthesize("give me that", voice="en", speed=160)) == "give me that"
+
+
+def test_median_pitch_of_a_pulse_train_and_of_silence():
+    from hri.verbal.pitch import median_pitch_hz
+
+    rate = 16000
+    t = np.arange(rate) / rate
+    buzz = np.sign(np.sin(2 * np.pi * 220.0 * t)) * (0.5 + 0.5 * np.sin(2 * np.pi * 3 * t) ** 2)
+    assert median_pitch_hz(buzz, rate) == pytest.approx(220.0, rel=0.02)
+    assert median_pitch_hz(np.zeros(rate), rate) is None
+    assert median_pitch_hz(np.random.default_rng(0).normal(0, 0.1, rate), rate) is None  # noise is not voiced
+    assert median_pitch_hz(buzz[:100], rate) is None  # shorter than a frame
+
+
+def test_a_high_voice_is_decoded_lowered_in_frequency(espeak, recognizer):
+    """espeak-ng's female voice: as is, the en-us model heard "bring me the middle"."""
+    from hri.verbal.pitch import median_pitch_hz
+    from hri.verbal.speech import HIGH_PITCH_HZ
+
+    high, rate = synthesize("bring me the red book", voice="en-us+f3", speed=160)
+    low, _ = synthesize("bring me the red book", voice="en-us", speed=160)
+    assert median_pitch_hz(high, rate) > HIGH_PITCH_HZ > median_pitch_hz(low, rate)
+    assert recognizer.transcribe(high, rate) == "bring me the red book"
+    assert recognizer.transcribe(low, rate) == "bring me the red book"
