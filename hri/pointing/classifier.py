@@ -51,7 +51,10 @@ from hri.pointing.geometry import forearm_angle_deg, pointing_line
 SHIPPED_THETA_T_DEG = 15.0
 SHIPPED_RHO_T = 0.8  # the paper's; 0.75 only helped with theta_t 20
 # One hand by reach: MediaPipe throws a hanging wrist sideways on a short forearm (a steep angle, a
-# short reach) beside the pointing arm. With the margin: 167 wrong; by reach without it 273.
+# short reach) beside the pointing arm. With the margin: 167 wrong; by reach without it 273. By the
+# larger theta_a (the paper's) with the margin and occluded rule: 171 wrong, but fewer (group,
+# distance) cells under the 0.99 goal, 27 against 33 (seed 1 full grid + spread seeds 1, 2); the
+# total decided, as chosen before any test run (the lead's note of 2026-12-18 says what else was seen).
 SHIPPED_ONE_HAND_BY = "reach"
 # occluded_ratio: MediaPipe's elbow / wrist visibility of a forearm held toward the camera is at
 # most 0.33 while it draws the forearm hanging and full length (rho 0.8-1.0); 0.4 was best of
