@@ -41,6 +41,16 @@ PUPIL_PROTRUSION_M = 0.008
 # `hri.gaze.refine_eyes`): 4.1 / 4.2 deg with no limit, 3.7 / 3.1 at 40, 3.3 / 3.3 at 35,
 # 4.5 / 3.8 at 30, 4.4 / 3.9 at 25.
 MAX_EYE_IN_HEAD_DEG = 35.0
+# A calibrated eyeball centre further than this (metres) across the head (face-model x and y) from
+# its corners' midpoint was read on a lost pupil (`checked_calibration`). Development population,
+# validation seeds 1 and 2, the shipped eyes of the 384 calibration frames (768 eyes): eyes whose
+# pupil lies within 0.1 eye widths of the true one are 0.6 mm off the midpoint (median; 99th
+# percentile 3.3, largest 5.6); the three eyes read 0.26-0.99 eye widths off (a shadowed eye, side
+# light) are 8.6-10.7 mm off. Shipped method, calibrated median error, headline band / far band
+# worst group, seed 1 / seed 2: no check 3.50 / 4.18 deg, 29.2 / 44.7; 4 mm 3.50 / 4.31, 29.2 / 27.8;
+# 5 mm the same; 6 mm 3.50 / 4.18, 29.2 / 27.8; 8 mm the same as 6 (the shipped eyes of this commit's
+# predecessor, eye_net.pt a52df0c4f7de).
+MAX_CALIBRATION_OFFSET_M = 0.006
 # Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
 EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))
 
@@ -138,13 +148,35 @@ def plausible_eyes(gaze_cam: np.ndarray, R_cam_face: np.ndarray, limit_deg: floa
     return ok if ok.any() else np.ones(2, dtype=bool)
 
 
-def calibrate_user(face, K: np.ndarray, pupil_protrusion: float = PUPIL_PROTRUSION_M):
-    """The user's own face model (`hri.gaze.calibrate_face_model`) and eyes (`calibrate_eyes`) from
-    one frame in which they face and look at the camera: (FaceModel, EyeCalibration), the
-    `face_model` and `eye_calibration` of a "corners" GazeEstimator."""
+def checked_calibration(calib: EyeCalibration, limit_m: float = MAX_CALIBRATION_OFFSET_M) -> EyeCalibration:
+    """`calib` with an eye whose centre lies more than `limit_m` across the head (face-model x, y)
+    from its corners' midpoint replaced: by the other eye's centre mirrored (x negated) where that
+    one is within the limit, else by the midpoint's own axis (x = y = 0, its depth kept). A person
+    looking at the camera has each pupil near its corners' midpoint; further off, the pupil was
+    lost on the calibration frame."""
+    c = np.array(calib.centers_face, dtype=np.float64)
+    bad = np.hypot(c[:, 0], c[:, 1]) > limit_m
+    if not bad.any():
+        return calib
+    out = c.copy()
+    for e in np.flatnonzero(bad):
+        if bad[1 - e]:
+            out[e, :2] = 0.0
+        else:
+            out[e] = c[1 - e] * (-1.0, 1.0, 1.0)
+    return EyeCalibration(centers_face=out, eye_width=calib.eye_width, eye_radius=calib.eye_radius)
+
+
+def calibrate_user(face, K: np.ndarray, pupil_protrusion: float = PUPIL_PROTRUSION_M,
+                   max_offset_m: float | None = MAX_CALIBRATION_OFFSET_M):
+    """The user's own face model (`hri.gaze.calibrate_face_model`) and eyes (`calibrate_eyes`,
+    then `checked_calibration` with `max_offset_m`; None: unchecked) from one frame in which they
+    face and look at the camera: (FaceModel, EyeCalibration), the `face_model` and
+    `eye_calibration` of a "corners" GazeEstimator."""
     from hri.gaze.head_pose import solve_head_pose
     from hri.gaze.model import calibrate_face_model
 
     model = calibrate_face_model(face, K)
     T = solve_head_pose(model.points, np.asarray(face.points_px)[list(model.landmarks), :2], K)
-    return model, calibrate_eyes(face, K, T[:3, :3], pupil_protrusion=pupil_protrusion)
+    eyes = calibrate_eyes(face, K, T[:3, :3], pupil_protrusion=pupil_protrusion)
+    return model, eyes if max_offset_m is None else checked_calibration(eyes, max_offset_m)

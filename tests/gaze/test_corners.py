@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -116,3 +118,21 @@ def test_an_eye_read_too_far_from_the_head_axis_is_dropped_while_the_other_is_wi
     assert plausible_eyes(np.array([turned(near), turned(far)]), R).tolist() == [True, False]
     assert plausible_eyes(np.array([turned(far), turned(-near)]), R).tolist() == [False, True]
     assert plausible_eyes(np.array([turned(far), turned(-far)]), R).tolist() == [True, True]  # neither: both kept
+
+
+def test_a_calibration_eye_read_on_a_lost_pupil_takes_the_other_eye_mirrored():
+    from hri.gaze import calibrate_user, checked_calibration
+    from hri.gaze.corners import MAX_CALIBRATION_OFFSET_M, EyeCalibration
+
+    T0 = head_pose(0, distance_m=0.7)
+    face, calib = _calibration(T0)
+    assert checked_calibration(calib) is calib  # both pupils where a look at the camera puts them
+    lost = face.points_px.copy()
+    lost[GENERIC_FACE.iris[0], :2] += (15.0, 8.0)  # the left pupil read 15 px aside and 8 px down (about 1 cm)
+    _, raw = calibrate_user(dataclasses.replace(face, points_px=lost), K, max_offset_m=None)
+    _, checked = calibrate_user(dataclasses.replace(face, points_px=lost), K)
+    assert np.hypot(*raw.centers_face[0, :2]) > MAX_CALIBRATION_OFFSET_M
+    np.testing.assert_allclose(checked.centers_face[0], raw.centers_face[1] * (-1, 1, 1))
+    np.testing.assert_allclose(checked.centers_face[1], raw.centers_face[1])
+    both = EyeCalibration(centers_face=np.array([[0.01, 0.0, 0.004], [0.0, -0.01, 0.005]]))
+    np.testing.assert_allclose(checked_calibration(both).centers_face, [[0.0, 0.0, 0.004], [0.0, 0.0, 0.005]])
