@@ -40,3 +40,18 @@ def test_augmented_crops_repeat_for_a_seed_and_differ_between_seeds():
     assert not np.array_equal(a, c)
     plain, centred = eye_data.augment(patch, pts, rng, train=False)
     np.testing.assert_allclose(centred[0], np.array(CROP_SIZE) / 2.0, atol=1e-9)  # the patch centre is the crop's
+
+
+def test_seed_lists_take_ranges_and_single_seeds():
+    assert eye_data._seeds("100-102,104") == [100, 101, 102, 104]
+    assert eye_data._seeds("103") == [103]
+
+
+def test_a_wide_look_turns_the_head_by_a_seeded_angle_and_leaves_a_look_at_the_camera_alone():
+    case = {"target": "coffee", "seed": 7, "head_fraction": 0.7}
+    a, b = eye_data.wide_look(case), eye_data.wide_look(dict(case))
+    assert a["head_yaw_deg"] == b["head_yaw_deg"]
+    assert eye_data.WIDE_HEAD_YAW_DEG[0] <= a["head_yaw_deg"] <= eye_data.WIDE_HEAD_YAW_DEG[1]
+    assert eye_data.wide_look({**case, "seed": 8})["head_yaw_deg"] != a["head_yaw_deg"]
+    camera = {**case, "target": "camera"}
+    assert eye_data.wide_look(camera) == camera

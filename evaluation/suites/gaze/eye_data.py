@@ -32,6 +32,9 @@ EPOCHS, BATCH, LR = 10, 64, 2e-3
 GAMMA_MAX = 2.2
 SHADE_P, SHADE_DEPTH = 0.5, 0.8
 RIM_BANDS, RIM_P, RIM_PX = ((-0.6, -0.2), (0.3, 0.65)), (0.35, 0.25), (1, 7)
+# `make --wide`: head turns (deg from the camera toward the target) of the sweep's kind of look
+# (its headline grid has 0, 20 and 40 deg: eyes turned 45-55 deg in the head at 0).
+WIDE_HEAD_YAW_DEG = (0.0, 50.0)
 
 
 def _patch_geometry():
@@ -56,8 +59,18 @@ def _eye_samples(face, rgb, truth_px):
     return out
 
 
-def make(seeds: list[int], out: Path) -> None:
-    """Render every case of each seed (development population) and store its eyes in out/seed_<n>.npz."""
+def wide_look(case: dict) -> dict:
+    """`case` with the sweep's kind of look (`evaluation.suites.sweep.gaze_run`): the head turned
+    by a head_yaw_deg drawn from WIDE_HEAD_YAW_DEG (seeded by the case's seed) from the camera
+    toward the target, so the eyes turn 0-60 deg in the head; a look at the camera keeps its own."""
+    if case["target"] == "camera":
+        return case
+    return {**case, "head_yaw_deg": float(np.random.default_rng(case["seed"]).uniform(*WIDE_HEAD_YAW_DEG))}
+
+
+def make(seeds: list[int], out: Path, wide: bool = False) -> None:
+    """Render every case of each seed (development population) and store its eyes in out/seed_<n>.npz
+    (wide: each look `wide_look`'s)."""
     from evaluation.context import Context
     from evaluation.scenes_shared import match_face
     from evaluation.suite import SuiteOptions
@@ -73,6 +86,7 @@ def make(seeds: list[int], out: Path) -> None:
         ctx = Context(options)
         patches, truths, groups, t0 = [], [], [], time.time()
         for case in sorted(gaze_cases.cases(options), key=lambda c: c["group"]):
+            case = wide_look(case) if wide else case
             world, person, motion, centres, away, head = _place(case, ctx)
             height = person_height(case.get("appearance") or {})
             cam = world.T_world_cam()[:3, 3]
@@ -238,8 +252,12 @@ def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: i
 
 
 def _seeds(text: str) -> list[int]:
-    lo, _, hi = text.partition("-")
-    return list(range(int(lo), int(hi or lo) + 1))
+    """Seeds of "100-102,104": ranges (inclusive) and single seeds, comma-separated."""
+    out = []
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        out += range(int(lo), int(hi or lo) + 1)
+    return out
 
 
 def main(argv=None) -> None:
@@ -248,6 +266,7 @@ def main(argv=None) -> None:
     m = sub.add_parser("make")
     m.add_argument("--seeds", type=_seeds, default=_seeds("100-103"))
     m.add_argument("--out", type=Path, default=Path("/tmp/eyenet/data"))
+    m.add_argument("--wide", action="store_true", help="the sweep's kind of look (`wide_look`)")
     t = sub.add_parser("train")
     t.add_argument("--data", type=Path, default=Path("/tmp/eyenet/data"))
     t.add_argument("--out", type=Path, required=True)
@@ -256,7 +275,7 @@ def main(argv=None) -> None:
     t.add_argument("--epochs", type=int, default=EPOCHS)
     a = p.parse_args(argv)
     if a.cmd == "make":
-        make(a.seeds, a.out)
+        make(a.seeds, a.out, a.wide)
     else:
         train(a.data, a.out, a.seeds, a.holdout, a.epochs)
 
