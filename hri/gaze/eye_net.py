@@ -25,6 +25,22 @@ Hopper photograph (`evaluation.suites.gaze.photos`) on her dark cat-eye rims, 31
 camera; these read her 6.5 deg off it (the astronaut 17.1 against 14.6; her irises are too small
 for the refinement, `hri.gaze.hybrid` keeps the blend there). Cost: 3.2 ms CPU per face (two eyes,
 one thread).
+
+Retrained and not shipped (2026-12-18; each scored offline on the development population's
+stored faces of validation seeds 1 and 2 with the shipped blend and the calibration check, and on
+the sweep's headline gaze looks, seed 1 (12 looks) and seed 2 with all four objects (24)): milder
+re-lighting and rims (GAMMA_MAX 2.0, SHADE_P 0.3, SHADE_DEPTH 0.7, RIM_P 0.2 / 0.1), and the same
+with the sweep's kind of look added (`evaluation.suites.gaze.eye_data make --wide`, seeds 104-105:
+the head turned 0-50 deg, the eyes up to 55 deg in the head, where these weights' pupils are 7-15 px
+off, across the eye). Seed 1 / 2 calibrated median and worst group, far band worst group, sweep
+seed 1 median and gazed object, photographs (astronaut, Grace Hopper; deg off the camera):
+these weights 3.50 / 4.18, 15.2 / 15.8, 29.2 / 27.8, 18.5 deg 0.67, 6.1 / 6.5; milder 3.43 / 3.98,
+13.3 / 14.2, 34.6 / 38.1, 14.3 0.83, 4.4 / 11.2; milder + wide seed 104 3.28 / 3.83, 13.7 / 15.8,
+30.8 / 44.5, 8.1 1.00, 6.3 / 14.9; milder + wide 104-105 3.87 / 4.84, 15.5 / 13.4, 35.0 / 47.7, 6.7
+1.00, 3.0 / 12.3; these augmentations + wide 104-105 3.15 / 4.04, 19.4 / 14.5, 35.5 / 39.7, 7.1
+0.92, 6.8 / 13.7. The wide looks fix the sweep's extreme eye turns, but every candidate loses Grace
+Hopper (her cat-eye rims) and the far band's worst group, and the worst groups move by as much
+between two data sets as between two candidates.
 """
 
 from __future__ import annotations

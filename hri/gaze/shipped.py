@@ -66,6 +66,20 @@ the learned net's: skin_VI_side's shadowed eye (its pupil 5-7 px off) and skin_V
 corners (4-6 px). Photographs: astronaut 6.1, Grace Hopper 6.5 deg from the camera (8.4 and 13.5
 before; 10.0 and 6.5 with the weight 0.5).
 
+Calibration check (development population, validation seeds 1 and 2, the stored faces scored with
+this estimator): a calibration frame whose pupil was lost (side light: the learned and refined
+pupils of one eye 16-40 px off) put that eye's centre 8.6-10.7 mm from its corners' midpoint and
+every later look of the user off by 30-60 deg; `hri.gaze.calibrate_user` now replaces such an eye by
+the other one mirrored (`hri.gaze.corners.checked_calibration`, 6 mm): far band worst group, seed 2,
+44.7 -> 27.8 deg (light_side_left); every other figure unchanged (seed 1's suite bit for bit).
+
+Neither a per-eye choice on a measured confidence nor the retrained nets of this session are
+shipped. Choosing each eye's landmarks by the truth itself (the best of the blend, the learned and
+the refined eye; the bound any confidence could reach) reads seed 1 / 2 at 3.01 / 3.75 deg, worst
+group 14.8 / 12.2, against 3.50 / 4.18, 15.2 / 15.8: in the worst groups both eyes fail together.
+The nets trained with the sweep's kind of look (`evaluation.suites.gaze.eye_data make --wide`) are
+in `hri.gaze.eye_net`'s docstring.
+
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """
 

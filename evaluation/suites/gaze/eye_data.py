@@ -1,8 +1,10 @@
 """Training data and training of `hri.gaze.eye_net` (the learned eye landmarks): development
 population only, seeds >= 100.
 
-    python -m evaluation.suites.gaze.eye_data make --seeds 100-105 --out /tmp/eyenet/data
+    python -m evaluation.suites.gaze.eye_data make --seeds 100-103 --out /tmp/eyenet/data
     python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --out hri/gaze/eye_net.pt
+    python -m evaluation.suites.gaze.eye_data make --wide --seeds 104-105 --out /tmp/eyenet/data  # the sweep's looks
+    python -m evaluation.suites.gaze.eye_data train --seeds 100-102,104-105 --holdout 103 --out /tmp/eyenet/wide.pt
 
 `make` renders the gaze suite's cases (`cases.cases` over populations/development.toml at each
 seed, as `run.run_case` places and plays them: the calibration look at the camera and the
