@@ -71,7 +71,9 @@ this estimator): a calibration frame whose pupil was lost (side light: the learn
 pupils of one eye 16-40 px off) put that eye's centre 8.6-10.7 mm from its corners' midpoint and
 every later look of the user off by 30-60 deg; `hri.gaze.calibrate_user` now replaces such an eye by
 the other one mirrored (`hri.gaze.corners.checked_calibration`, 6 mm): far band worst group, seed 2,
-44.7 -> 27.8 deg (light_side_left); every other figure unchanged (seed 1's suite bit for bit).
+44.7 -> 27.8 deg (light_side_left); every other median, worst group and gazed-object figure of the
+shipped method unchanged (`hri eval --suite gaze`, both seeds); corners_refined's far-band worst
+group 47.1 / 58.1 -> 37.4 / 31.1 deg.
 
 Neither a per-eye choice on a measured confidence nor the retrained nets of this session are
 shipped. Choosing each eye's landmarks by the truth itself (the best of the blend, the learned and
