@@ -60,3 +60,35 @@ def test_a_silent_face_the_mesh_reads_slightly_open_is_not_speaking_by_default(f
         s, p = shipped.update(frame(t))[0], paper.update(frame(t))[0]
     assert s.facing and (s.speaking, s.is_user_of_interest) == (False, False)
     assert (p.speaking, p.is_user_of_interest) == (True, True)  # the paper's rule reads the static opening as speech
+
+
+def test_compared_rules_share_the_tracks_and_facing_and_decide_as_their_own_trackers(facing):
+    from hri.errors import InputError
+    from hri.uoi import make_speaking_detector
+
+    class Counting(FacingClassifier):  # the real model, its calls counted
+        calls = 0
+
+        def predict_proba(self, sequences):
+            Counting.calls += 1
+            return super().predict_proba(sequences)
+
+    counted = Counting(n_frames=facing.n_frames, classifier=facing.classifier)
+    counted.pipeline_ = facing.pipeline_
+    both = UserOfInterest(facing=counted, compared={"paper": make_speaking_detector("paper"),
+                                                    "short": SpeakingDetector(theta_s=0.1, n_frames=6)})
+    alone = {"paper": UserOfInterest(facing=facing, speaking=make_speaking_detector("paper")),
+             "short": UserOfInterest(facing=facing, speaking=SpeakingDetector(theta_s=0.1, n_frames=6)),
+             "shipped": UserOfInterest(facing=facing)}
+    for t in range(20):
+        faces = _frame(t, 45.0 if t < 10 else 0.0, t % 2 == 0, 0.0, True)
+        got = both.update(faces)
+        for rule, tracker in alone.items():
+            want = tracker.update(faces)
+            for g, w in zip(got, want):
+                g = g if rule == "shipped" else g.as_rule(rule)
+                assert (g.track_id, g.facing, g.facing_score, g.speaking, g.speaking_score, g.lip_distance) == \
+                       (w.track_id, w.facing, w.facing_score, w.speaking, w.speaking_score, w.lip_distance)
+    assert Counting.calls == 2 * (20 - facing.n_frames + 1)  # two faces, scored from their n_frames-th frame, once each
+    with pytest.raises(InputError, match="lip_motion"):
+        got[0].as_rule("lip_motion")

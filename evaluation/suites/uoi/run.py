@@ -88,9 +88,10 @@ def _rerender_case(case: dict, ctx: Context) -> dict:
 
 
 def _scenario_case(case: dict, ctx: Context) -> dict:
-    """One Figure 23 scene through `UserOfInterest` once per speaking rule (`RULE_PREFIX`) on the same
-    faces: the users of interest and the person fields are the shipped rule's
-    (`hri.uoi.SHIPPED_SPEAKING`); each rule's speaking decisions are counted from SPEAKING_SCORED_FROM on."""
+    """One Figure 23 scene through one `UserOfInterest` with the shipped speaking rule
+    (`hri.uoi.SHIPPED_SPEAKING`) and every other rule of `RULE_PREFIX` compared on the same tracks and
+    facing decisions: the users of interest and the person fields are the shipped rule's; each rule's
+    users of interest and speaking decisions (counted from SPEAKING_SCORED_FROM on) are its own."""
     from sim.face_motion import FaceScript
 
     from hri.uoi import SHIPPED_SPEAKING, UserOfInterest, make_speaking_detector
@@ -106,7 +107,8 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     for name, s, other in (("left", left_s, "right"), ("right", right_s, "left")):
         look = "point" if s["look"] == "other" else "camera"
         scripts[name] = FaceScript(look=look, point=heads[other] if look == "point" else None, speaking=s["speaking"])
-    trackers = {rule: UserOfInterest(facing=_facing_model(ctx), speaking=make_speaking_detector(rule)) for rule in RULE_PREFIX}
+    tracker = UserOfInterest(facing=_facing_model(ctx), speaking=make_speaking_detector(SHIPPED_SPEAKING),
+                             compared={rule: make_speaking_detector(rule) for rule in RULE_PREFIX if rule != SHIPPED_SPEAKING})
     mesh = landmarker(ctx.options)
     states, truths = {rule: {} for rule in RULE_PREFIX}, {}
     # per rule and person: per frame from SPEAKING_SCORED_FROM with a decision, right?; frames with the face found, no decision
@@ -116,10 +118,12 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     for k, (frame, truth) in enumerate(st.motion.play(scripts, SCENARIO_FRAMES, case["seed"])):
         faces = call_face_landmarker(mesh, frame.rgb)
         matched = {name: match_face(faces, t.head_center_px) for name, t in truth.items()}
-        for rule, tracker in trackers.items():
-            found = tracker.update(faces)
+        found = tracker.update(faces)
+        for rule in RULE_PREFIX:
             for name, face in matched.items():
                 s = next((s for f, s in zip(faces, found) if f is face), None) if face is not None else None
+                if s is not None and rule != SHIPPED_SPEAKING:
+                    s = s.as_rule(rule)
                 states[rule][name] = s
                 if k + 1 >= SPEAKING_SCORED_FROM and s is not None:  # a face not found: no decision
                     if s.speaking is None:
