@@ -103,6 +103,14 @@ SPEAKING_RULES = {"paper": SpeakingDetector, "lip_motion": LipMotionDetector}
 # light_frontal_cool), 36 frames of speakers 1.05 m away turned 40-49 deg, read nearly closed, 1 facing speaker.
 # Lip motion's 9: 8 of those far turned speakers (44-49 deg, ranges 0.67-0.98) and one silent face
 # whose first frame read 1.07 open. On the dataset's test half: 93.0 % and 95.0 %.
+# Re-measured once a scene's renders no longer depended on the scene before it (its look-at target
+# read at rest, `evaluation.suites.uoi.run`; per_group=full seeds 1 / 2, 997 / 1003 decided frames): lip
+# motion 0.999 / 0.999 (worst 0.979, skin_V: that silent first frame; skin_IV: a speaker turned 50 deg
+# read 0.95), every group >= 0.95; the paper's rule 0.961 / 0.972 (worst 0.771 glasses_thin_slim_short,
+# 0.915 light_frontal_cool: silent faces read 0.15-0.37 open, speakers turned 42-50 deg whose mouth
+# reads closed in over half the frames; no theta_s from 0.15 to 0.5 holds 0.95 in every group).
+# theta_m replayed on those traces: 0.9 -> 996 + 1003, 1.0 -> 996 + 1002, 1.1 -> 997 + 998 frames
+# right; kept at 1.0 (the calibration half: 94.5 % at 0.9, 95.7 % at 1.1).
 SHIPPED_SPEAKING = "lip_motion"
 
 

@@ -60,3 +60,21 @@ def test_a_scene_face_without_a_facing_decision_is_not_scored_as_a_facing_error(
             {"kind": "rerender", "detected": True, "correct": True}]
     f = _rendered_facing(rows)
     assert (f.value, f.n) == (2 / 3, 3)  # the young track (facing None) and the face not found are left out
+
+
+def test_a_rendered_scene_does_not_depend_on_the_scene_played_before_it():
+    """Renders three Figure 23 scenes through the real face mesh: a scene's row (faces, lips, decisions)
+    is the same played first in a worker and played after another scene left the heads turned."""
+    import json
+
+    from evaluation.context import Context
+    from evaluation.suites.uoi.run import run_case
+
+    options = SuiteOptions(seed=2, extra={"population": DEV, "per_group": "full"})
+    group = [c for c in cases(options) if c["kind"] == "scenario" and c["population_group"] == "skin_III"]
+    first, scene = (next(c for c in group if c["case_id"].endswith(f"c_face_each_other_both_speak:{i}")) for i in (1, 0))
+    alone = run_case(scene, Context(options))
+    ctx = Context(options)
+    run_case(first, ctx)
+    after = run_case(scene, ctx)
+    assert json.dumps(alone, sort_keys=True) == json.dumps(after, sort_keys=True)

@@ -102,6 +102,10 @@ def _scenario_case(case: dict, ctx: Context) -> dict:
     rng = np.random.default_rng(case["seed"])
     for name, (dist, bearing) in SCENARIO_PLACES.items():
         st.people[name].place(dist + FACE_OFFSET_M + rng.uniform(-0.05, 0.05), bearing + rng.uniform(-2, 2), 0.0)
+        # the head centre (12 cm above the neck) moves with the head: read it at rest, not where the
+        # worker's previous scene left it (that made a scene's look-at target, and so its faces, depend
+        # on the scene played before it: dev seed 2 per_group=full, skin_III c:0 rendered alone vs after a:0, b:0)
+        st.people[name].set_head(0.0, 0.0)
     heads = {n: p.points_world()["head_centre"] for n, p in st.people.items()}
     scripts = {}
     for name, s, other in (("left", left_s, "right"), ("right", right_s, "left")):
