@@ -11,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hri.errors import InputError
+
 
 def espeak_available() -> bool:
     """True when the espeak-ng program is on PATH."""
@@ -36,17 +38,21 @@ def engine_identity() -> dict:
 
 
 def synthesize(text: str, voice: str = "en", speed: int = 160, noise_db: float | None = None,
-               seed: int = 0) -> tuple[np.ndarray, int]:
+               seed: int = 0, pitch: int | None = None) -> tuple[np.ndarray, int]:
     """Speak ``text`` with espeak-ng.
 
     voice: an espeak-ng voice name (``espeak-ng --voices=en``), e.g. "en", "en-us", "en-us+f3".
-    speed: words per minute. noise_db: signal-to-noise ratio in dB of added white Gaussian noise
+    speed: words per minute. pitch: espeak-ng's pitch 0-99 (``-p``; 50 is every voice's own), None
+    passes no ``-p`` (the same audio as 50). noise_db: signal-to-noise ratio in dB of added white Gaussian noise
     (relative to the RMS of the voiced samples); None adds none. Returns (samples float32 in
     [-1, 1], shape (N,), sample rate in Hz; espeak-ng writes 22050 Hz).
     """
     if not espeak_available():
         raise RuntimeError("espeak-ng is not installed (Debian/Ubuntu: apt-get install espeak-ng)")
-    proc = subprocess.run(["espeak-ng", "-v", voice, "-s", str(int(speed)), "--stdout", text],
+    if pitch is not None and not 0 <= int(pitch) <= 99:
+        raise InputError(f"synthesize: pitch must be 0-99 (espeak-ng -p), got {pitch}")
+    args = ["-p", str(int(pitch))] if pitch is not None else []
+    proc = subprocess.run(["espeak-ng", "-v", voice, "-s", str(int(speed)), *args, "--stdout", text],
                           capture_output=True, check=False)
     if proc.returncode != 0 or not proc.stdout:
         raise RuntimeError(f"espeak-ng failed for voice {voice!r}: {proc.stderr.decode(errors='replace').strip()}")

@@ -66,7 +66,10 @@ def test_rendered_pointing_scene_fuses_to_the_pointed_object(ctx):
     from hri.fusion import Fuser
     from hri.verbal.command import ParsedCommand
 
-    case = {"cue": "pointing", "target": "tea_box", "seed": 3, "command": "give me that", "voice": "en-us"}
+    from evaluation.suites.fusion.cases import speech_condition
+
+    case = {"cue": "pointing", "target": "tea_box", "seed": 3, "command": "give me that", "voice": "en-us",
+            **speech_condition(3)}
     result, user, *_ = fusion.observe(case, ctx)
     assert sorted(o.id for o in result.objects) == sorted(o.name for o in fusion.E2E_OBJECTS)
     assert user is not None and user.pointed == "tea_box", user and user.pointing_state

@@ -4,14 +4,47 @@ target, command, truth) per espeak-ng voice, spread over the population's groups
 
 from __future__ import annotations
 
+import numpy as np
+
 from evaluation.group_figures import population_cases
+from evaluation.seeds import stable_seed
 from evaluation.suite import SuiteOptions
 
 E2E_VOICES = ("en-us", "en", "en-us+f3")  # espeak-ng voices of the spoken commands (--quick: the first)
+# How each end-to-end command is spoken, drawn per case from its seed (`speech_condition`) so that no
+# two seeds hear the same audio (a fixed rate, pitch and no noise made the development seeds'
+# transcripts those of the test seed). Fixed in advance from the verbal suite's speech grid
+# (`evaluation.suites.verbal`: voices en-us, en, en-us+f3; 140 and 180 wpm; clean, 20 and 10 dB), not
+# chosen on fusion results:
+# - rate: uniform over the grid's 140-180 words per minute;
+# - pitch: espeak-ng -p 40-60 around every voice's own 50, which keeps each voice's median pitch
+#   (`hri.verbal.pitch.median_pitch_hz`, "bring me the red book" at 160 wpm) within about the span
+#   the verbal grid's voices have: 99-119 Hz for en and en-us (grid 103-115), 210-248 Hz for
+#   en-us+f3 (grid 213-245), each voice on its own side of the recogniser's 165 Hz pitch warp;
+# - noise: white noise at an SNR uniform in 20-40 dB, the grid's clean-to-20 dB span (40 dB is as
+#   good as clean: on the suite's 17 commands x 3 voices x 140/180 wpm, transcripts exact 0.853
+#   clean, 0.843 at 30 dB, 0.647 at 20 dB). The grid's 10 dB condition (0.196 exact on the same
+#   commands, 0.24 all-slot on the verbal suite's) is the recogniser's stress test, left to the
+#   verbal suite: here it would score the recogniser, not fusion. The noise's random stream is the
+#   case's (the recogniser's own 3e-3 dither, seed 0, is part of the recogniser under test, as in
+#   the verbal suite).
+E2E_SPEED_WPM, E2E_PITCH, E2E_SNR_DB = (140, 180), (40, 60), (20.0, 40.0)
+
+
+def speech_condition(seed: int) -> dict:
+    """How the case of ``seed`` speaks its command: {"speed_wpm", "pitch", "noise_db", "noise_seed"},
+    drawn from `E2E_SPEED_WPM`, `E2E_PITCH` and `E2E_SNR_DB` (rate and pitch integers, inclusive);
+    the same for the same seed."""
+    rng = np.random.default_rng(stable_seed(seed, "e2e-speech"))
+    speed = int(rng.integers(E2E_SPEED_WPM[0], E2E_SPEED_WPM[1] + 1))
+    pitch = int(rng.integers(E2E_PITCH[0], E2E_PITCH[1] + 1))
+    noise_db = round(float(rng.uniform(*E2E_SNR_DB)), 2)
+    return {"speed_wpm": speed, "pitch": pitch, "noise_db": noise_db, "noise_seed": stable_seed(seed, "e2e-noise")}
 
 
 def e2e_cases(options: SuiteOptions) -> list[dict]:
-    """(cue, target, command, truth): truth is an object name, or "feedback" when truly ambiguous."""
+    """(cue, target, command, truth): truth is an object name, or "feedback" when truly ambiguous; each
+    case spoken as `speech_condition` of its (population) seed."""
     specs = [
         # pointing (the pointed object is the truth, whatever speech says)
         ("pointing", "red_book", "bring me that", "red_book"),
@@ -53,7 +86,8 @@ def e2e_cases(options: SuiteOptions) -> list[dict]:
                           "seed": options.seed * 1000 + 100 * v + i})
     # the population: spread by cue, the truly ambiguous scenes a stratum of their own (one or more per
     # group in a full run: 7 ambiguous commands x 3 voices for the 21 bundled groups)
-    return population_cases(cases, options, lambda c: "feedback" if c["truth"] == "feedback" else c["cue"], "e2e")
+    spread = population_cases(cases, options, lambda c: "feedback" if c["truth"] == "feedback" else c["cue"], "e2e")
+    return [{**c, **speech_condition(c["seed"])} for c in spread]  # after: --set per_group=full gives new seeds
 
 
 def cases(options: SuiteOptions) -> list[dict]:

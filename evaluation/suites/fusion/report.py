@@ -46,7 +46,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
             "A table with two books (red, blue), an orange cracker box and a small green tea box; a mannequin "
             "behind it pointing at one object (or at nothing, or not pointing); for gaze a second layout with the "
             "person close to the camera looking at one object. Each command is synthesised with espeak-ng "
-            f"(voices {', '.join(sorted({r['voice'] for r in e2e}))}), "
+            f"(voices {', '.join(sorted({r['voice'] for r in e2e}))}; each case's rate, pitch and white-noise SNR "
+            "drawn from its seed, `evaluation.suites.fusion.cases.speech_condition`), "
             f"and `hri.Pipeline` runs on the frame with it (modules {json.dumps(summary.get('modules', {}))}): the "
             "speech recognizer and parser give the command; objects come from SIFT detection, the "
             "pointed object from the body landmarker + Algorithm 3, the gazed objects from the face landmarker + "
@@ -76,7 +77,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         for r in e2e:
             cue_obj = " / ".join(filter(None, (r["pointed"], r["gazed"])))
             lines.append(
-                f"| {r['case_id']} ({r.get('population_group') or '-'}) | {r['cue']} | {r['command']} | {r['transcript']} | {_objects(r)} | "
+                f"| {r['case_id']} ({r.get('population_group') or '-'}; {r.get('speed_wpm', '-')} wpm, pitch {r.get('pitch', '-')}, "
+                f"{r.get('noise_db', '-')} dB) | {r['cue']} | {r['command']} | {r['transcript']} | {_objects(r)} | "
                 f"{r['pointing_state']}{'; gaze ' + str(r['gaze_state']) if r['cue'] == 'gaze' else ''} | {cue_obj or '-'} | {r['truth']} | {r['got']} {'ok' if r['correct'] else 'WRONG'} | "
                 f"{r['got_from_text']} {'ok' if r['correct_from_text'] else 'WRONG'} | {r['reason'] or ''} |"
             )

@@ -10,6 +10,7 @@ from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import HEAD_FRACTION
 from evaluation.suites.fusion.scene import E2E_OBJECTS, E2E_SCALE, catalog, e2e_world, object_textures
+from evaluation.suites.fusion.speech import CachedRecognizer, speak
 from hri.perception.search import SECOND_LOOK
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
@@ -45,13 +46,13 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
 
 def _e2e_pipeline(layout: str, K, ctx: Context):
     """`e2e_pipeline` once per layout and worker, on the worker's chosen modules (one MediaPipe graph
-    each, shared by both layouts)."""
+    each, shared by both layouts; the recogniser's transcripts cached, `CachedRecognizer`)."""
     o = ctx.options
     key = ("pipeline", layout, *(modules.name(o, k) for k in ("body_landmarker", "face_landmarker", "parser", "speech")),
            json.dumps({k: v for k, v in o.extra.items() if k.endswith("_params")}, sort_keys=True))
     return ctx.memo(key, lambda: e2e_pipeline(layout, K, modules.module(ctx, "body_landmarker"),
                                               modules.module(ctx, "face_landmarker", max_faces=1), _parser(ctx),
-                                              modules.module(ctx, "speech")))
+                                              CachedRecognizer(modules.module(ctx, "speech"))))
 
 
 def _parser(ctx: Context):
@@ -134,11 +135,10 @@ def _true_gaze(person, frame) -> str | None:
 
 def observe(case: dict, ctx: Context):
     """Render the case's scene (the user looking into the camera first, for the gaze layout's
-    calibration) and run `hri.Pipeline` on the frame with the synthesised command. Returns
+    calibration) and run `hri.Pipeline` on the frame with the synthesised command (`speak`: the
+    case's voice, ``speed_wpm``, ``pitch``, ``noise_db`` and ``noise_seed``). Returns
     (pipeline result, the user's `PersonResult` or None, frame, pipeline, person, render ms, synthesis ms)."""
     import time
-
-    from evaluation.speech_synth import synthesize
 
     layout = "gaze" if case["cue"] == "gaze" else "pointing"
     world, person = e2e_world(layout, ctx, case)
@@ -155,7 +155,7 @@ def observe(case: dict, ctx: Context):
     frame = world.render(seed=case["seed"], depth_and_masks=world.sensor.has_depth)  # the RGB-only C920: depth None
     render_ms = 1000 * (time.perf_counter() - t)
     t = time.perf_counter()
-    audio = synthesize(case["command"], voice=case["voice"], seed=case["seed"])
+    audio = speak(case)
     synth_ms = 1000 * (time.perf_counter() - t)
     result = pipe.step(frame.rgb, frame.depth, audio=audio)
     user = result.people[result.user] if result.user is not None else None
@@ -207,7 +207,7 @@ def _e2e_case(case: dict, ctx: Context) -> dict:
     return {
         "case_id": case["case_id"], "kind": "e2e", "population_group": case.get("population_group"),
         "cue": case["cue"], "target": case["target"], "command": case["command"],
-        "voice": case["voice"],
+        "voice": case["voice"], "speed_wpm": case["speed_wpm"], "pitch": case["pitch"], "noise_db": case["noise_db"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
         "detected_second_look": ",".join(d.name for d in result.detections if d.second_look) or None,
