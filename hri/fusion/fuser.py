@@ -30,7 +30,10 @@ class Fuser:
     """Identify the object of a command from speech, pointing and gaze.
 
     Priority, as in the paper: the pointed-at object wins over speech when they disagree (speech
-    to text can miss words); gaze supplements the same way when nobody points: among the gazed
+    to text can miss words), and over gaze; ours, with ``outvote_pointing`` (the default): when
+    speech rules the pointed object out and the nearest gazed object is one speech allows, two cues
+    agree against one and the gazed object wins (a body landmarker guesses arms it cannot see, and
+    a guessed arm "points"). Gaze supplements the same way when nobody points: among the gazed
     objects (nearest first) the first one speech allows is taken, else (``gaze_conflict="gaze"``)
     the nearest gazed object wins over speech. Without pointing or gaze, speech must single out one object (noun, colour,
     size, then the position word resolved in the image frame among those), otherwise the result is
@@ -45,15 +48,23 @@ class Fuser:
     navigation_actions : actions that need no object when the command names none.
     gaze_conflict : when no gazed object fits the spoken description: "gaze" (the nearest gazed
         object wins, as pointing does) or "ask" (Feedback: gaze is coarser than pointing).
+    outvote_pointing : speech and the nearest gazed object agreeing on an object overrule a pointing
+        gesture at another (False: pointing always wins, the paper's rule). Chosen on the fusion
+        suite's development scenes (populations/development.toml, seeds 1 and 2, 138 scenes): the
+        one scene it changes is a gaze scene whose person's arms were hidden behind the table,
+        MediaPipe drew a forearm "pointing" across at the cracker box (wrist visibility 0.72) while
+        the user said "give me that book" and gazed at the blue book (9 px): wrong -> right; no
+        paper scenario has both cues.
     """
 
     def __init__(self, position_margin_px: float = 20.0, navigation_actions: Sequence[str] = NAVIGATION_ACTIONS,
-                 gaze_conflict: str = "gaze"):
+                 gaze_conflict: str = "gaze", outvote_pointing: bool = True):
         if gaze_conflict not in GAZE_CONFLICT:
             raise InputError(f"Fuser: gaze_conflict={gaze_conflict!r}; choose one of {', '.join(GAZE_CONFLICT)}")
         self.position_margin_px = position_margin_px
         self.navigation_actions = tuple(navigation_actions)
         self.gaze_conflict = gaze_conflict
+        self.outvote_pointing = bool(outvote_pointing)
 
     def fuse(
         self,
@@ -106,6 +117,11 @@ class Fuser:
         def spoken_text() -> str:
             return f"speech ({reference}) matched {', '.join(o.id for o in spoken) or 'no object in view'}"
 
+        outvoted = (pointed is not None and self.outvote_pointing and constrained and gaze_ids
+                    and by_id[pointed] not in spoken and by_id[gaze_ids[0]] in spoken)
+        if outvoted:
+            return (by_id[gaze_ids[0]], "gaze", ["gaze", "speech"],
+                    [f"{spoken_text()}; gaze at {gaze_ids[0]} agrees; pointing at {pointed} outvoted"])
         if pointed is not None:
             chosen = by_id[pointed]
             cues, conflicts = ["pointing"], []

@@ -45,6 +45,20 @@ def test_pointing_wins_over_gaze_and_gaze_wins_over_speech(table):
     assert (gaze.object_id, gaze.decided_by) == ("cheez-it", "gaze") and "book-1" in gaze.conflicts[0]
 
 
+def test_speech_and_the_nearest_gaze_outvote_pointing(table):
+    green_book = cmd(action="give", object="book", color="green")
+    result = Fuser().fuse(table, green_book, pointed="cheez-it", gazed=["book-1", "cheez-it"])
+    assert (result.object_id, result.decided_by, result.cues) == ("book-1", "gaze", ("gaze", "speech"))
+    assert "pointing at cheez-it outvoted" in result.conflicts[0]
+    # the paper's rule: pointing always wins
+    paper = Fuser(outvote_pointing=False).fuse(table, green_book, pointed="cheez-it", gazed=["book-1", "cheez-it"])
+    assert (paper.object_id, paper.decided_by) == ("cheez-it", "pointing")
+    # only the nearest gazed object votes; speech agreeing with pointing, or saying nothing, leaves it
+    assert Fuser().fuse(table, green_book, pointed="cheez-it", gazed=["book-2", "book-1"]).object_id == "cheez-it"
+    assert Fuser().fuse(table, cmd(action="give", object="box"), pointed="cheez-it", gazed="book-1").object_id == "cheez-it"
+    assert Fuser().fuse(table, cmd(action="give"), pointed="cheez-it", gazed="book-1").object_id == "cheez-it"
+
+
 def test_gaze_conflict_can_ask_instead(table):
     asking = Fuser(gaze_conflict="ask")
     result = asking.fuse(table, cmd(action="give", object="book", color="green"), gazed="cheez-it")
