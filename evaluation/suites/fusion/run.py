@@ -18,10 +18,15 @@ from hri.perception.search import SECOND_LOOK
 # matched to the gaze error) are gazed at, nearest first. The paper-like threshold, PAPER_THETA_D_DEG
 # (50 px at the Kinect's 525 px focal length), is scored beside it (`e2e_accuracy_paper_theta_d`).
 PAPER_THETA_D_DEG = 5.4
-# Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
-# guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
-# "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
-POINTING_MIN_VISIBILITY = 0.65
+# Elbow and wrist visibility a pointing hand needs. Without one, MediaPipe's guesses for the arms
+# hidden behind the gaze layout's tall table read as "pointing across" and overrule gaze; too high a
+# floor loses real pointing wrists of pale and very dark skin on the pale wall. Re-scored on the
+# stored keypoints of the development population (populations/development.toml: seeds 1 and 2
+# spread, 138 scenes, and seed 1 --set per_group=full, the pointing and gaze scenes of voice en-us,
+# 273 scenes), pointed object right in the pointing / gaze layout (276 / 135 scenes): 0.4 and 0.45
+# 269 / 126, 0.5 and 0.55 269 / 129, 0.6 266 / 130, 0.65 (the value before) 265 / 130 (skin_I's and
+# skin_VI's pointing wrists 0.55-0.65 lost). 0.55: the tied best, nearer the value before.
+POINTING_MIN_VISIBILITY = 0.55
 E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Kinect's point cloud; IPPE for the RGB-only webcam
 
 
