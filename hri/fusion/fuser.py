@@ -50,11 +50,14 @@ class Fuser:
         object wins, as pointing does) or "ask" (Feedback: gaze is coarser than pointing).
     outvote_pointing : speech and the nearest gazed object agreeing on an object overrule a pointing
         gesture at another (False: pointing always wins, the paper's rule). Chosen on the fusion
-        suite's development scenes (populations/development.toml, seeds 1 and 2, 138 scenes): the
-        one scene it changes is a gaze scene whose person's arms were hidden behind the table,
-        MediaPipe drew a forearm "pointing" across at the cracker box (wrist visibility 0.72) while
-        the user said "give me that book" and gazed at the blue book (9 px): wrong -> right; no
-        paper scenario has both cues.
+        suite's development scenes (populations/development.toml: seeds 1 and 2, 138 scenes, and
+        seed 1 --set per_group=full, the 273 pointing and gaze scenes of voice en-us): of the 4
+        scenes with both a pointed and a gazed object, all gaze scenes whose person's arms were
+        hidden behind the table while MediaPipe drew a forearm "pointing" across (the
+        short 1.58 m group's; wrist visibility 0.72), it changes the 2 where the user said "give me that book" and gazed nearest at the blue
+        book while the guessed arm met the cracker box: wrong -> right, none right -> wrong (the
+        other 2 said "give me that" / "that box", which the pointed box fits). No paper scenario has
+        both cues.
     """
 
     def __init__(self, position_margin_px: float = 20.0, navigation_actions: Sequence[str] = NAVIGATION_ACTIONS,
