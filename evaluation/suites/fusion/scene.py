@@ -94,6 +94,16 @@ def object_textures() -> dict[str, Path]:
     return paths
 
 
+# The pointing layout's head camera tilt. At 25 deg the development population's 1.95 m person
+# (glasses_low_bald_heavy; the test population has a 1.92 m one) had the head cut at the brow (nose
+# 20 px below the image top): MediaPipe swapped the shoulders and read the arm raised at nothing as
+# pointing at the blue book (seed 1, --set per_group=full: 2 of its 2 "nothing" scenes wrong). At
+# 20 deg the whole head is in view (nose 44 px down) and both read "no object", the objects' lowest
+# corners still 45 px above the image bottom (at 22 deg both read "no object" too, but the nose is
+# 18 px down and the top of the head out of view).
+POINTING_TILT_DEG = 20.0
+
+
 def e2e_scene(layout: str = "pointing"):
     """The four objects standing on a table in front of the robot.
 
@@ -103,13 +113,15 @@ def e2e_scene(layout: str = "pointing"):
     objects at 0.7 scale, the person at 1.25 m behind it turning the head part of the way to an
     object (the gaze suite's HEAD_FRACTION); the camera is the C920 webcam the paper used for the
     person modules (RGB only, so the objects' pose is IPPE's).
+
+    The pointing layout's tilt, POINTING_TILT_DEG, keeps the tallest person's whole head in view.
     """
     from sim.scene import CameraConfig, PlanarObjectConfig, Scene, TableConfig, TablePose
 
     textures = object_textures()
     scale = E2E_SCALE[layout]
     camera, table = {
-        "pointing": (CameraConfig(tilt_deg=25.0), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
+        "pointing": (CameraConfig(tilt_deg=POINTING_TILT_DEG), TableConfig(distance_m=1.35, width_m=1.7, depth_m=0.7)),
         "gaze": (CameraConfig(profile="c920", tilt_deg=16.0), TableConfig(distance_m=0.8, height_m=1.35, width_m=1.0, depth_m=0.4)),
     }[layout]
     objects = [PlanarObjectConfig(o.name, scale * o.width_m, scale * o.height_m, 0.03, textures[o.name], o.attributes,
