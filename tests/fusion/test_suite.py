@@ -80,3 +80,23 @@ def test_rendered_pointing_scene_fuses_to_the_pointed_object(ctx):
     # without the gesture the same words pick the cracker box, in the image frame "left" too
     alone = Fuser().fuse(result.objects, ParsedCommand(action="give", object="box", position="left"))
     assert alone.object_id == "cracker_box"
+
+
+def test_pointing_layout_shows_the_tallest_persons_whole_head(ctx):
+    """The pointing layout's camera (`scene.POINTING_TILT_DEG`) sees the top of the head of the
+    development population's tallest person, as well as every object."""
+    import numpy as np
+
+    from evaluation.populations import bundled_population, load_population
+
+    tallest = max(load_population(bundled_population("development")).groups, key=lambda g: g.appearance.height_m)
+    case = {"cue": "none", "seed": 5, **tallest.case_fields()}
+    world, person = fusion.e2e_world("pointing", ctx, case)
+    person.set_arm_preset("not_pointing")
+    frame = world.render(seed=5, noise=False, depth_and_masks=False)
+    T = person.T_world_person()
+    top_world = T[:3, 3] + tallest.appearance.height_m * T[:3, 2]  # the crown, above the feet
+    T_cam_world = np.linalg.inv(frame.T_world_cam)
+    top = frame.K @ (T_cam_world[:3, :3] @ top_world + T_cam_world[:3, 3])
+    assert tallest.appearance.height_m >= 1.9 and top[1] / top[2] > 0, top[1] / top[2]
+    assert all(o.corners_px[:, 1].max() < frame.rgb.shape[0] for o in frame.objects.values())
