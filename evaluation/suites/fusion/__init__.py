@@ -6,7 +6,9 @@ chosen command parser (``--set parser=NAME``, default the shipped Bi-LSTM;
 ``fusion.paper_scenarios_parser_passed``).
 
 End-to-end cases render the suite's own table scenes (built in code; ``--scene`` files are not
-used), synthesise the command with espeak-ng and score what `hri.Pipeline` (detector, body and
+used), synthesise the command with espeak-ng (each case's rate, pitch and noise drawn from its seed,
+`cases.speech_condition`; the recogniser's transcripts cached on disk keyed on the audio,
+`speech.CachedRecognizer`, so a warm run's ``speech_ms`` is the cache's lookup) and score what `hri.Pipeline` (detector, body and
 face landmarkers, pointing, gaze, speech recognizer, parser, fusion; the modules chosen with
 ``--set body_landmarker= face_landmarker= speech= parser=``, `evaluation.modules`) fuses against
 the case's ground truth; the detector looks again at a contrast-normalised frame for the objects it
@@ -17,8 +19,8 @@ population and stands in its light (`evaluation.group_figures`: spread by cue, t
 ambiguous scenes a stratum of their own); `e2e_accuracy` and `ambiguity_detected_rate` are also
 reported per group (`by_group`, `worst_group`, `worst_group_name`).
 
-Modules: `scene` (objects, layouts, worlds, `detect_objects`), `cases`, `run` (`hri.Pipeline` per
-scene), `summary`, `report`.
+Modules: `scene` (objects, layouts, worlds, `detect_objects`), `cases`, `speech` (the spoken
+commands), `run` (`hri.Pipeline` per scene), `summary`, `report`.
 """
 
 from __future__ import annotations
