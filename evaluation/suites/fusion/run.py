@@ -18,15 +18,16 @@ from hri.perception.search import SECOND_LOOK
 # matched to the gaze error) are gazed at, nearest first. The paper-like threshold, PAPER_THETA_D_DEG
 # (50 px at the Kinect's 525 px focal length), is scored beside it (`e2e_accuracy_paper_theta_d`).
 PAPER_THETA_D_DEG = 5.4
-# Elbow and wrist visibility a pointing hand needs. Without one, MediaPipe's guesses for the arms
-# hidden behind the gaze layout's tall table read as "pointing across" and overrule gaze; too high a
-# floor loses real pointing wrists of pale and very dark skin on the pale wall. Re-scored on the
-# stored keypoints of the development population (populations/development.toml: seeds 1 and 2
-# spread, 138 scenes, and seed 1 --set per_group=full, the pointing and gaze scenes of voice en-us,
-# 273 scenes), pointed object right in the pointing / gaze layout (276 / 135 scenes): 0.4 and 0.45
-# 269 / 126, 0.5 and 0.55 269 / 129, 0.6 266 / 130, 0.65 (the value before) 265 / 130 (skin_I's and
-# skin_VI's pointing wrists 0.55-0.65 lost). 0.55: the tied best, nearer the value before.
-POINTING_MIN_VISIBILITY = 0.55
+# Elbow and wrist visibility a pointing hand needs, per layout. Without one, MediaPipe's guesses for
+# the arms hidden behind the gaze layout's tall table read as "pointing across" and overrule gaze;
+# too high a floor loses real pointing wrists of pale and very dark skin on the pointing layout's
+# pale wall. Re-scored on the stored keypoints of the development population
+# (populations/development.toml: seeds 1 and 2 spread, 138 scenes, and seed 1 --set per_group=full,
+# the pointing and gaze scenes of voice en-us, 273 scenes), pointed object right in the pointing /
+# gaze layout (276 / 135 scenes): 0.4 and 0.45 269 / 126, 0.5 and 0.55 269 / 129, 0.6 266 / 130,
+# 0.65 (the one value before) 265 / 130 (skin_I's and skin_VI's pointing wrists lost). Each layout
+# its tied best nearest the value before.
+POINTING_MIN_VISIBILITY = {"pointing": 0.55, "gaze": 0.65}
 E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Kinect's point cloud; IPPE for the RGB-only webcam
 
 
@@ -46,7 +47,7 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
     return Pipeline(templates, K, catalog=catalog(), descriptor="sift", pose=E2E_POSE[layout],
                     detector_params={"second_look": list(SECOND_LOOK)}, body_landmarker=body_landmarker,
                     face_landmarker=face_landmarker if layout == "gaze" else None,
-                    parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY))
+                    parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY[layout]))
 
 
 def _e2e_pipeline(layout: str, K, ctx: Context):
