@@ -101,10 +101,10 @@ def object_textures() -> dict[str, Path]:
 # (nose 44 px down; at 22 deg 18 px, the crown out of view) and the objects' lowest corners 46 px
 # above the image bottom. Paired on the development population, seed 1 --set per_group=full, the
 # 168 pointing-cue scenes of voice en-us (both with the pointing layout's POINTING_MIN_VISIBILITY
-# 0.55): pointed object right 162 -> 164, all four objects detected 154 -> 164 (fewer backlit tea boxes lost), scene right
-# 164 of 168 at 20 deg; groups under 8 / 8: glasses_low_bald_heavy 5 (two gestures now read "not
-# pointing" where its two "nothing" scenes were wrong before) and light_side_left 7. Spread seeds
-# 1 and 2 end to end: 0.938 / 0.917 -> 0.938 / 0.938.
+# 0.55): pointed object right 162 -> 164, all four objects detected 154 -> 164 (fewer backlit tea
+# boxes lost), scene right 164 of 168 at 20 deg; groups under 8 / 8: glasses_low_bald_heavy 5 (two
+# gestures now read "not pointing" where its two "nothing" scenes were wrong before) and
+# light_side_left 7. Spread seeds 1 and 2 end to end: 0.938 / 0.917 -> 0.938 / 0.938.
 POINTING_TILT_DEG = 20.0
 
 
