@@ -10,6 +10,7 @@ from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import HEAD_FRACTION
 from evaluation.suites.fusion.scene import E2E_OBJECTS, E2E_SCALE, catalog, e2e_world, object_textures
+from evaluation.suites.fusion.speech import CachedRecognizer, speak
 from hri.perception.search import SECOND_LOOK
 
 # Gaze: as the paper (Section 4.5, Figure 27), distances between the gaze line projected onto the
@@ -17,10 +18,16 @@ from hri.perception.search import SECOND_LOOK
 # matched to the gaze error) are gazed at, nearest first. The paper-like threshold, PAPER_THETA_D_DEG
 # (50 px at the Kinect's 525 px focal length), is scored beside it (`e2e_accuracy_paper_theta_d`).
 PAPER_THETA_D_DEG = 5.4
-# Elbow and wrist visibility a pointing hand needs. At the classifier's default 0.5, MediaPipe's
-# guesses for arms hidden behind the gaze layout's tall table (wrist visibility 0.38-0.59) read as
-# "pointing across" and overruled gaze; real pointing wrists measured 0.69-0.99.
-POINTING_MIN_VISIBILITY = 0.65
+# Elbow and wrist visibility a pointing hand needs, per layout. Without one, MediaPipe's guesses for
+# the arms hidden behind the gaze layout's tall table read as "pointing across" and overrule gaze;
+# too high a floor loses real pointing wrists of pale and very dark skin on the pointing layout's
+# pale wall. Re-scored on the stored keypoints of the development population
+# (populations/development.toml: seeds 1 and 2 spread, 138 scenes, and seed 1 --set per_group=full,
+# the pointing and gaze scenes of voice en-us, 273 scenes), pointed object right in the pointing /
+# gaze layout (276 / 135 scenes): 0.4 and 0.45 269 / 126, 0.5 and 0.55 269 / 129, 0.6 266 / 130,
+# 0.65 (the one value before) 265 / 130 (skin_I's and skin_VI's pointing wrists lost). Each layout
+# its tied best nearest the value before.
+POINTING_MIN_VISIBILITY = {"pointing": 0.55, "gaze": 0.65}
 E2E_POSE = {"pointing": "paper", "gaze": "ippe"}  # the paper's pose from the Kinect's point cloud; IPPE for the RGB-only webcam
 
 
@@ -40,18 +47,18 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
     return Pipeline(templates, K, catalog=catalog(), descriptor="sift", pose=E2E_POSE[layout],
                     detector_params={"second_look": list(SECOND_LOOK)}, body_landmarker=body_landmarker,
                     face_landmarker=face_landmarker if layout == "gaze" else None,
-                    parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY))
+                    parser=parser, speech=speech, pointing=PointingClassifier(min_visibility=POINTING_MIN_VISIBILITY[layout]))
 
 
 def _e2e_pipeline(layout: str, K, ctx: Context):
     """`e2e_pipeline` once per layout and worker, on the worker's chosen modules (one MediaPipe graph
-    each, shared by both layouts)."""
+    each, shared by both layouts; the recogniser's transcripts cached, `CachedRecognizer`)."""
     o = ctx.options
     key = ("pipeline", layout, *(modules.name(o, k) for k in ("body_landmarker", "face_landmarker", "parser", "speech")),
            json.dumps({k: v for k, v in o.extra.items() if k.endswith("_params")}, sort_keys=True))
     return ctx.memo(key, lambda: e2e_pipeline(layout, K, modules.module(ctx, "body_landmarker"),
                                               modules.module(ctx, "face_landmarker", max_faces=1), _parser(ctx),
-                                              modules.module(ctx, "speech")))
+                                              CachedRecognizer(modules.module(ctx, "speech"))))
 
 
 def _parser(ctx: Context):
@@ -134,11 +141,10 @@ def _true_gaze(person, frame) -> str | None:
 
 def observe(case: dict, ctx: Context):
     """Render the case's scene (the user looking into the camera first, for the gaze layout's
-    calibration) and run `hri.Pipeline` on the frame with the synthesised command. Returns
+    calibration) and run `hri.Pipeline` on the frame with the synthesised command (`speak`: the
+    case's voice, ``speed_wpm``, ``pitch``, ``noise_db`` and ``noise_seed``). Returns
     (pipeline result, the user's `PersonResult` or None, frame, pipeline, person, render ms, synthesis ms)."""
     import time
-
-    from evaluation.speech_synth import synthesize
 
     layout = "gaze" if case["cue"] == "gaze" else "pointing"
     world, person = e2e_world(layout, ctx, case)
@@ -155,7 +161,7 @@ def observe(case: dict, ctx: Context):
     frame = world.render(seed=case["seed"], depth_and_masks=world.sensor.has_depth)  # the RGB-only C920: depth None
     render_ms = 1000 * (time.perf_counter() - t)
     t = time.perf_counter()
-    audio = synthesize(case["command"], voice=case["voice"], seed=case["seed"])
+    audio = speak(case)
     synth_ms = 1000 * (time.perf_counter() - t)
     result = pipe.step(frame.rgb, frame.depth, audio=audio)
     user = result.people[result.user] if result.user is not None else None
@@ -207,7 +213,7 @@ def _e2e_case(case: dict, ctx: Context) -> dict:
     return {
         "case_id": case["case_id"], "kind": "e2e", "population_group": case.get("population_group"),
         "cue": case["cue"], "target": case["target"], "command": case["command"],
-        "voice": case["voice"],
+        "voice": case["voice"], "speed_wpm": case["speed_wpm"], "pitch": case["pitch"], "noise_db": case["noise_db"],
         "transcript": transcript, "transcript_exact": transcript.strip().lower() == case["command"],
         "parsed": json.dumps(parsed.to_dict()), "detected": ",".join(o.id for o in objects),
         "detected_second_look": ",".join(d.name for d in result.detections if d.second_look) or None,
