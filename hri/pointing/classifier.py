@@ -19,7 +19,9 @@ the wrist must lie margin_px outside the theta_t cone (distance-aware: the angle
 grows as it gets shorter in the image, where keypoint noise moves its angle more); a forearm whose
 elbow or wrist is far less visible than the other forearm's (occluded_ratio) points straight
 (MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
-length); and with both forearms raised the one reaching farther sideways counts (one_hand_by).
+length); and with both forearms raised, an arm foreshortened toward the camera (forearm and upper
+arm both much shorter than the other arm's: `foreshortened_arm`) points straight, else the one
+reaching farther sideways counts (one_hand_by).
 
 Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
 and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
@@ -64,6 +66,16 @@ SHIPPED_OCCLUDED_RATIO = 0.4
 # a 60 px forearm at 3.66 m, 0.9 deg on 200 px at 1.22 m); the fusion suite's table pointing (20.3
 # deg on a 46 px forearm, 4.2 px outside the cone) keeps its gesture with 3 px, not with 5.
 SHIPPED_MARGIN_PX = 3.0
+# foreshortened_ratio: with both forearms raised, an arm whose forearm and upper arm are both shorter
+# than this times the other arm's is held toward the camera and counts (before one_hand_by): its
+# forearm, a few px long, passes theta_t on noise alone beside a hanging forearm leaning ~19 deg, and
+# by reach the hanging arm won. Re-scored on the same development rows as above (seed 1 full grid +
+# spread seeds 1, 2), MediaPipe wrong hand samples / wrong-hand frames / (group, distance) cells under
+# 0.99: off 167 / 46 / 33; 0.5 149 / 37 / 27; 0.6 135 / 30 / 24; 0.65 133 / 29 / 24; 0.7 131 / 28 / 25;
+# 0.75 139 / 32 / 26; 0.8 (rho_t) 149 / 37 / 28; 0.9 173 / 49 / 31 (above 0.7 MediaPipe's
+# extended-across arms, short in both segments, lose to the other arm). Noisy ground truth 129 -> 111
+# wrong (every ratio 0.6-0.9). 0.7: the fewest wrong, the total decided as for one_hand_by.
+SHIPPED_FORESHORTENED_RATIO = 0.7
 
 
 @dataclass
@@ -111,6 +123,9 @@ class PointingClassifier:
     person facing the camera);
     occluded_ratio: a hand not raised whose forearm (its less visible of elbow and wrist) is less
     than occluded_ratio times as visible as the other forearm points straight (0 = off, the paper);
+    foreshortened_ratio: with both forearms raised, the arm whose forearm and upper arm are both
+    shorter than foreshortened_ratio times the other arm's points straight and the other does not
+    (`foreshortened_arm`; 0 = off, the paper), else one_hand_by decides;
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
     fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
     foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
@@ -121,7 +136,7 @@ class PointingClassifier:
                  min_visibility: float = 0.0, one_hand: bool = True, line_end: str = "wrist",
                  duplicate_tol: float = 0.35, duplicate_slack: float = 0.2,
                  one_hand_by: str = SHIPPED_ONE_HAND_BY, occluded_ratio: float = SHIPPED_OCCLUDED_RATIO,
-                 margin_px: float = SHIPPED_MARGIN_PX):
+                 margin_px: float = SHIPPED_MARGIN_PX, foreshortened_ratio: float = SHIPPED_FORESHORTENED_RATIO):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -141,6 +156,9 @@ class PointingClassifier:
             raise InputError(f"PointingClassifier: margin_px={margin_px} must be a finite number >= 0")
         self.duplicate_tol, self.duplicate_slack, self.occluded_ratio = duplicate_tol, duplicate_slack, occluded_ratio
         self.margin_px = float(margin_px)
+        if not 0.0 <= foreshortened_ratio < 1.0:
+            raise InputError(f"PointingClassifier: foreshortened_ratio={foreshortened_ratio} must be in [0, 1)")
+        self.foreshortened_ratio = foreshortened_ratio
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -164,15 +182,22 @@ class PointingClassifier:
             dup = self.duplicated_forearm(body)
             if dup is not None:
                 raised[dup] = False
+        toward = None  # the arm foreshortened toward the camera that won over the other raised arm
         if self.one_hand and all(raised.values()):
-            reach = {h: abs(float((arms[h][1].xy - arms[h][0].xy) @ lat)) for h in arms}
-            key = theta if self.one_hand_by == "theta" else reach
-            raised[min(raised, key=lambda h: key[h])] = False
+            toward = self.foreshortened_arm(body)
+            if toward is not None:
+                raised[other[toward]] = False
+            else:
+                reach = {h: abs(float((arms[h][1].xy - arms[h][0].xy) @ lat)) for h in arms}
+                key = theta if self.one_hand_by == "theta" else reach
+                raised[min(raised, key=lambda h: key[h])] = False
         vis = {h: min(e.visibility, w.visibility) for h, (e, w) in arms.items()}
         out = {}
         for hand in ("left", "right"):
             th = None if np.isnan(theta[hand]) else theta[hand]
-            if raised[hand]:
+            if hand == toward:
+                out[hand] = HandPointing(hand, True, True, th, rho[hand], "straight", "straight")
+            elif raised[hand]:
                 elbow, wrist = arms[hand]
                 direction = "left" if float((wrist.xy - elbow.xy) @ lat) > 0 else "right"
                 kind = "outward" if direction == hand else "across"
@@ -183,6 +208,23 @@ class PointingClassifier:
             else:
                 out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
         return out
+
+    def foreshortened_arm(self, body: BodyKeypoints) -> str | None:
+        """The hand ("left" | "right") whose forearm AND upper arm are both shorter in the image than
+        foreshortened_ratio times the other arm's, or None (0 = off; needs every shoulder, elbow and
+        wrist observed). An arm held toward the camera is short in both segments, so its forearm's
+        image angle is the keypoints' noise; a hanging forearm MediaPipe draws short and thrown
+        sideways keeps its full upper arm."""
+        if self.foreshortened_ratio <= 0:
+            return None
+        joints = {h: [getattr(body, f"{h}_{j}") for j in ("shoulder", "elbow", "wrist")] for h in ("left", "right")}
+        if not all(_observed(k, self.min_visibility) for arm in joints.values() for k in arm):
+            return None
+        seg = {h: (float(np.linalg.norm(e.xy - s.xy)), float(np.linalg.norm(w.xy - e.xy)))
+               for h, (s, e, w) in joints.items()}
+        # at most one arm is shorter than the other in both segments
+        return next((h for h, o in (("left", "right"), ("right", "left"))
+                     if all(seg[h][i] < self.foreshortened_ratio * seg[o][i] for i in (0, 1))), None)
 
     def duplicated_forearm(self, body: BodyKeypoints) -> str | None:
         """The hand ("left" | "right") whose forearm, elbow and wrist, lies on the other forearm's
@@ -262,9 +304,11 @@ def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> 
 
 # The rules by name: the paper's (Section 3.5.1, the yardstick) and the shipped one.
 RULES: dict[str, dict] = {
-    "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0),
+    "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0,
+                  foreshortened_ratio=0.0),
     "margin": dict(theta_t_deg=SHIPPED_THETA_T_DEG, rho_t=SHIPPED_RHO_T, one_hand_by=SHIPPED_ONE_HAND_BY,
-                   occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX),
+                   occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX,
+                   foreshortened_ratio=SHIPPED_FORESHORTENED_RATIO),
 }
 SHIPPED_RULE = "margin"
 

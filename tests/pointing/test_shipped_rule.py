@@ -1,6 +1,7 @@
 """The shipped gesture rule (`hri.pointing.SHIPPED_RULE`) beside the paper's: a relaxed arm the
 paper's rule reads as pointing, the pixel margin, the forearm MediaPipe loses behind a hand held
-at the camera, the one-hand choice, and bad rule input."""
+at the camera, the one-hand choice (an arm foreshortened toward the camera, else by reach), and
+bad rule input."""
 
 import numpy as np
 import pytest
@@ -18,8 +19,9 @@ def test_the_default_classifier_is_the_shipped_rule_and_the_paper_rule_is_the_pa
     default = PointingClassifier()
     for key, value in RULES[SHIPPED_RULE].items():
         assert getattr(default, key) == value
-    assert (PAPER.theta_t_deg, PAPER.rho_t, PAPER.one_hand_by, PAPER.occluded_ratio, PAPER.margin_px) == \
-        (15.0, 0.8, "theta", 0.0, 0.0)
+    assert (PAPER.theta_t_deg, PAPER.rho_t, PAPER.one_hand_by, PAPER.occluded_ratio, PAPER.margin_px,
+            PAPER.foreshortened_ratio) == \
+        (15.0, 0.8, "theta", 0.0, 0.0, 0.0)
     assert SHIPPED.margin_px > 0
 
 
@@ -75,7 +77,50 @@ def test_one_hand_by_reach_keeps_the_forearm_reaching_farther_sideways():
     (lambda: PointingClassifier(occluded_ratio=-0.1), "occluded_ratio"),
     (lambda: PointingClassifier(margin_px=float("nan")), "margin_px"),
     (lambda: PointingClassifier(margin_px=-1.0), "margin_px"),
+    (lambda: PointingClassifier(foreshortened_ratio=1.0), "foreshortened_ratio"),
+    (lambda: PointingClassifier(foreshortened_ratio=-0.2), "foreshortened_ratio"),
 ])
 def test_bad_rule_input_raises_input_error(call, match):
     with pytest.raises(InputError, match=match):
         call()
+
+
+def _straight_at_camera_keypoints() -> BodyKeypoints:
+    """The rendered mannequin's true joints at 2.44 m, right arm pointing straight at the camera
+    (its shoulder, elbow and wrist project onto one pixel), as noisy keypoints see it: the right
+    forearm 5 px long at a steep noise angle, the hanging left forearm leaning 19 deg."""
+    world, person = build_world(False)
+    try:
+        person.place(2.44)
+        person.set_arm_preset("straight", "right")
+        pts = dict(person.truth(world.render(seed=0, noise=False)).points_px)
+    finally:
+        world.close()
+    assert np.linalg.norm(pts["right_wrist"] - pts["right_shoulder"]) < 1.0  # toward the camera
+    pts["right_elbow"] = pts["right_elbow"] + (1.0, 2.0)
+    pts["right_wrist"] = pts["right_elbow"] + (-3.0, -4.0)
+    a = np.radians(19.0)
+    hang = float(np.linalg.norm(pts["left_wrist"] - pts["left_elbow"]))
+    pts["left_wrist"] = pts["left_elbow"] + hang * np.array([np.sin(a), np.cos(a)])
+    return BodyKeypoints.from_dict(pts)
+
+
+def test_an_arm_foreshortened_toward_the_camera_beats_a_leaning_hanging_arm():
+    b = _straight_at_camera_keypoints()
+    r = SHIPPED.classify(b)
+    assert (r.pointing, r.hand, r.direction, r.kind) == (True, "right", "straight", "straight")
+    assert not r.hands["left"].pointing and SHIPPED.foreshortened_arm(b) == "right"
+    without = PointingClassifier(foreshortened_ratio=0.0).assess(b)
+    assert without["left"].pointing and not without["right"].pointing  # by reach: the hanging arm (the defect)
+    assert pointing_classifier("paper").classify(b).hand == "right"  # the larger (noise) angle
+
+
+def test_a_short_forearm_on_a_full_upper_arm_is_still_decided_by_reach():
+    # MediaPipe's hanging wrist thrown sideways: forearm 30 px, but its upper arm as long as the other's
+    b = body(right_wrist=(100 - 29.5, 205), left_wrist=(200 + 90.6, 242))
+    assert SHIPPED.foreshortened_arm(b) is None and SHIPPED.classify(b).hand == "left"
+    # the same forearm with its elbow raised toward the camera (upper arm 12 px): it points straight
+    raised = body(right_elbow=(100, 112), right_wrist=(100 - 29.5, 117), left_wrist=(200 + 90.6, 242))
+    r = SHIPPED.classify(raised)
+    assert (r.hand, r.kind) == ("right", "straight") and SHIPPED.foreshortened_arm(raised) == "right"
+    assert PointingClassifier(foreshortened_ratio=0.0).classify(raised).hand == "left"

@@ -114,8 +114,11 @@ def _rule(params: dict) -> str:
     text = f"theta_t = {params['theta_t_deg']:g} deg"
     if params["margin_px"]:
         text += f" with the wrist {params['margin_px']:g} px outside that cone"
-    text += f", rho_t = {params['rho_t']:g}, one hand by the larger "
-    text += "theta_a" if params["one_hand_by"] == "theta" else "sideways reach"
+    text += f", rho_t = {params['rho_t']:g}, one hand by "
+    if params["foreshortened_ratio"]:
+        text += (f"the arm foreshortened toward the camera (forearm and upper arm both under "
+                 f"{params['foreshortened_ratio']:g} times the other's, points straight), else by ")
+    text += "the larger theta_a" if params["one_hand_by"] == "theta" else "the larger sideways reach"
     if params["occluded_ratio"]:
         text += f", straight also when a forearm is under {params['occluded_ratio']:g} times as visible as the other"
     return text
