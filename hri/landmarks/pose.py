@@ -17,7 +17,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import BODY_LANDMARKERS
-from hri.landmarks.contrast import Enhancement, local_contrast
+from hri.landmarks.contrast import Enhancement
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -49,8 +49,12 @@ MIRROR_CHECK_VISIBILITY = 0.6
 # clip 2 moved skin VI's accuracy at 1.22 / 2.44 / 3.66 / 4.88 m from 0.979 / 0.875 / 0.938 / 0.958
 # to 0.948 / 0.927 / 0.958 / 1.0 and the backlit group's from 0.990 / 0.958 / 1.0 / 0.990 to
 # 1.0 / 0.979 / 1.0 / 0.990: not better at every distance, and not checked on the whole
-# development population, so off by default.
-POSE_CONTRAST: float | None = None
+# development population, so off by default. Shadow lifting on every image (contrast="gamma:0.7",
+# 2026-12-18, the shipped pointing rule, development seed 1 per_group=full, Table-5 frames right):
+# 1318 -> 1329 of 1344 in seven groups (skin VI, skin VI side-lit, dim, backlit, ...; repeats 0-3),
+# but over all 21 groups (repeats 0-1) 1996 -> 1998 of 2016 (10 better, 8 worse) where the same
+# scenes with another draw of the sensor noise read 2001 (10 better, 5 worse): no better than noise.
+POSE_CONTRAST: float | str | None = None
 # PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`) and fallback_below: off.
 # Measured on development data only, the pointing suite's Table 5 frames (380 per seed) over five
 # groups made of development colours and lightings (skin VI in the warm dim light and in the
@@ -119,8 +123,9 @@ class PoseLandmarker:
     0.6 was chosen on the pointing suite's seeds 3-5, not on the reported seeds 0-2: the best there
     among settings that mirror fewer than half of the frames).
     zoom_retry: when the whole image gives nobody, search half-size windows (see `search`).
-    contrast: CLAHE clip limit of the local contrast normalisation applied to every image before
-    MediaPipe (`hri.landmarks.contrast.local_contrast`); None = the image as given.
+    contrast: the normalisation applied to every image before MediaPipe: a number is the CLAHE clip
+    limit (`hri.landmarks.contrast.local_contrast`), a spec such as "gamma:0.7" or an `Enhancement`
+    any of `hri.landmarks.contrast`'s; None = the image as given.
     fallback: an `Enhancement` (or its spec, "gamma:0.5", "clahe:2") for a second look: when the
     image as given yields nobody (every retry above included), the same search runs once on the
     enhanced image (`search_landmarks` then says "+enhanced"); None = no second look.
@@ -131,15 +136,18 @@ class PoseLandmarker:
 
     def __init__(self, min_detection_confidence: float = 0.5, crop_margin: float = 0.25,
                  mirror_retry: bool = True, zoom_retry: bool = True,
-                 mirror_check: float = MIRROR_CHECK_VISIBILITY, contrast: float | None = POSE_CONTRAST,
+                 mirror_check: float = MIRROR_CHECK_VISIBILITY,
+                 contrast: float | str | Enhancement | None = POSE_CONTRAST,
                  fallback: str | Enhancement | None = POSE_FALLBACK, fallback_below: float = POSE_FALLBACK_BELOW):
         if not 0.0 <= min_detection_confidence <= 1.0:
             raise InputError(f"PoseLandmarker: min_detection_confidence={min_detection_confidence} must be in [0, 1]")
         if not 0.0 <= mirror_check <= 1.0:
             raise InputError(f"PoseLandmarker: mirror_check={mirror_check} must be in [0, 1]")
-        if contrast is not None and not contrast > 0:
-            raise InputError(f"PoseLandmarker: contrast={contrast} must be > 0 or None")
+        if isinstance(contrast, (int, float)) and not contrast > 0:
+            raise InputError(f"PoseLandmarker: contrast={contrast} must be > 0, an enhancement spec or None")
         self.contrast = contrast
+        self._normalise = Enhancement("clahe", float(contrast)) if isinstance(contrast, (int, float)) \
+            else Enhancement.parse(contrast)
         if not 0.0 <= fallback_below <= 1.0:
             raise InputError(f"PoseLandmarker: fallback_below={fallback_below} must be in [0, 1]")
         self.fallback = Enhancement.parse(fallback)
@@ -248,8 +256,8 @@ class PoseLandmarker:
         arm landmark less visible than `mirror_check`, once more on the mirrored image (`_mirrored`),
         keeping the result with the more visible least visible arm landmark (`arm_confidence`).
         Returns (landmarks or None, whether the mirrored image gave them)."""
-        if self.contrast is not None:
-            img = local_contrast(img, self.contrast)
+        if self._normalise is not None:
+            img = self._normalise.apply(img)
         with native_quiet():
             res = self._pose.process(img)
         found = _landmarks(res, img.shape[1], img.shape[0]) if res.pose_landmarks is not None else None

@@ -88,3 +88,24 @@ def test_pose_found_as_given_is_bit_for_bit_the_same_with_the_fallback():
     finally:
         plain.close()
         second.close()
+
+
+def test_pose_contrast_takes_any_enhancement_on_every_image():
+    from evaluation.suites.pointing import build_world
+
+    world, person = build_world(False)
+    try:
+        person.place(3.66)
+        person.set_arm_preset("straight", "right")
+        rgb = world.render(seed=1).rgb
+    finally:
+        world.close()
+    normalised, plain = PoseLandmarker(contrast="gamma:0.7"), PoseLandmarker()
+    try:
+        (a, how_a), (b, how_b) = normalised.search_landmarks(rgb), plain.search_landmarks(lift_shadows(rgb, 0.7))
+        assert how_a == how_b and np.array_equal(a.image_px, b.image_px)
+    finally:
+        normalised.close()
+        plain.close()
+    with pytest.raises(InputError, match="contrast"):
+        PoseLandmarker(contrast=0.0)
