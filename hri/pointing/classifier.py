@@ -21,7 +21,8 @@ elbow or wrist is far less visible than the other forearm's (occluded_ratio) poi
 (MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
 length); and with both forearms raised, an arm foreshortened toward the camera (forearm and upper
 arm both much shorter than the other arm's: `foreshortened_arm`) points straight, else the one
-reaching farther sideways counts (one_hand_by).
+reaching farther sideways counts (one_hand_by); and the person faces the camera (facing_camera: a
+body read as seen from behind has its sides swapped back, `facing`).
 
 Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
 and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
@@ -33,7 +34,7 @@ from either end), the duplicate is the arm more folded at the elbow (shoulder ->
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -76,6 +77,12 @@ SHIPPED_MARGIN_PX = 3.0
 # extended-across arms, short in both segments, lose to the other arm). Noisy ground truth 129 -> 111
 # wrong (every ratio 0.6-0.9). 0.7: the fewest wrong, the total decided as for one_hand_by.
 SHIPPED_FORESHORTENED_RATIO = 0.7
+# facing_camera: the person faces the camera (the paper's setting: a user pointing out objects to the
+# robot in front of them), so keypoints whose left shoulder lies on the image's left are a body read
+# as seen from behind, its sides swapped. MediaPipe does that on the development population (seed 1
+# full grid, 8064 frames) in 12 frames, 11 of them dark skin (skin_VI, skin_VI_side), every one
+# wrong; with the sides swapped back 8 of them are right (no other frame changes).
+SHIPPED_FACING_CAMERA = True
 
 
 @dataclass
@@ -126,6 +133,8 @@ class PointingClassifier:
     foreshortened_ratio: with both forearms raised, the arm whose forearm and upper arm are both
     shorter than foreshortened_ratio times the other arm's points straight and the other does not
     (`foreshortened_arm`; 0 = off, the paper), else one_hand_by decides;
+    facing_camera: the person faces the camera, so a body whose left shoulder lies on the image's
+    left has its sides swapped back before anything else (`facing`; False = the labels as given);
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
     fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
     foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
@@ -136,7 +145,8 @@ class PointingClassifier:
                  min_visibility: float = 0.0, one_hand: bool = True, line_end: str = "wrist",
                  duplicate_tol: float = 0.35, duplicate_slack: float = 0.2,
                  one_hand_by: str = SHIPPED_ONE_HAND_BY, occluded_ratio: float = SHIPPED_OCCLUDED_RATIO,
-                 margin_px: float = SHIPPED_MARGIN_PX, foreshortened_ratio: float = SHIPPED_FORESHORTENED_RATIO):
+                 margin_px: float = SHIPPED_MARGIN_PX, foreshortened_ratio: float = SHIPPED_FORESHORTENED_RATIO,
+                 facing_camera: bool = SHIPPED_FACING_CAMERA):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -158,7 +168,7 @@ class PointingClassifier:
         self.margin_px = float(margin_px)
         if not 0.0 <= foreshortened_ratio < 1.0:
             raise InputError(f"PointingClassifier: foreshortened_ratio={foreshortened_ratio} must be in [0, 1)")
-        self.foreshortened_ratio = foreshortened_ratio
+        self.foreshortened_ratio, self.facing_camera = foreshortened_ratio, bool(facing_camera)
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -166,7 +176,10 @@ class PointingClassifier:
         A hand whose theta_a exceeds theta_t points (outward or across). Only when neither does,
         the shorter forearm points straight when rho_a = shorter / longer < rho_t: unequal
         forearms mean a gesture only while no arm is raised sideways (the paper's Fig. 10b-c).
+        With both forearms raised, an arm foreshortened toward the camera (`foreshortened_arm`)
+        points straight, else one_hand_by picks one. Hands are those of `facing(body)`.
         """
+        body = self.facing(body)
         lat = _lateral_axis(body, self.min_visibility)
         other = {"left": "right", "right": "left"}
         arms = {h: (getattr(body, f"{h}_elbow"), getattr(body, f"{h}_wrist")) for h in ("left", "right")}
@@ -208,6 +221,17 @@ class PointingClassifier:
             else:
                 out[hand] = HandPointing(hand, ok[hand], False, th, rho[hand], None, None)
         return out
+
+    def facing(self, body: BodyKeypoints) -> BodyKeypoints:
+        """`body` as a person facing the camera: with facing_camera and both shoulders observed,
+        left shoulder on the image's left (a body read as seen from behind) -> every left / right
+        joint swapped; else `body` itself."""
+        ls, rs = body.left_shoulder, body.right_shoulder
+        if not (self.facing_camera and _observed(ls, self.min_visibility) and _observed(rs, self.min_visibility)
+                and ls.x_px < rs.x_px):
+            return body
+        swap = {f.name: f.name.replace("left", "@").replace("right", "left").replace("@", "right") for f in fields(body)}
+        return BodyKeypoints(**{name: getattr(body, mirror) for name, mirror in swap.items()})
 
     def foreshortened_arm(self, body: BodyKeypoints) -> str | None:
         """The hand ("left" | "right") whose forearm AND upper arm are both shorter in the image than
@@ -259,7 +283,9 @@ class PointingClassifier:
         return max(dups, key=lambda h: _elbow_flexion_deg(getattr(body, f"{h}_shoulder"), *joints[h]))
 
     def classify(self, body: BodyKeypoints) -> PointingResult:
-        """The person's gesture (with one_hand=False and both hands pointing, the larger theta_a)."""
+        """The person's gesture (with one_hand=False and both hands pointing, the larger theta_a);
+        hands and the line are those of `facing(body)`."""
+        body = self.facing(body)
         hands = self.assess(body)
         cands = [h for h in hands.values() if h.pointing]
         if not cands:
@@ -305,10 +331,10 @@ def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> 
 # The rules by name: the paper's (Section 3.5.1, the yardstick) and the shipped one.
 RULES: dict[str, dict] = {
     "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0,
-                  foreshortened_ratio=0.0),
+                  foreshortened_ratio=0.0, facing_camera=False),
     "margin": dict(theta_t_deg=SHIPPED_THETA_T_DEG, rho_t=SHIPPED_RHO_T, one_hand_by=SHIPPED_ONE_HAND_BY,
                    occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX,
-                   foreshortened_ratio=SHIPPED_FORESHORTENED_RATIO),
+                   foreshortened_ratio=SHIPPED_FORESHORTENED_RATIO, facing_camera=SHIPPED_FACING_CAMERA),
 }
 SHIPPED_RULE = "margin"
 

@@ -124,3 +124,18 @@ def test_a_short_forearm_on_a_full_upper_arm_is_still_decided_by_reach():
     r = SHIPPED.classify(raised)
     assert (r.hand, r.kind) == ("right", "straight") and SHIPPED.foreshortened_arm(raised) == "right"
     assert PointingClassifier(foreshortened_ratio=0.0).classify(raised).hand == "left"
+
+
+def test_a_body_read_as_seen_from_behind_has_its_sides_swapped_back():
+    # the person's right arm points outward (to the image's left); the keypoints label every side the
+    # other way round, as MediaPipe does on dark skin: left shoulder on the image's left
+    true = body(right_wrist=(0, 210))
+    swapped = BodyKeypoints(**{f: getattr(true, f.replace("left", "@").replace("right", "left").replace("@", "right"))
+                               for f in ("nose", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
+                                         "left_wrist", "right_wrist", "left_hip", "right_hip")})
+    assert swapped.left_shoulder.x_px < swapped.right_shoulder.x_px
+    r = SHIPPED.classify(swapped)
+    assert (r.hand, r.direction, r.kind) == ("right", "right", "outward")
+    np.testing.assert_allclose(r.line[0], [100, 200])
+    assert PointingClassifier(facing_camera=False).classify(swapped).hand == "left"  # the labels as given
+    assert SHIPPED.facing(true) is true

@@ -121,6 +121,8 @@ def _rule(params: dict) -> str:
     text += "the larger theta_a" if params["one_hand_by"] == "theta" else "the larger sideways reach"
     if params["occluded_ratio"]:
         text += f", straight also when a forearm is under {params['occluded_ratio']:g} times as visible as the other"
+    if params["facing_camera"]:
+        text += ", the person facing the camera (a body read as seen from behind has its sides swapped back)"
     return text
 
 
