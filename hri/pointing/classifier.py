@@ -14,12 +14,12 @@ measured length, so neither hand gets rho_a.
 
 The shipped rule (`SHIPPED_RULE` "margin", `PointingClassifier()`; the paper's is
 `pointing_classifier("paper")`, the yardstick the suites report beside it) keeps the paper's
-thresholds with three changes, each chosen on the development population (the constants below):
+thresholds with these changes, each chosen on the development population (the constants below):
 the wrist must lie margin_px outside the theta_t cone (distance-aware: the angle a forearm needs
 grows as it gets shorter in the image, where keypoint noise moves its angle more); a forearm whose
 elbow or wrist is far less visible than the other forearm's (occluded_ratio) points straight
 (MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
-length); and with both forearms raised, an arm foreshortened toward the camera (forearm and upper
+length); with both forearms raised, an arm foreshortened toward the camera (forearm and upper
 arm both much shorter than the other arm's: `foreshortened_arm`) points straight, else the one
 reaching farther sideways counts (one_hand_by); and the person faces the camera (facing_camera: a
 body read as seen from behind has its sides swapped back, `facing`).
