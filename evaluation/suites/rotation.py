@@ -18,6 +18,14 @@ The maximum out-of-plane rotation follows the paper's Table 1: per (object, axis
 series, the largest angle with every tested angle from 0 up to it recognised
 (`evaluation.metrics.max_out_of_plane_deg`); reported as mean and sd over the series.
 
+``--set limit_search=true``: only the limits. A group is then one (object, axis, sign, seed)
+series, its angles in increasing order, and a descriptor's series stops at its first failure (a
+frame no descriptor still needs is not rendered): the angles after it cannot change the limit, so
+every ``max_out_of_plane_deg`` figure (overall, ``by_object``, ``worst_object``, margins) is the
+full grid's, from fewer frames; the frames tested have the same seeds and so the same rows. The
+figures that need every angle (recognition rate, pose and epsilon medians, the per-angle plots)
+are left out; ``frames_tested`` counts the cases run and the times are over those.
+
 ``hri eval --bop-results DIR`` (SuiteOptions.extra["bop_results"]; one scene): the frames as a BOP
 dataset in DIR/dataset (one BOP scene, image id = the frame's index in the grid) and the detector's
 own poses (its ``paper`` estimator; score = inliers) as BOP19 results DIR/results_<descriptor>.csv,
@@ -85,6 +93,7 @@ class RotationSuite(ContextSuite):
             raise InputError(f"--set angles={list(angles)}: must include 0 (the max-angle rule starts there)")
         n_seeds = scoring.int_option(extra, "seeds", QUICK_SEEDS if options.quick else SEEDS)
         max_objects = scoring.int_option(extra, "objects", QUICK_OBJECTS if options.quick else None)
+        limits = limit_search(options)
         cases, paths = [], scoring.scene_paths(options.scenes, DEFAULT_SCENE)
         bop = bool(extra.get("bop_results"))
         if bop and len(paths) > 1:
@@ -97,23 +106,38 @@ class RotationSuite(ContextSuite):
             for obj in scene.objects[:max_objects]:
                 for axis in AXES:
                     for sign in SIGNS:
-                        for angle in angles:
-                            for s in range(n_seeds):
-                                key = f"{si}|{obj.name}|{axis}|{'+' if sign > 0 else '-'}|{angle:02d}|s{s}"
-                                seed = stable_seed(options.seed, key)
-                                frames += 1
-                                for d in descriptors:
-                                    cases.append({
-                                        "case_id": f"{key}|{d}", "group": key, "scene": str(path),
-                                        "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
-                                        "seed_index": s, "seed": seed, "descriptor": d,
-                                        **({"image_id": frames - 1} if bop else {}),
-                                    })
+                        # The full grid: one group per frame. The limit search: one per series, angles in order.
+                        order = ([(s, a) for s in range(n_seeds) for a in angles] if limits
+                                 else [(s, a) for a in angles for s in range(n_seeds)])
+                        for s, angle in order:
+                            series = f"{si}|{obj.name}|{axis}|{'+' if sign > 0 else '-'}"
+                            key = f"{series}|{angle:02d}|s{s}"
+                            seed = stable_seed(options.seed, key)
+                            frames += 1
+                            for d in descriptors:
+                                cases.append({
+                                    "case_id": f"{key}|{d}", "group": f"{series}|s{s}" if limits else key,
+                                    "frame": key, "scene": str(path),
+                                    "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
+                                    "seed_index": s, "seed": seed, "descriptor": d,
+                                    **({"image_id": frames - 1} if bop else {}),
+                                })
         return cases
 
     def run_case(self, case: dict, ctx: Context) -> dict:
+        stopped = _stopped(case, ctx)
+        if stopped is not None and case["descriptor"] in stopped:  # its series failed at a smaller angle
+            return {**{k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
+                                            "descriptor")}, "tested": False, "detected": False, "recognised": False}
+        row = self._detect(case, ctx)
+        if stopped is not None and not row["recognised"]:
+            stopped.add(case["descriptor"])
+        return row
+
+    def _detect(self, case: dict, ctx: Context) -> dict:
+        """The case's row: its frame rendered (once per frame), detected and scored."""
         bop = ctx.options.extra.get("bop_results")
-        fresh = ("frame", case["scene"], case["group"], case["seed"]) not in ctx
+        fresh = ("frame", case["scene"], case["frame"], case["seed"]) not in ctx
         frame = _render(case, ctx)
         if bop and fresh:
             from evaluation.suites.sweep.export import export_frame
@@ -132,6 +156,7 @@ class RotationSuite(ContextSuite):
         det = max(ours, key=lambda d: d.inliers) if ours else None
         row = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
                                     "descriptor")}
+        row["tested"] = True
         corner = scoring.corner_error(det, truth) if det is not None else math.nan
         row.update({
             "detected": det is not None,
@@ -169,13 +194,16 @@ class RotationSuite(ContextSuite):
         return row
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
+        limits = limit_search(options)
         out: dict = {"grid": {
             "angles_deg": sorted({r["angle_deg"] for r in rows}),
             "objects": sorted({r["object"] for r in rows}),
             "seeds": len({r["seed_index"] for r in rows}),
             "distance_m": DISTANCE_M,
             "pose_methods": list(pose_methods(options)),
+            "limit_search": limits,
         }}
+        rows = tested(rows)
         for d in sorted({r["descriptor"] for r in rows}, key=_order):
             mine = [r for r in rows if r["descriptor"] == d]
             s: dict = {"max_out_of_plane_deg": {}, "max_out_of_plane_sd_deg": {}}
@@ -187,13 +215,17 @@ class RotationSuite(ContextSuite):
             if d != "sift" and "sift" in out:
                 s["worst_object"]["margin_over_sift_deg"], s["worst_object_name"]["margin_over_sift_deg"] = \
                     _margin_over(s["by_object"], out["sift"]["by_object"])
-            rec = [r for r in mine if r["recognised"]]
-            s["recognition_rate"] = len(rec) / len(mine) if mine else math.nan
             s["false_detections"] = int(sum(r["false_detections"] for r in mine))
-            s["epsilon_median"] = scoring.median(r["epsilon"] for r in rec)
-            s["epsilon_eq18"] = metrics.epsilon_aggregate([r["epsilon"] for r in rec])
             s["time_ms_median"] = scoring.median(r["time_ms"] for r in mine)
             s["cpu_ms_median"] = scoring.median(r["cpu_ms"] for r in mine)
+            if limits:  # the figures below need every angle of the grid (module docstring)
+                s["frames_tested"] = len(mine)
+                out[d] = s
+                continue
+            rec = [r for r in mine if r["recognised"]]
+            s["recognition_rate"] = len(rec) / len(mine) if mine else math.nan
+            s["epsilon_median"] = scoring.median(r["epsilon"] for r in rec)
+            s["epsilon_eq18"] = metrics.epsilon_aggregate([r["epsilon"] for r in rec])
             low = [r for r in rec if r["angle_deg"] <= POSE_MAX_ANGLE]
             for m in pose_methods(options):
                 s[m] = {
@@ -214,6 +246,32 @@ class RotationSuite(ContextSuite):
         from evaluation.suites import rotation_report
 
         return rotation_report.report(rows, summary, Path(out_dir))
+
+
+def limit_search(options: SuiteOptions) -> bool:
+    """``--set limit_search=true|false`` (default false: the full grid; module docstring)."""
+    value = options.extra.get("limit_search", False)
+    if not isinstance(value, bool):
+        raise InputError(f"--set limit_search={value!r}: must be true or false")
+    if value and options.extra.get("bop_results"):
+        raise InputError("--set limit_search=true: --bop-results needs every frame of the grid")
+    return value
+
+
+def tested(rows: list[dict]) -> list[dict]:
+    """The rows of cases that ran (a limit search's rows after a series' first failure did not)."""
+    return [r for r in rows if r.get("tested", True)]
+
+
+def _stopped(case: dict, ctx: Context) -> set[str] | None:
+    """The descriptors whose series (the case's group) has already failed, under a limit search;
+    None on the full grid. One group's set at a time: a group runs whole, in order, in one worker."""
+    if not limit_search(ctx.options):
+        return None
+    key = ("stopped", case["group"])
+    if key not in ctx:
+        ctx.forget("stopped")
+    return ctx.memo(key, set)
 
 
 def _bop_scores(out_dir: Path, rows: list[dict]) -> dict[str, dict]:
@@ -298,7 +356,7 @@ def place(world, scene, name: str, axis: str, signed_angle: float) -> None:
 
 def _render(case: dict, ctx: Context):
     """The case's frame, rendered once per group and reused by the group's other descriptors."""
-    key = ("frame", case["scene"], case["group"], case["seed"])
+    key = ("frame", case["scene"], case["frame"], case["seed"])
     if key not in ctx:
         ctx.forget("frame")  # one frame at a time: the group before this one is done
     return ctx.memo(key, lambda: _render_frame(case, ctx))

@@ -8,13 +8,18 @@ from pathlib import Path
 import numpy as np
 
 from evaluation import scoring
-from evaluation.suites.rotation import AXES, PAPER_TABLE1, POSE_MAX_ANGLE, POSE_METHODS, place
+from evaluation.suites.rotation import AXES, PAPER_TABLE1, POSE_MAX_ANGLE, POSE_METHODS, place, tested
 
 OVERLAY_ANGLES = (0, 30, 60)
 
 
 def _fmt(v, spec=".1f") -> str:
     return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
+
+
+def _rate(v) -> str:
+    """A rate as a percentage, "n/a" when missing (a limit search) or NaN."""
+    return "n/a" if v is None or not math.isfinite(v) else f"{100 * v:.0f}%"
 
 
 def _by_angle(rows, descriptor, axis, value):
@@ -134,11 +139,14 @@ def _per_object_table(summary: dict, descriptors: list[str]) -> list[str]:
 
 
 def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
-    """Markdown for report.md; writes the plots and overlays into `out_dir`."""
+    """Markdown for report.md; writes the plots and overlays into `out_dir`. A limit search's report
+    (``grid.limit_search``) has the limits and times only (`evaluation.suites.rotation`)."""
+    rows = tested(rows)
     if not rows:
         return "## Rotation\n\nNo cases ran.\n"
     descriptors = [d for d in summary if isinstance(summary[d], dict) and "max_out_of_plane_deg" in summary[d]]
     grid = summary["grid"]
+    limits = bool(grid.get("limit_search"))
     lines = [
         "## Rotation: out-of-plane limit, pose accuracy (paper Table 1, Fig. 14)", "",
         f"Objects {', '.join(grid['objects'])} alone at {grid['distance_m']:g} m on the head camera's axis, "
@@ -147,7 +155,9 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         f"corner error <= {scoring.RECOGNISED_CORNER_PX:g} px. Max out-of-plane = largest angle with every tested angle "
         "from 0 up to it recognised, mean +- sd over objects x signs x seeds. Times are the detector's wall time per "
         "frame (features, matching, homography, `paper` pose), in one worker process, as wall time (noisy and inflated "
-        "on a shared machine) and as the process's CPU time during the call (much less sensitive to other load).", "",
+        "on a shared machine) and as the process's CPU time during the call (much less sensitive to other load)." + (
+            " Limit search: each descriptor's series stopped at its first failure, so the limits are the full grid's; "
+            "times are over the frames tested, recognition and pose need the full grid (not measured)." if limits else ""), "",
         "### Table 1: ours beside the paper's", "",
         "| descriptor | max yaw (deg) | max pitch (deg) | paper max (deg) | time wall (s) | time CPU (s) | paper time (s) "
         "| recognised | false det. |",
@@ -165,9 +175,12 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         mx, sd = s["max_out_of_plane_deg"], s["max_out_of_plane_sd_deg"]
         lines.append(
             f"| {d.upper()} | {_fmt(mx['yaw'])} +- {_fmt(sd['yaw'])} | {_fmt(mx['pitch'])} +- {_fmt(sd['pitch'])} | "
-            f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {_fmt(s['cpu_ms_median'] / 1000, '.3f')} | {paper_t} | {_fmt(100 * s['recognition_rate'], '.0f')}% "
+            f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {_fmt(s['cpu_ms_median'] / 1000, '.3f')} | {paper_t} | {_rate(s.get('recognition_rate'))} "
             f"| {s['false_detections']} |")
     lines += _per_object_table(summary, descriptors)
+    if limits:
+        overlays = _overlays(rows, descriptors[0], out_dir)
+        return "\n".join(lines + ["", "Detections, " + descriptors[0] + ":", "", " ".join(f"![{f}]({f})" for f in overlays), ""])
     lines += [
         "", f"### Pose accuracy (recognised frames up to {POSE_MAX_ANGLE} deg, medians)", "",
         "| descriptor | pose | rot err (deg) | trans err (mm) | MSSD (mm) | MSPD (px) | pose found | epsilon median |",

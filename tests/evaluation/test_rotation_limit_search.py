@@ -1,0 +1,64 @@
+"""The rotation suite's limit search (``--set limit_search=true``): each descriptor's series stops at
+its first failure, and the limits are exactly the full grid's, from fewer frames."""
+
+from __future__ import annotations
+
+import pytest
+from pandas.testing import assert_frame_equal
+
+from evaluation import runner
+from evaluation.store import read_results
+from evaluation.suite import SuiteOptions
+from evaluation.suites.rotation import SUITE as ROTATION
+from hri.errors import InputError
+
+TIMES = ("time_ms", "cpu_ms", "paper_ms", "ippe_ms", "depth_plane_ms")
+
+
+def test_limit_search_cases_are_the_grid_s_grouped_by_series_in_increasing_angle():
+    extra = {"objects": 2, "angles": [0, 20, 40], "seeds": 2}
+    full = ROTATION.cases(SuiteOptions(seed=3, extra=extra, descriptors=("sift", "orb")))
+    limits = ROTATION.cases(SuiteOptions(seed=3, extra={**extra, "limit_search": True}, descriptors=("sift", "orb")))
+    assert sorted((c["case_id"], c["seed"], c["frame"]) for c in full) == \
+        sorted((c["case_id"], c["seed"], c["frame"]) for c in limits)
+    groups: dict[str, list[dict]] = {}
+    for c in limits:
+        groups.setdefault(c["group"], []).append(c)
+    assert len(groups) == 2 * 2 * 2 * 2  # objects x axes x signs x seeds
+    for cases in groups.values():
+        assert len({(c["object"], c["axis"], c["sign"], c["seed_index"]) for c in cases}) == 1
+        assert [c["angle_deg"] for c in cases] == sorted(c["angle_deg"] for c in cases)
+    assert len({c["group"] for c in full}) == len(full) // 2  # the full grid: one group per frame
+
+
+@pytest.mark.parametrize("extra, message", [({"limit_search": "yes"}, "must be true or false"),
+                                            ({"limit_search": True, "bop_results": "x"}, "needs every frame")])
+def test_limit_search_bad_option(extra, message):
+    with pytest.raises(InputError, match=message):
+        ROTATION.cases(SuiteOptions(extra=extra, descriptors=("sift",)))
+
+
+@pytest.mark.slow
+def test_limit_search_gives_the_full_grid_s_limits_and_rows_from_fewer_frames(tmp_path):
+    def run(limits, name):
+        extra = {"objects": 1, "angles": [0, 40, 55, 70, 85], "limit_search": limits}
+        cfg = runner.EvalConfig(suites=("rotation",), descriptors=("sift", "brisk"), seed=4, quick=True, extra=extra)
+        summary = runner.run_eval(cfg, tmp_path / name, jobs=1, progress=False).summary["rotation"]
+        return summary, read_results(tmp_path / name, "rotation").sort_values("case_id").reset_index(drop=True)
+
+    (full, full_rows), (lim, lim_rows) = run(False, "full"), run(True, "limits")
+    for d in ("sift", "brisk"):
+        for key in ("max_out_of_plane_deg", "max_out_of_plane_sd_deg", "by_object", "worst_object"):
+            assert lim[d][key] == full[d][key]
+        assert "recognition_rate" not in lim[d] and "paper" not in lim[d]
+    ran = lim_rows[lim_rows["tested"]]
+    assert 0 < len(ran) < len(full_rows)  # something stopped early (85 deg is never recognised)
+    same = full_rows[full_rows["case_id"].isin(ran["case_id"])].reset_index(drop=True)
+    # the same values (a column the untested rows lack is float there, int in the full grid)
+    assert_frame_equal(ran.reset_index(drop=True).drop(columns=list(TIMES)), same.drop(columns=list(TIMES)),
+                       check_dtype=False)
+    # every series stops right after its first failure
+    skipped = lim_rows[~lim_rows["tested"].astype(bool)]
+    for _, r in skipped.iterrows():
+        series = ran[(ran["descriptor"] == r["descriptor"]) & (ran["axis"] == r["axis"]) & (ran["sign"] == r["sign"])]
+        assert (~series[series["angle_deg"] < r["angle_deg"]]["recognised"].astype(bool)).any()
