@@ -25,6 +25,10 @@ every ``max_out_of_plane_deg`` figure (overall, ``by_object``, ``worst_object``,
 full grid's, from fewer frames; the frames tested have the same seeds and so the same rows. The
 figures that need every angle (recognition rate, pose and epsilon medians, the per-angle plots)
 are left out; ``frames_tested`` counts the cases run and the times are over those.
+``--set 'limit_scenes=["hard_textures"]'`` (bundled scene names or scene files): those scenes'
+limits too, beside the grid of the run's scenes, by a limit search with ``limit_descriptors``
+(default `LIMIT_DESCRIPTORS`, SIFT and ASIFT: issue 14's pair), in the summary under
+``rotation.limits.<scene file stem>.<descriptor>`` (``by_object``, ``worst_object``, margins).
 
 ``hri eval --bop-results DIR`` (SuiteOptions.extra["bop_results"]; one scene): the frames as a BOP
 dataset in DIR/dataset (one BOP scene, image id = the frame's index in the grid) and the detector's
@@ -52,6 +56,7 @@ from sim.world import World
 
 DESCRIPTORS = ("sift", "akaze", "brisk", "orb", "kaze", "asift", "sift_depth")  # sift_depth: a detection mode (issue 19, item 2), beside SIFT in one run
 QUICK_DESCRIPTORS = ("sift", "brisk")
+LIMIT_DESCRIPTORS = ("sift", "asift")  # a limit scene's (`--set limit_scenes`), unless `--set limit_descriptors`
 POSE_METHODS = ("paper", "ippe", "depth_plane")
 ANGLES = tuple(range(0, 90, 5))
 QUICK_ANGLES = (0, 20, 40, 50, 60, 70)
@@ -68,12 +73,12 @@ DEFAULT_SCENE = "six_objects"
 PAPER_TABLE1 = {"sift": (48, 2, 0.21), "surf": (37, 2, 0.27), "akaze": (18, 1, 0.05), "brisk": (22, 2, 0.06)}
 
 
-def _descriptors(options: SuiteOptions) -> tuple[str, ...]:
+def _descriptors(options: SuiteOptions, names: tuple[str, ...] | None = None) -> tuple[str, ...]:
     from hri.interfaces import FEATURE_EXTRACTORS
     from hri.perception.features import DESCRIPTORS as KNOWN, SURF_MESSAGE
     from hri.perception.search import MODES
 
-    names = options.descriptors or (QUICK_DESCRIPTORS if options.quick else DESCRIPTORS)
+    names = names or options.descriptors or (QUICK_DESCRIPTORS if options.quick else DESCRIPTORS)
     for d in names:
         if d == "surf":
             raise InputError(f"--descriptor surf: {SURF_MESSAGE}")
@@ -93,42 +98,30 @@ class RotationSuite(ContextSuite):
             raise InputError(f"--set angles={list(angles)}: must include 0 (the max-angle rule starts there)")
         n_seeds = scoring.int_option(extra, "seeds", QUICK_SEEDS if options.quick else SEEDS)
         max_objects = scoring.int_option(extra, "objects", QUICK_OBJECTS if options.quick else None)
-        limits = limit_search(options)
-        cases, paths = [], scoring.scene_paths(options.scenes, DEFAULT_SCENE)
+        paths = scoring.scene_paths(options.scenes, DEFAULT_SCENE)
         bop = bool(extra.get("bop_results"))
         if bop and len(paths) > 1:
             raise InputError("--bop-results: writes one BOP dataset of one scene; give one --scene")
-        frames = 0
+        cases = []
         for si, path in enumerate(paths):
-            scene = scoring.load(path)
-            if not scene.objects:
-                raise InputError(f"--scene {path}: the rotation suite needs at least one object")
-            for obj in scene.objects[:max_objects]:
-                for axis in AXES:
-                    for sign in SIGNS:
-                        # The full grid: one group per frame. The limit search: one per series, angles in order.
-                        order = ([(s, a) for s in range(n_seeds) for a in angles] if limits
-                                 else [(s, a) for a in angles for s in range(n_seeds)])
-                        for s, angle in order:
-                            series = f"{si}|{obj.name}|{axis}|{'+' if sign > 0 else '-'}"
-                            key = f"{series}|{angle:02d}|s{s}"
-                            seed = stable_seed(options.seed, key)
-                            frames += 1
-                            for d in descriptors:
-                                cases.append({
-                                    "case_id": f"{key}|{d}", "group": f"{series}|s{s}" if limits else key,
-                                    "frame": key, "scene": str(path),
-                                    "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
-                                    "seed_index": s, "seed": seed, "descriptor": d,
-                                    **({"image_id": frames - 1} if bop else {}),
-                                })
+            cases += _scene_cases(options, path, si, descriptors, angles, n_seeds, max_objects, limit_search(options),
+                                  bop=bop, first_image=len(cases) // len(descriptors))
+        side = limit_scenes(options)
+        if side:
+            names = extra.get("limit_descriptors", list(LIMIT_DESCRIPTORS))
+            if not isinstance(names, list) or not names or not all(isinstance(d, str) for d in names):
+                raise InputError(f"--set limit_descriptors={names!r}: must be a non-empty list of descriptor names")
+            for si, path in enumerate(side):
+                cases += _scene_cases(options, path, si, _descriptors(options, tuple(names)), angles, n_seeds,
+                                      max_objects, True, side=True)
         return cases
 
     def run_case(self, case: dict, ctx: Context) -> dict:
+        """The case's row; under a limit search, a row with ``tested`` False (nothing rendered or
+        detected) when the descriptor's series has already failed."""
         stopped = _stopped(case, ctx)
         if stopped is not None and case["descriptor"] in stopped:  # its series failed at a smaller angle
-            return {**{k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
-                                            "descriptor")}, "tested": False, "detected": False, "recognised": False}
+            return {**_row_head(case), "tested": False, "detected": False, "recognised": False}
         row = self._detect(case, ctx)
         if stopped is not None and not row["recognised"]:
             stopped.add(case["descriptor"])
@@ -154,9 +147,7 @@ class RotationSuite(ContextSuite):
         time_ms, cpu_ms = (wall_s + reused_wall_s) * 1000.0, (cpu_s + reused_cpu_s) * 1000.0
         ours = [d for d in result.detections if d.name == case["object"]]
         det = max(ours, key=lambda d: d.inliers) if ours else None
-        row = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index",
-                                    "descriptor")}
-        row["tested"] = True
+        row = {**_row_head(case), "tested": True}
         corner = scoring.corner_error(det, truth) if det is not None else math.nan
         row.update({
             "detected": det is not None,
@@ -195,6 +186,8 @@ class RotationSuite(ContextSuite):
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
         limits = limit_search(options)
+        side = [r for r in rows if r.get("limit_scene")]
+        rows = [r for r in rows if not r.get("limit_scene")]
         out: dict = {"grid": {
             "angles_deg": sorted({r["angle_deg"] for r in rows}),
             "objects": sorted({r["object"] for r in rows}),
@@ -206,22 +199,11 @@ class RotationSuite(ContextSuite):
         rows = tested(rows)
         for d in sorted({r["descriptor"] for r in rows}, key=_order):
             mine = [r for r in rows if r["descriptor"] == d]
-            s: dict = {"max_out_of_plane_deg": {}, "max_out_of_plane_sd_deg": {}}
-            for axis in AXES:
-                vals = _max_angles(mine, axis)
-                s["max_out_of_plane_deg"][axis] = float(np.mean(vals)) if vals else math.nan
-                s["max_out_of_plane_sd_deg"][axis] = float(np.std(vals, ddof=1)) if len(vals) > 1 else 0.0
-            s.update(_per_object(mine, _object_labels(rows)))
-            if d != "sift" and "sift" in out:
-                s["worst_object"]["margin_over_sift_deg"], s["worst_object_name"]["margin_over_sift_deg"] = \
-                    _margin_over(s["by_object"], out["sift"]["by_object"])
-            s["false_detections"] = int(sum(r["false_detections"] for r in mine))
-            s["time_ms_median"] = scoring.median(r["time_ms"] for r in mine)
-            s["cpu_ms_median"] = scoring.median(r["cpu_ms"] for r in mine)
+            s = _limits(mine, _object_labels(rows), out.get("sift"))
             if limits:  # the figures below need every angle of the grid (module docstring)
-                s["frames_tested"] = len(mine)
                 out[d] = s
                 continue
+            del s["frames_tested"]
             rec = [r for r in mine if r["recognised"]]
             s["recognition_rate"] = len(rec) / len(mine) if mine else math.nan
             s["epsilon_median"] = scoring.median(r["epsilon"] for r in rec)
@@ -240,12 +222,92 @@ class RotationSuite(ContextSuite):
         if options.extra.get("bop_results"):
             for d, scores in _bop_scores(Path(options.extra["bop_results"]), rows).items():
                 out[d]["bop"] = scores
+        if side:
+            out["limits"] = {}
+            for scene in sorted({r["scene"] for r in side}):
+                mine, block = tested([r for r in side if r["scene"] == scene]), {}
+                for d in sorted({r["descriptor"] for r in mine}, key=_order):
+                    block[d] = _limits([r for r in mine if r["descriptor"] == d], _object_labels(mine), block.get("sift"))
+                out["limits"][Path(scene).stem] = block
         return out
 
     def report(self, rows: list[dict], summary: dict, out_dir: Path) -> str:
         from evaluation.suites import rotation_report
 
         return rotation_report.report(rows, summary, Path(out_dir))
+
+
+def _scene_cases(options: SuiteOptions, path: Path, index: int, descriptors, angles, n_seeds, max_objects,
+                 limits: bool, side: bool = False, bop: bool = False, first_image: int = 0) -> list[dict]:
+    """One scene's cases: every (object, axis, sign, angle, seed) frame x descriptor, ids starting
+    with the scene's ``index`` among the run's scenes (``L<index>`` among the limit scenes, ``side``:
+    cases marked ``limit_scene``, seeded as the scene's own run). The full grid: one group per
+    frame. A limit search (``limits``): one group per series, its angles in increasing order."""
+    scene = scoring.load(path)
+    if not scene.objects:
+        raise InputError(f"--scene {path}: the rotation suite needs at least one object")
+    cases, frames = [], first_image
+    for obj in scene.objects[:max_objects]:
+        for axis in AXES:
+            for sign in SIGNS:
+                order = ([(s, a) for s in range(n_seeds) for a in angles] if limits
+                         else [(s, a) for a in angles for s in range(n_seeds)])
+                for s, angle in order:
+                    series = f"{index}|{obj.name}|{axis}|{'+' if sign > 0 else '-'}"
+                    frame = f"{series}|{angle:02d}|s{s}"
+                    seed = stable_seed(options.seed, frame)  # a limit scene's: those of the scene run alone
+                    mark = "L" if side else ""
+                    key, group = mark + frame, f"{mark}{series}|s{s}" if limits else mark + frame
+                    frames += 1
+                    for d in descriptors:
+                        cases.append({
+                            "case_id": f"{key}|{d}", "group": group, "frame": key,
+                            "scene": str(path), "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
+                            "seed_index": s, "seed": seed, "descriptor": d, "stop_at_failure": limits,
+                            **({"limit_scene": True} if side else {}),
+                            **({"image_id": frames - 1} if bop else {}),
+                        })
+    return cases
+
+
+def _row_head(case: dict) -> dict:
+    """The case's fields every row starts with (``limit_scene`` only on a limit scene's)."""
+    head = {k: case[k] for k in ("case_id", "scene", "object", "axis", "sign", "angle_deg", "seed_index", "descriptor")}
+    return {**head, "limit_scene": True} if case.get("limit_scene") else head
+
+
+def _limits(rows: list[dict], labels: dict, sift: dict | None) -> dict:
+    """One descriptor's limits over its tested rows: ``max_out_of_plane_deg`` and its sd, the
+    per-object figures (`_per_object`), the margin over ``sift`` (SIFT's block, when given and not
+    SIFT's own rows), false detections, median times and ``frames_tested``."""
+    s: dict = {"max_out_of_plane_deg": {}, "max_out_of_plane_sd_deg": {}}
+    for axis in AXES:
+        vals = _max_angles(rows, axis)
+        s["max_out_of_plane_deg"][axis] = float(np.mean(vals)) if vals else math.nan
+        s["max_out_of_plane_sd_deg"][axis] = float(np.std(vals, ddof=1)) if len(vals) > 1 else 0.0
+    s.update(_per_object(rows, labels))
+    if sift is not None and rows and rows[0]["descriptor"] != "sift":
+        s["worst_object"]["margin_over_sift_deg"], s["worst_object_name"]["margin_over_sift_deg"] = \
+            _margin_over(s["by_object"], sift["by_object"])
+    s["false_detections"] = int(sum(r["false_detections"] for r in rows))
+    s["time_ms_median"] = scoring.median(r["time_ms"] for r in rows)
+    s["cpu_ms_median"] = scoring.median(r["cpu_ms"] for r in rows)
+    s["frames_tested"] = len(rows)
+    return s
+
+
+def limit_scenes(options: SuiteOptions) -> list[Path]:
+    """``--set limit_scenes=[...]``: bundled scene names or scene files (default none)."""
+    from scenes import BUNDLED, bundled_scene
+
+    value = options.extra.get("limit_scenes", [])
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        raise InputError(f"--set limit_scenes={value!r}: must be a list of bundled scene names or scene files")
+    paths = [bundled_scene(v) if v in BUNDLED else Path(v) for v in value]
+    for v, p in zip(value, paths):
+        if not p.is_file():
+            raise InputError(f"--set limit_scenes: {v!r} is neither a bundled scene ({', '.join(BUNDLED)}) nor a file")
+    return paths
 
 
 def limit_search(options: SuiteOptions) -> bool:
@@ -266,7 +328,7 @@ def tested(rows: list[dict]) -> list[dict]:
 def _stopped(case: dict, ctx: Context) -> set[str] | None:
     """The descriptors whose series (the case's group) has already failed, under a limit search;
     None on the full grid. One group's set at a time: a group runs whole, in order, in one worker."""
-    if not limit_search(ctx.options):
+    if not case.get("stop_at_failure"):
         return None
     key = ("stopped", case["group"])
     if key not in ctx:

@@ -178,6 +178,10 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
             f"{paper_max} | {_fmt(s['time_ms_median'] / 1000, '.3f')} | {_fmt(s['cpu_ms_median'] / 1000, '.3f')} | {paper_t} | {_rate(s.get('recognition_rate'))} "
             f"| {s['false_detections']} |")
     lines += _per_object_table(summary, descriptors)
+    for scene, block in summary.get("limits", {}).items():
+        frames = ", ".join(f"{d} {block[d]['frames_tested']}" for d in block)
+        lines += ["", f"### Limits on `{scene}` (limit search: each series stopped at its first failure; frames "
+                  f"tested: {frames}; max yaw / pitch, deg)"] + _per_object_table(block, list(block))[2:]
     if limits:
         overlays = _overlays(rows, descriptors[0], out_dir)
         return "\n".join(lines + ["", "Detections, " + descriptors[0] + ":", "", " ".join(f"![{f}]({f})" for f in overlays), ""])

@@ -62,3 +62,43 @@ def test_limit_search_gives_the_full_grid_s_limits_and_rows_from_fewer_frames(tm
     for _, r in skipped.iterrows():
         series = ran[(ran["descriptor"] == r["descriptor"]) & (ran["axis"] == r["axis"]) & (ran["sign"] == r["sign"])]
         assert (~series[series["angle_deg"] < r["angle_deg"]]["recognised"].astype(bool)).any()
+
+
+def test_limit_scenes_add_a_limit_search_beside_the_grid_seeded_as_the_scene_alone():
+    extra = {"objects": 1, "angles": [0, 30], "limit_scenes": ["hard_textures"]}
+    cases = ROTATION.cases(SuiteOptions(seed=5, extra=extra, descriptors=("orb",)))
+    grid = [c for c in cases if not c.get("limit_scene")]
+    side = [c for c in cases if c.get("limit_scene")]
+    assert {c["descriptor"] for c in grid} == {"orb"} and {c["descriptor"] for c in side} == {"sift", "asift"}
+    assert all(c["stop_at_failure"] for c in side) and not any(c["stop_at_failure"] for c in grid)
+    alone = ROTATION.cases(SuiteOptions(seed=5, extra={"objects": 1, "angles": [0, 30], "limit_search": True},
+                                        scenes=(side[0]["scene"],), descriptors=("sift", "asift")))
+    assert sorted((c["case_id"], c["seed"]) for c in alone) == sorted((c["case_id"][1:], c["seed"]) for c in side)
+    assert not {c["case_id"] for c in grid} & {c["case_id"] for c in side}
+
+
+@pytest.mark.parametrize("extra, message", [({"limit_scenes": "hard_textures"}, "must be a list"),
+                                            ({"limit_scenes": ["no_such_scene"]}, "neither a bundled scene"),
+                                            ({"limit_scenes": ["hard_textures"], "limit_descriptors": "sift"},
+                                             "non-empty list")])
+def test_limit_scenes_bad_option(extra, message):
+    with pytest.raises(InputError, match=message):
+        ROTATION.cases(SuiteOptions(extra=extra, descriptors=("sift",)))
+
+
+@pytest.mark.slow
+def test_limit_scene_summary_is_the_scene_s_own_limit_search(tmp_path):
+    def run(extra, name, **kw):
+        cfg = runner.EvalConfig(suites=("rotation",), seed=6, quick=True, extra={"objects": 1, "angles": [0, 45, 85],
+                                                                                 **extra}, **kw)
+        return runner.run_eval(cfg, tmp_path / name, jobs=1, progress=False).summary["rotation"]
+
+    both = run({"limit_scenes": ["hard_textures"], "limit_descriptors": ["sift", "brisk"]}, "both", descriptors=("orb",))
+    alone = run({"limit_search": True}, "alone", descriptors=("sift", "brisk"),
+                scenes=(str(ROTATION.cases(SuiteOptions(extra={"limit_scenes": ["hard_textures"]}))[-1]["scene"]),))
+    block = both["limits"]["hard_textures"]
+    for d in ("sift", "brisk"):
+        for key in ("max_out_of_plane_deg", "by_object", "worst_object", "worst_object_name", "frames_tested"):
+            assert block[d][key] == alone[d][key]
+    assert "margin_over_sift_deg" in block["brisk"]["worst_object"]
+    assert set(both) - {"limits", "grid"} == {"orb"} and both["grid"]["objects"] == ["coffee"]  # six_objects' first
