@@ -87,11 +87,15 @@ class Asift:
             out += [(t, float(phi)) for phi in phis]
         return out
 
-    def template_views(self, gray: np.ndarray) -> list[AffineView]:
+    def template_views(self, gray: np.ndarray, level: float = 1.0) -> list[AffineView]:
         """Every simulated view of a template image (the identity view unmasked, as the base
-        extractor would see the template)."""
-        return [AffineView(gray, None, np.eye(2, 3), 1.0) if (t, phi) == (1.0, 0.0) else affine_view(gray, t, phi)
-                for t, phi in self.views()]
+        extractor would see the template); of a smaller pyramid level (``level`` < 1, the
+        describer's `template_scales`), the identity view alone: that level is there for the base
+        extractor's own matches (a face much smaller than the template), which asift keeps."""
+        identity = AffineView(gray, None, np.eye(2, 3), 1.0)
+        if level < 1.0:
+            return [identity]
+        return [identity if (t, phi) == (1.0, 0.0) else affine_view(gray, t, phi) for t, phi in self.views()]
 
 
 def affine_view(gray: np.ndarray, tilt: float, phi_deg: float) -> AffineView:

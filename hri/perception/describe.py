@@ -15,8 +15,9 @@ A `Describer` wraps one extractor, built-in or a user's, and gives it what Algor
   mean grey. Detectors drop keypoints whose descriptor support leaves the image (ORB's
   edgeThreshold, AKAZE's and BRISK's pattern radius), which on a 100-150 px level loses most of
   the template, while in a frame the same face lies inside background and keeps them; only
-  keypoints on the template itself are kept. An extractor with a ``template_views(gray)`` method
-  (asift) has each padded level described in each of its simulated views, and one with a
+  keypoints on the template itself are kept. An extractor with a ``template_views(gray, level)``
+  method (asift) has each padded level described in each of the views it returns for that level
+  (asift: all its simulated views on the full-size level, the identity view on smaller ones), and one with a
   ``detect_and_compute_template`` method describes templates with it (kaze: a deeper scale space
   than on frames, `hri.perception.features.Kaze`).
 
@@ -156,8 +157,8 @@ class Describer:
 
     def views_per_point(self) -> int:
         """How many descriptors one template point may have (pyramid levels x simulated views)."""
-        views = getattr(self.extractor, "views", None)
-        return len(self.template_scales) * (len(views()) if callable(views) else 1)
+        views = getattr(self.extractor, "views", None)  # asift's: all on the full-size level, the identity on others
+        return len(self.template_scales) - 1 + (len(views()) if callable(views) else 1)
 
     def _describe_level(self, img: np.ndarray, scale: float, level: float) -> list[Features]:
         """Features of one pyramid level ``img`` (the template shrunk by ``scale``), one part per view."""
@@ -165,7 +166,7 @@ class Describer:
         padded = img if pad == 0 else cv2.copyMakeBorder(img, pad, pad, pad, pad, cv2.BORDER_CONSTANT,
                                                          value=float(img.mean()))
         template_views = getattr(self.extractor, "template_views", None)
-        views = template_views(padded) if callable(template_views) else None
+        views = template_views(padded, level) if callable(template_views) else None
         h, w = img.shape[:2]
         parts = []
         for v, view in enumerate(views or [None]):

@@ -45,3 +45,20 @@ def test_asift_recognises_every_low_texture_face_sift_recognises(seed, K):
     assert asift or not sift
     if seed == 3:
         assert sift and asift
+
+
+def test_asift_smaller_template_levels_hold_the_identity_view_alone_described_as_sift(astronaut):
+    """With a template pyramid, asift's identity view is described on every level exactly as its
+    base describes the template (so asift keeps every match SIFT makes), its simulated views on the
+    full-size level only."""
+    from hri.perception.describe import make_describer
+
+    scales = (1.0, 0.5, 0.25)
+    asift = make_describer("asift", template_scales=scales, template_max_side=256).describe_template(astronaut.gray)
+    sift = make_describer("sift", template_scales=scales, template_max_side=256).describe_template(astronaut.gray)
+    identity = asift.view == 0
+    np.testing.assert_array_equal(asift.descriptors[identity], sift.descriptors)
+    np.testing.assert_array_equal(asift.level[identity], sift.level)
+    assert set(np.unique(sift.level)) == {1.0, 0.5, 0.25}
+    tilts = {1 / t for t in (2**0.5, 2.0, 2 * 2**0.5)}
+    assert np.all(asift.level[~identity] < 1.0) and np.isin(asift.level[~identity], list(tilts)).all()
