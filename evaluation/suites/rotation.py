@@ -25,6 +25,8 @@ every ``max_out_of_plane_deg`` figure (overall, ``by_object``, ``worst_object``,
 full grid's, from fewer frames; the frames tested have the same seeds and so the same rows. The
 figures that need every angle (recognition rate, pose and epsilon medians, the per-angle plots)
 are left out; ``frames_tested`` counts the cases run and the times are over those.
+``--set 'limit_search=["akaze", "orb"]'``: those descriptors' series alone stop at their first
+failure; the others keep every angle (and every figure), on the frames rendered for them anyway.
 ``--set 'limit_scenes=["hard_textures"]'`` (bundled scene names or scene files): those scenes'
 limits too, beside the grid of the run's scenes, by a limit search with ``limit_descriptors``
 (default `LIMIT_DESCRIPTORS`, SIFT and ASIFT: issue 14's pair), in the summary under
@@ -104,16 +106,16 @@ class RotationSuite(ContextSuite):
             raise InputError("--bop-results: writes one BOP dataset of one scene; give one --scene")
         cases = []
         for si, path in enumerate(paths):
-            cases += _scene_cases(options, path, si, descriptors, angles, n_seeds, max_objects, limit_search(options),
-                                  bop=bop, first_image=len(cases) // len(descriptors))
+            cases += _scene_cases(options, path, si, descriptors, angles, n_seeds, max_objects,
+                                  limit_search(options, descriptors), bop=bop, first_image=len(cases) // len(descriptors))
         side = limit_scenes(options)
         if side:
             names = extra.get("limit_descriptors", list(LIMIT_DESCRIPTORS))
             if not isinstance(names, list) or not names or not all(isinstance(d, str) for d in names):
                 raise InputError(f"--set limit_descriptors={names!r}: must be a non-empty list of descriptor names")
             for si, path in enumerate(side):
-                cases += _scene_cases(options, path, si, _descriptors(options, tuple(names)), angles, n_seeds,
-                                      max_objects, True, side=True)
+                names = _descriptors(options, tuple(names))
+                cases += _scene_cases(options, path, si, names, angles, n_seeds, max_objects, set(names), side=True)
         return cases
 
     def run_case(self, case: dict, ctx: Context) -> dict:
@@ -185,7 +187,7 @@ class RotationSuite(ContextSuite):
         return row
 
     def summarize(self, rows: list[dict], options: SuiteOptions) -> dict:
-        limits = limit_search(options)
+        limits = limit_search(options, _descriptors(options))
         side = [r for r in rows if r.get("limit_scene")]
         rows = [r for r in rows if not r.get("limit_scene")]
         out: dict = {"grid": {
@@ -194,13 +196,13 @@ class RotationSuite(ContextSuite):
             "seeds": len({r["seed_index"] for r in rows}),
             "distance_m": DISTANCE_M,
             "pose_methods": list(pose_methods(options)),
-            "limit_search": limits,
+            "limit_search": sorted(limits, key=_order),
         }}
         rows = tested(rows)
         for d in sorted({r["descriptor"] for r in rows}, key=_order):
             mine = [r for r in rows if r["descriptor"] == d]
             s = _limits(mine, _object_labels(rows), out.get("sift"))
-            if limits:  # the figures below need every angle of the grid (module docstring)
+            if d in limits:  # the figures below need every angle of the grid (module docstring)
                 out[d] = s
                 continue
             del s["frames_tested"]
@@ -238,11 +240,12 @@ class RotationSuite(ContextSuite):
 
 
 def _scene_cases(options: SuiteOptions, path: Path, index: int, descriptors, angles, n_seeds, max_objects,
-                 limits: bool, side: bool = False, bop: bool = False, first_image: int = 0) -> list[dict]:
+                 limits: set[str], side: bool = False, bop: bool = False, first_image: int = 0) -> list[dict]:
     """One scene's cases: every (object, axis, sign, angle, seed) frame x descriptor, ids starting
     with the scene's ``index`` among the run's scenes (``L<index>`` among the limit scenes, ``side``:
     cases marked ``limit_scene``, seeded as the scene's own run). The full grid: one group per
-    frame. A limit search (``limits``): one group per series, its angles in increasing order."""
+    frame. A limit search (``limits``: the descriptors whose series stop at their first failure):
+    one group per series, its angles in increasing order."""
     scene = scoring.load(path)
     if not scene.objects:
         raise InputError(f"--scene {path}: the rotation suite needs at least one object")
@@ -263,7 +266,7 @@ def _scene_cases(options: SuiteOptions, path: Path, index: int, descriptors, ang
                         cases.append({
                             "case_id": f"{key}|{d}", "group": group, "frame": key,
                             "scene": str(path), "object": obj.name, "axis": axis, "sign": sign, "angle_deg": angle,
-                            "seed_index": s, "seed": seed, "descriptor": d, "stop_at_failure": limits,
+                            "seed_index": s, "seed": seed, "descriptor": d, "stop_at_failure": d in limits,
                             **({"limit_scene": True} if side else {}),
                             **({"image_id": frames - 1} if bop else {}),
                         })
@@ -310,14 +313,22 @@ def limit_scenes(options: SuiteOptions) -> list[Path]:
     return paths
 
 
-def limit_search(options: SuiteOptions) -> bool:
-    """``--set limit_search=true|false`` (default false: the full grid; module docstring)."""
+def limit_search(options: SuiteOptions, descriptors: tuple[str, ...]) -> set[str]:
+    """The run's descriptors under a limit search: ``--set limit_search=true`` all, ``false``
+    (default) none, or a list of them (module docstring)."""
     value = options.extra.get("limit_search", False)
-    if not isinstance(value, bool):
-        raise InputError(f"--set limit_search={value!r}: must be true or false")
-    if value and options.extra.get("bop_results"):
-        raise InputError("--set limit_search=true: --bop-results needs every frame of the grid")
-    return value
+    if isinstance(value, bool):
+        chosen = set(descriptors) if value else set()
+    elif isinstance(value, list) and value and all(isinstance(d, str) for d in value):
+        unknown = [d for d in value if d not in descriptors]
+        if unknown:
+            raise InputError(f"--set limit_search: {unknown} not among the run's descriptors {list(descriptors)}")
+        chosen = set(value)
+    else:
+        raise InputError(f"--set limit_search={value!r}: must be true, false or a list of the run's descriptors")
+    if chosen and options.extra.get("bop_results"):
+        raise InputError("--set limit_search: --bop-results needs every frame of the grid")
+    return chosen
 
 
 def tested(rows: list[dict]) -> list[dict]:

@@ -146,7 +146,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         return "## Rotation\n\nNo cases ran.\n"
     descriptors = [d for d in summary if isinstance(summary[d], dict) and "max_out_of_plane_deg" in summary[d]]
     grid = summary["grid"]
-    limits = bool(grid.get("limit_search"))
+    limited = grid.get("limit_search") or []
+    limited = set(descriptors) if limited is True else set(limited)  # a list since the descriptors' own choice
     lines = [
         "## Rotation: out-of-plane limit, pose accuracy (paper Table 1, Fig. 14)", "",
         f"Objects {', '.join(grid['objects'])} alone at {grid['distance_m']:g} m on the head camera's axis, "
@@ -156,8 +157,9 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "from 0 up to it recognised, mean +- sd over objects x signs x seeds. Times are the detector's wall time per "
         "frame (features, matching, homography, `paper` pose), in one worker process, as wall time (noisy and inflated "
         "on a shared machine) and as the process's CPU time during the call (much less sensitive to other load)." + (
-            " Limit search: each descriptor's series stopped at its first failure, so the limits are the full grid's; "
-            "times are over the frames tested, recognition and pose need the full grid (not measured)." if limits else ""), "",
+            f" Limit search ({', '.join(sorted(limited))}): each series stopped at its first failure, so the limits are "
+            "the full grid's; times are over the frames tested, recognition and pose need the full grid (not measured)."
+            if limited else ""), "",
         "### Table 1: ours beside the paper's", "",
         "| descriptor | max yaw (deg) | max pitch (deg) | paper max (deg) | time wall (s) | time CPU (s) | paper time (s) "
         "| recognised | false det. |",
@@ -182,9 +184,11 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         frames = ", ".join(f"{d} {block[d]['frames_tested']}" for d in block)
         lines += ["", f"### Limits on `{scene}` (limit search: each series stopped at its first failure; frames "
                   f"tested: {frames}; max yaw / pitch, deg)"] + _per_object_table(block, list(block))[2:]
-    if limits:
+    if not set(descriptors) - limited:  # limits only
         overlays = _overlays(rows, descriptors[0], out_dir)
         return "\n".join(lines + ["", "Detections, " + descriptors[0] + ":", "", " ".join(f"![{f}]({f})" for f in overlays), ""])
+    rows = [r for r in rows if r["descriptor"] not in limited]  # pose and plots: the full grid's descriptors
+    descriptors = [d for d in descriptors if d not in limited]
     lines += [
         "", f"### Pose accuracy (recognised frames up to {POSE_MAX_ANGLE} deg, medians)", "",
         "| descriptor | pose | rot err (deg) | trans err (mm) | MSSD (mm) | MSPD (px) | pose found | epsilon median |",

@@ -31,7 +31,7 @@ def test_limit_search_cases_are_the_grid_s_grouped_by_series_in_increasing_angle
     assert len({c["group"] for c in full}) == len(full) // 2  # the full grid: one group per frame
 
 
-@pytest.mark.parametrize("extra, message", [({"limit_search": "yes"}, "must be true or false"),
+@pytest.mark.parametrize("extra, message", [({"limit_search": "yes"}, "must be true, false or a list"),
                                             ({"limit_search": True, "bop_results": "x"}, "needs every frame")])
 def test_limit_search_bad_option(extra, message):
     with pytest.raises(InputError, match=message):
@@ -102,3 +102,21 @@ def test_limit_scene_summary_is_the_scene_s_own_limit_search(tmp_path):
             assert block[d][key] == alone[d][key]
     assert "margin_over_sift_deg" in block["brisk"]["worst_object"]
     assert set(both) - {"limits", "grid"} == {"orb"} and both["grid"]["objects"] == ["coffee"]  # six_objects' first
+
+
+def test_limit_search_of_some_descriptors_keeps_the_others_on_every_angle():
+    options = SuiteOptions(extra={"objects": 1, "angles": [0, 30], "limit_search": ["orb"]}, descriptors=("sift", "orb"))
+    cases = ROTATION.cases(options)
+    assert {c["descriptor"] for c in cases if c["stop_at_failure"]} == {"orb"}
+    assert len({c["group"] for c in cases}) == 4  # one per series (axes x signs)
+    rows = [{"case_id": c["case_id"], "scene": c["scene"], "object": c["object"], "axis": c["axis"], "sign": c["sign"],
+             "angle_deg": c["angle_deg"], "seed_index": 0, "descriptor": c["descriptor"], "tested": True,
+             "recognised": c["angle_deg"] == 0, "false_detections": 0, "time_ms": 1.0, "cpu_ms": 1.0, "epsilon": 0.01,
+             **{f"{m}_{k}": 1.0 for m in ("paper", "ippe", "depth_plane")
+                for k in ("rot_err_deg", "trans_err_mm", "mssd_mm", "mspd_px", "ms")}} for c in cases]
+    summary = ROTATION.summarize(rows, options)
+    assert summary["grid"]["limit_search"] == ["orb"]
+    assert "recognition_rate" in summary["sift"] and "recognition_rate" not in summary["orb"]
+    assert summary["orb"]["max_out_of_plane_deg"] == summary["sift"]["max_out_of_plane_deg"] == {"yaw": 0.0, "pitch": 0.0}
+    with pytest.raises(InputError, match="not among the run's descriptors"):
+        ROTATION.cases(SuiteOptions(extra={"limit_search": ["kaze"]}, descriptors=("sift",)))
