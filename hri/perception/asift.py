@@ -4,9 +4,10 @@ The template is warped into simulated views: for each tilt t (a camera at latitu
 arccos(1/t)), in-plane rotations phi in [0, 180) deg every ``rotation_step_deg / t``; each view
 is rotated, blurred along x (sigma 0.8 sqrt(t^2 - 1)) and squeezed by 1/t, described with the
 ``base`` extractor, and its keypoints mapped back to template pixels (`template_views`, used by
-`hri.perception.describe.Describer` for every pyramid level). Frames are described once with the
-base extractor. The view set includes the identity view (t = 1), described exactly as the base
-extractor describes the template, so a face the base extractor recognises stays recognised.
+`hri.perception.describe.Describer` on the full-size template level). Frames are described once
+with the base extractor. The view set includes the identity view (t = 1), described exactly as the
+base extractor describes the template, on each of the base's template levels too (sift: 1, 0.5,
+0.25), so a face the base extractor recognises stays recognised.
 Several views yield the same template point: the matcher's ratio test looks for the second
 neighbour at a different template location, within the localisation of each view's tilt, and
 keeps every match the identity view's own test passes (`hri.perception.matching`). Default
@@ -60,7 +61,8 @@ class Asift:
             raise InputError(f"asift: rotation_step_deg must be in (0, 180], got {rotation_step_deg}")
         self.base = FEATURE_EXTRACTORS.create(base, **base_params)
         self.norm = self.base.norm
-        self.default_template_scales = (1.0,)
+        # The base's template levels (sift: 1, 0.5, 0.25), the simulated views on the full-size one (`template_views`).
+        self.default_template_scales = tuple(getattr(self.base, "default_template_scales", (1.0,)))
         self.tilts = tuple(sorted(set(tilts)))
         self.rotation_step_deg = float(rotation_step_deg)
 

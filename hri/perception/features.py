@@ -134,16 +134,31 @@ class OpenCvExtractor:
 # ~100-130 px wide at 1 m, templates limited to 384 px; max yaw / pitch before -> after, deg):
 # akaze 6.7/6.7 -> 40/37.5, kaze 7.5/7.9 -> 46.7/43.3, brisk 30.8/25 -> 45/47.5, orb 6.2/14.2 ->
 # 45.8/44.2 ((1, 0.5, 0.25): ~2 deg farther, more CPU, 2.1 px corner error on a 300 px face),
-# sift 49.6/46.7 -> 51.2/50 from the border alone ((1, 0.5, 0.25) added < 1 deg).
+# sift 49.6/46.7 -> 51.2/50 from the border alone ((1, 0.5, 0.25) added < 1 deg then; on validation
+# seeds 1 and 2 since, +1.7 and +2.5 deg yaw and every object at least as far: `Sift`).
 
 
 @FEATURE_EXTRACTORS.register("sift")
 class Sift(OpenCvExtractor):
-    """SIFT (Lowe 2004), OpenCV's implementation."""
+    """SIFT (Lowe 2004), OpenCV's implementation.
+
+    Templates at three levels (1, 0.5, 0.25) (issue 14, SIFT's worst rich-photo object): a 0.2 m
+    face at 1 m is 105 px wide, 75 px at 45 deg, against the 384 px template; most of one level's
+    keypoints lie at scales the small face does not have, and of the ~85 face keypoints within 3 px
+    of a template point's true place only ~25 had it as nearest neighbour (coins, 45 deg yaw,
+    validation seeds 1 and 2; ~32 with the levels), leaving RANSAC 9-14 inliers for min_inliers 10.
+    Chosen on the rotation suite, validation seeds 1 and 2, one level -> three, max yaw / pitch
+    (deg): six_objects 50.4 / 49.2 -> 52.1 / 50.0 and 50.0 / 49.6 -> 52.5 / 50.8 (coins yaw
+    42.5 -> 45 and 45 -> 45; no object lower, no false detection); hard_textures (seed 1)
+    29.7 / 30.8 -> 34.4 / 33.3 (low_texture 22.5 / 30 -> 35 / 40, text 15 / 22.5 -> 35 / 25; no
+    object lower). Lowe's ratio 0.8 instead of 0.75 (six_objects seed 1 51.2 / 49.6, seed 2
+    52.5 / 49.6 with camera pitch 50 -> 45), min_inliers 8 (51.7 / 49.2; 51.2 / 49.6) and a 512 px
+    template (50.8 / 48.8, astronaut yaw 55 -> 50) did less. Median CPU per frame 87 -> 92 ms."""
 
     name, norm = "sift", "l2"
     defaults = {"nfeatures": 0, "nOctaveLayers": 3, "contrastThreshold": 0.04, "edgeThreshold": 10.0, "sigma": 1.6}
     factory = staticmethod(cv2.SIFT_create)
+    default_template_scales = (1.0, 0.5, 0.25)
 
 
 @FEATURE_EXTRACTORS.register("akaze")
@@ -253,4 +268,5 @@ def sift_half(**params) -> Rescaled:
     to localise, then SIFT at full resolution around what it found."""
     ext = Rescaled(Sift(**params), 0.5)
     ext.name = "sift_half"
+    ext.default_template_scales = (1.0,)  # the figures above are with one level (SIFT's levels not measured here)
     return ext

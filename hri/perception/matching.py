@@ -32,7 +32,11 @@ union with the test run on the identity view's descriptors only, exactly the bas
 test). Pooled over all views, a true match's k neighbours can all be copies of its own point
 from other views (d2 then only bounded), or its second neighbour another point seen from a steep
 view, which on a low-texture face rejected the matches SIFT alone keeps (issue 19); so asift
-keeps every match its base extractor makes.
+keeps every match its base extractor makes. The identity view's smaller template levels (the
+base's pyramid, `hri.perception.asift.Asift.template_views`) take part in the identity view's
+test only: the pooled test is over the full-size level's views, as before those levels existed
+(they crowded its neighbours: validation seeds 1 and 2, hard_textures, asift lost 2.5 deg of yaw
+on astronaut and chelsea with them pooled).
 """
 
 from __future__ import annotations
@@ -368,6 +372,10 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
+        views = any(len(t) and t.view.max() > 0 for t in templates)  # simulated views (module docstring)
+        self.pooled_idx_ = [np.flatnonzero((t.view != 0) | (t.level >= 1.0)) for t in templates] if views else None
+        everything, templates = templates, templates if not views else [
+            Features(t.xy[i], t.descriptors[i], t.binary, t.level[i], t.view[i]) for t, i in zip(templates, self.pooled_idx_)]
         self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
@@ -385,9 +393,9 @@ class FeatureMatcher:
             else:
                 self.pools_ = [_Pool(labels, np.zeros((0, 2)), np.ones(0), np.zeros(0, np.int64))]
         self.identity_ = None
-        if any(len(t) and t.view.max() > 0 for t in templates):  # simulated views: the identity view's own test too
-            self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
-            subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
+        if views:  # simulated views: the identity view's own test too
+            self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in everything]
+            subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(everything, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
                                             self.flann_checks, self.binary_index, self.seed, self.float_index_,
                                             self.flann_branching)
@@ -410,6 +418,9 @@ class FeatureMatcher:
                           self.ratio, self.same_point_px)
             for t, m in enumerate(out):
                 m.template_idx = m.template_idx - self.offsets_[t]
+        if self.pooled_idx_ is not None:
+            for m, idx in zip(out, self.pooled_idx_):
+                m.template_idx = idx[m.template_idx]
         if self.identity_ is not None:
             out = [_union(own, first, idx) for own, first, idx in zip(self.identity_.match(frame), out, self.identity_idx_)]
         return out

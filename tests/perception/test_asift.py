@@ -62,3 +62,23 @@ def test_asift_smaller_template_levels_hold_the_identity_view_alone_described_as
     assert set(np.unique(sift.level)) == {1.0, 0.5, 0.25}
     tilts = {1 / t for t in (2**0.5, 2.0, 2 * 2**0.5)}
     assert np.all(asift.level[~identity] < 1.0) and np.isin(asift.level[~identity], list(tilts)).all()
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 50.0])
+def test_asift_over_a_template_pyramid_keeps_every_match_sift_makes_with_it(astronaut, K, background, yaw_deg):
+    """SIFT's template levels are in asift's identity view, whose test is exactly SIFT's own: asift's
+    matches hold all of SIFT's with the same levels (issue 14: ASIFT at least as far as SIFT)."""
+    from hri.perception.describe import make_describer
+    from hri.perception.matching import FeatureMatcher
+
+    render = render_planes([(astronaut, facing_pose(0.0, 0.0, 1.0, (0.0, yaw_deg, 0.0)))], K, background=background)
+    gray = cv2.cvtColor(render.rgb, cv2.COLOR_RGB2GRAY)
+    out = {}
+    for name in ("sift", "asift"):
+        describer = make_describer(name, template_scales=(1.0, 0.5, 0.25), template_max_side=256)
+        template = describer.describe_template(astronaut.gray)
+        m = FeatureMatcher("shared").fit([template], views_per_point=describer.views_per_point()).match(
+            describer.describe(gray))[0]
+        out[name] = {(int(f), tuple(np.round(template.xy[t], 6))) for f, t in zip(m.frame_idx, m.template_idx)}
+    assert len(out["sift"]) >= 10
+    assert out["sift"] <= out["asift"]

@@ -117,7 +117,7 @@ def test_kaze_describes_frames_with_three_octaves_and_templates_with_four(astron
     np.testing.assert_array_equal(ours.describe_template(gray).descriptors, four.describe_template(gray).descriptors)
     np.testing.assert_array_equal(ours.describe(gray).descriptors, three.describe(gray).descriptors)
     assert len(ours.describe(gray)) != len(four.describe(gray))
-    # asift over kaze describes its template views with kaze's template side too
+    # asift over kaze describes its template views with kaze's template side too (and kaze's levels)
     views = make_describer("asift", base=Kaze(), tilts=(1.0,), template_max_side=192).describe_template(gray)
-    np.testing.assert_array_equal(views.descriptors, make_describer(Kaze(frame_nOctaves=None), template_max_side=192,
-                                                                    template_scales=(1.0,)).describe_template(gray).descriptors)
+    np.testing.assert_array_equal(views.descriptors, make_describer(Kaze(frame_nOctaves=None), template_max_side=192
+                                                                    ).describe_template(gray).descriptors)
