@@ -149,11 +149,13 @@ class Sift(OpenCvExtractor):
     validation seeds 1 and 2; ~32 with the levels), leaving RANSAC 9-14 inliers for min_inliers 10.
     Chosen on the rotation suite, validation seeds 1 and 2, one level -> three, max yaw / pitch
     (deg): six_objects 50.4 / 49.2 -> 52.1 / 50.0 and 50.0 / 49.6 -> 52.5 / 50.8 (coins yaw
-    42.5 -> 45 and 45 -> 45; no object lower, no false detection); hard_textures (seed 1)
-    29.7 / 30.8 -> 34.4 / 33.3 (low_texture 22.5 / 30 -> 35 / 40, text 15 / 22.5 -> 35 / 25; no
-    object lower). Lowe's ratio 0.8 instead of 0.75 (six_objects seed 1 51.2 / 49.6, seed 2
-    52.5 / 49.6 with camera pitch 50 -> 45), min_inliers 8 (51.7 / 49.2; 51.2 / 49.6) and a 512 px
-    template (50.8 / 48.8, astronaut yaw 55 -> 50) did less. Median CPU per frame 87 -> 92 ms."""
+    42.5 -> 45 and 45 -> 45; no object lower, no false detection; recognition 0.609 -> 0.623 and
+    0.630); hard_textures (limit search) 29.7 / 30.8 -> 34.4 / 33.3 (low_texture 22.5 / 30 -> 35 / 40,
+    text 15 / 22.5 -> 35 / 25; no object lower) and 32.2 / 31.9 -> 33.1 / 32.8 (low_texture yaw
+    40 -> 37.5, one series one step; every other object at least as far). Lowe's ratio 0.8
+    instead of 0.75 (six_objects 51.2 / 49.6 and 52.5 / 49.6, camera pitch 50 -> 45 at seed 2),
+    min_inliers 8 (51.7 / 49.2; 51.2 / 49.6) and a 512 px template (seed 1 50.8 / 48.8, astronaut
+    yaw 55 -> 50) did less. Median CPU per frame, same runs: 87 -> 92 ms at both seeds."""
 
     name, norm = "sift", "l2"
     defaults = {"nfeatures": 0, "nOctaveLayers": 3, "contrastThreshold": 0.04, "edgeThreshold": 10.0, "sigma": 1.6}
