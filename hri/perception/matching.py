@@ -29,16 +29,14 @@ a match. A frame descriptor may match several templates.
 
 Simulated views (asift, `Features.view`): a match the identity view alone passes is kept (the
 union with the test run on the identity view's descriptors only, exactly the base extractor's own
-test; a frame descriptor both tests match, to different template points, keeps both matches). Pooled over all views, a true match's k neighbours can all be copies of its own point
+test). Pooled over all views, a true match's k neighbours can all be copies of its own point
 from other views (d2 then only bounded), or its second neighbour another point seen from a steep
 view, which on a low-texture face rejected the matches SIFT alone keeps (issue 19); so asift
 keeps every match its base extractor makes. The identity view's smaller template levels (the
 base's pyramid, `hri.perception.asift.Asift.template_views`) take part in the identity view's
-test only: the pooled test is over the full-size level's views, as before those levels existed.
-Chosen on the rotation suite, limit search, validation seeds 1 and 2 (asift max yaw / pitch, deg,
-with SIFT's three template levels): hard_textures, seed 2: the levels pooled too 40.3 / 37.2,
-pooled test without them 40.3 / 36.4 (astronaut, chelsea yaw 2.5 lower than one level's 40.3 /
-36.7), and with both matches of a descriptor kept 41.9 / 38.9, no object lower than one level's.
+test only: the pooled test is over the full-size level's views, as before those levels existed
+(they crowded its neighbours: validation seeds 1 and 2, hard_textures, asift lost 2.5 deg of yaw
+on astronaut and chelsea with them pooled).
 """
 
 from __future__ import annotations
@@ -429,13 +427,10 @@ class FeatureMatcher:
 
 
 def _union(identity: Matches, pooled: Matches, identity_idx: np.ndarray) -> Matches:
-    """The identity view's matches (indices mapped to all views') plus the pooled test's other
-    matches (a frame descriptor may keep one of each when they name different template points),
-    ordered by frame descriptor."""
-    mapped = identity_idx[identity.template_idx]
-    seen = set(zip(identity.frame_idx.tolist(), mapped.tolist()))
-    rest = np.array([(f, t) not in seen for f, t in zip(pooled.frame_idx.tolist(), pooled.template_idx.tolist())], bool)
+    """The identity view's matches (indices mapped to all views') plus the pooled test's matches
+    of the other frame descriptors, ordered by frame descriptor."""
+    rest = ~np.isin(pooled.frame_idx, identity.frame_idx)
     frame_idx = np.concatenate([identity.frame_idx, pooled.frame_idx[rest]])
     order = np.argsort(frame_idx, kind="stable")
-    return Matches(frame_idx[order], np.concatenate([mapped, pooled.template_idx[rest]])[order],
+    return Matches(frame_idx[order], np.concatenate([identity_idx[identity.template_idx], pooled.template_idx[rest]])[order],
                    np.concatenate([identity.distance, pooled.distance[rest]])[order])

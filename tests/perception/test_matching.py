@@ -96,8 +96,7 @@ def test_same_point_distance_grows_on_coarse_pyramid_levels(strategy, rng):
 @pytest.mark.parametrize("strategy", ["per_template", "shared"])
 def test_identity_view_matches_survive_distractors_from_other_views(strategy, rng):
     """A steep view's copy of ANOTHER point nearer to a frame descriptor than its true point must
-    not take the match the identity view alone makes (asift never below its base extractor); the
-    pooled test's own match of that descriptor is kept beside it (RANSAC tells them apart)."""
+    not take the match the identity view alone makes (asift never below its base extractor)."""
     base = rng.normal(size=(40, 16)).astype(np.float32)
     xy = rng.uniform(0, 300, size=(40, 2))
     frame_desc = base + 0.01 * rng.normal(size=base.shape).astype(np.float32)
@@ -106,14 +105,11 @@ def test_identity_view_matches_survive_distractors_from_other_views(strategy, rn
                         level=np.r_[np.ones(40), np.full(40, 0.5)], view=np.r_[np.zeros(40), np.ones(40)].astype(int))
     frame = feats(np.zeros((40, 2)), frame_desc)
     m = FeatureMatcher(strategy).fit([template], views_per_point=2).match(frame)[0]
+    assert len(m) == 40 and np.array_equal(m.template_idx, np.arange(40))
     # Pooled over the views alone, the distractors win: every match lands on the wrong point.
     pooled = FeatureMatcher(strategy).fit([Features(template.xy, template.descriptors, False, template.level)],
                                           views_per_point=2).match(frame)[0]
     assert np.all(pooled.template_idx >= 40)
-    pairs = set(zip(m.frame_idx.tolist(), m.template_idx.tolist()))
-    assert {(i, i) for i in range(40)} <= pairs  # every identity match
-    assert set(zip(pooled.frame_idx.tolist(), pooled.template_idx.tolist())) <= pairs  # and the pooled test's
-    assert len(m) == len(pairs) == 40 + len(pooled) and np.all(np.diff(m.frame_idx) >= 0)
 
 
 @pytest.mark.parametrize("float_index", ["kdtree", "kmeans", "exact"])
