@@ -34,9 +34,15 @@ from other views (d2 then only bounded), or its second neighbour another point s
 view, which on a low-texture face rejected the matches SIFT alone keeps (issue 19); so asift
 keeps every match its base extractor makes. The identity view's smaller template levels (the
 base's pyramid, `hri.perception.asift.Asift.template_views`) take part in the identity view's
-test only: the pooled test is over the full-size level's views, as before those levels existed
-(they crowded its neighbours: validation seeds 1 and 2, hard_textures, asift lost 2.5 deg of yaw
-on astronaut and chelsea with them pooled).
+test only: the pooled test is over the full-size level's views, as before those levels existed,
+so asift is its one-level self plus its base's matches on the smaller levels. Rotation suite,
+limit search, asift max yaw / pitch (deg) with SIFT's three levels, levels pooled too / out of the
+pooled test (one level before): hard_textures seed 1 39.7 / 37.5, 40.8 / 37.8 (38.9 / 36.9),
+seed 2 40.3 / 37.2, 40.3 / 36.4 (40.3 / 36.7); six_objects seed 1 63.8 / 58.8, 62.9 / 59.2 (64.2 /
+59.2): alike, and either way every object at least as far as SIFT. Keeping both matches of a
+frame descriptor that the two tests send to different points (41.9 / 38.9 at hard_textures seed
+2, 42.2 / 38.1 at seed 1) fitted a wrong but consistent homography on the low-texture face (20
+inliers, corners 31 px off at 30 deg pitch; SIFT 40 deg): rejected.
 """
 
 from __future__ import annotations
