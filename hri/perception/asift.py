@@ -61,7 +61,11 @@ class Asift:
             raise InputError(f"asift: rotation_step_deg must be in (0, 180], got {rotation_step_deg}")
         self.base = FEATURE_EXTRACTORS.create(base, **base_params)
         self.norm = self.base.norm
-        # The base's template levels (sift: 1, 0.5, 0.25), the simulated views on the full-size one (`template_views`).
+        # The base's template levels (sift: 1, 0.5, 0.25), the simulated views on the full-size one (`template_views`):
+        # with one level asift fell below SIFT's three on the low-texture face (hard_textures, validation seed 1,
+        # 27.5 / 32.5 against 35 / 40 deg). Limit search, max yaw / pitch one level -> these: hard_textures seed 1
+        # 38.9 / 36.9 -> 40.8 / 37.8, seed 2 40.3 / 36.7 -> 40.3 / 36.4; six_objects 64.2 / 59.2 -> 62.9 / 59.2,
+        # 62.9 / 59.2 -> 62.5 / 58.8 (coins yaw 65 -> 57.5 at seed 2); every object at least as far as SIFT.
         self.default_template_scales = tuple(getattr(self.base, "default_template_scales", (1.0,)))
         self.tilts = tuple(sorted(set(tilts)))
         self.rotation_step_deg = float(rotation_step_deg)

@@ -155,7 +155,10 @@ class Sift(OpenCvExtractor):
     40 -> 37.5, one series one step; every other object at least as far). Lowe's ratio 0.8
     instead of 0.75 (six_objects 51.2 / 49.6 and 52.5 / 49.6, camera pitch 50 -> 45 at seed 2),
     min_inliers 8 (51.7 / 49.2; 51.2 / 49.6) and a 512 px template (seed 1 50.8 / 48.8, astronaut
-    yaw 55 -> 50) did less. Median CPU per frame, same runs: 87 -> 92 ms at both seeds."""
+    yaw 55 -> 50) did less. Median CPU per frame, same runs: 87 -> 92 ms at both seeds. Elsewhere
+    (development population, seed 1): fusion the same figures but every object found on 0.957 ->
+    1.0 of the frames; multi_object the same; sweep light_blur SIFT recognition 0.5 -> 0.69 (max
+    motion blur 4 -> 8 px), the sweep's other limits and rates the same."""
 
     name, norm = "sift", "l2"
     defaults = {"nfeatures": 0, "nOctaveLayers": 3, "contrastThreshold": 0.04, "edgeThreshold": 10.0, "sigma": 1.6}
