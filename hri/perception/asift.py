@@ -4,9 +4,10 @@ The template is warped into simulated views: for each tilt t (a camera at latitu
 arccos(1/t)), in-plane rotations phi in [0, 180) deg every ``rotation_step_deg / t``; each view
 is rotated, blurred along x (sigma 0.8 sqrt(t^2 - 1)) and squeezed by 1/t, described with the
 ``base`` extractor, and its keypoints mapped back to template pixels (`template_views`, used by
-`hri.perception.describe.Describer` for every pyramid level). Frames are described once with the
-base extractor. The view set includes the identity view (t = 1), described exactly as the base
-extractor describes the template, so a face the base extractor recognises stays recognised.
+`hri.perception.describe.Describer` on the full-size template level). Frames are described once
+with the base extractor. The view set includes the identity view (t = 1), described exactly as the
+base extractor describes the template, on each of the base's template levels too (sift: 1, 0.5,
+0.25), so a face the base extractor recognises stays recognised.
 Several views yield the same template point: the matcher's ratio test looks for the second
 neighbour at a different template location, within the localisation of each view's tilt, and
 keeps every match the identity view's own test passes (`hri.perception.matching`). Default
@@ -60,7 +61,12 @@ class Asift:
             raise InputError(f"asift: rotation_step_deg must be in (0, 180], got {rotation_step_deg}")
         self.base = FEATURE_EXTRACTORS.create(base, **base_params)
         self.norm = self.base.norm
-        self.default_template_scales = (1.0,)
+        # The base's template levels (sift: 1, 0.5, 0.25), the simulated views on the full-size one (`template_views`):
+        # with one level asift fell below SIFT's three on the low-texture face (hard_textures, validation seed 1,
+        # 27.5 / 32.5 against 35 / 40 deg). Limit search, max yaw / pitch one level -> these: hard_textures seed 1
+        # 38.9 / 36.9 -> 40.8 / 37.8, seed 2 40.3 / 36.7 -> 40.3 / 36.4; six_objects 64.2 / 59.2 -> 62.9 / 59.2,
+        # 62.9 / 59.2 -> 62.5 / 58.8 (coins yaw 65 -> 57.5 at seed 2); every object at least as far as SIFT.
+        self.default_template_scales = tuple(getattr(self.base, "default_template_scales", (1.0,)))
         self.tilts = tuple(sorted(set(tilts)))
         self.rotation_step_deg = float(rotation_step_deg)
 
@@ -87,11 +93,15 @@ class Asift:
             out += [(t, float(phi)) for phi in phis]
         return out
 
-    def template_views(self, gray: np.ndarray) -> list[AffineView]:
+    def template_views(self, gray: np.ndarray, level: float = 1.0) -> list[AffineView]:
         """Every simulated view of a template image (the identity view unmasked, as the base
-        extractor would see the template)."""
-        return [AffineView(gray, None, np.eye(2, 3), 1.0) if (t, phi) == (1.0, 0.0) else affine_view(gray, t, phi)
-                for t, phi in self.views()]
+        extractor would see the template); of a smaller pyramid level (``level`` < 1, the
+        describer's `template_scales`), the identity view alone: that level is there for the base
+        extractor's own matches (a face much smaller than the template), which asift keeps."""
+        identity = AffineView(gray, None, np.eye(2, 3), 1.0)
+        if level < 1.0:
+            return [identity]
+        return [identity if (t, phi) == (1.0, 0.0) else affine_view(gray, t, phi) for t, phi in self.views()]
 
 
 def affine_view(gray: np.ndarray, tilt: float, phi_deg: float) -> AffineView:

@@ -32,7 +32,17 @@ union with the test run on the identity view's descriptors only, exactly the bas
 test). Pooled over all views, a true match's k neighbours can all be copies of its own point
 from other views (d2 then only bounded), or its second neighbour another point seen from a steep
 view, which on a low-texture face rejected the matches SIFT alone keeps (issue 19); so asift
-keeps every match its base extractor makes.
+keeps every match its base extractor makes. The identity view's smaller template levels (the
+base's pyramid, `hri.perception.asift.Asift.template_views`) take part in the identity view's
+test only: the pooled test is over the full-size level's views, as before those levels existed,
+so asift is its one-level self plus its base's matches on the smaller levels. Rotation suite,
+limit search, asift max yaw / pitch (deg) with SIFT's three levels, levels pooled too / out of the
+pooled test (one level before): hard_textures seed 1 39.7 / 37.5, 40.8 / 37.8 (38.9 / 36.9),
+seed 2 40.3 / 37.2, 40.3 / 36.4 (40.3 / 36.7); six_objects seed 1 63.8 / 58.8, 62.9 / 59.2 (64.2 /
+59.2): alike, and either way every object at least as far as SIFT. Keeping both matches of a
+frame descriptor that the two tests send to different points (41.9 / 38.9 at hard_textures seed
+2, 42.2 / 38.1 at seed 1) fitted a wrong but consistent homography on the low-texture face (20
+inliers, corners 31 px off at 30 deg pitch; SIFT 40 deg): rejected.
 """
 
 from __future__ import annotations
@@ -368,6 +378,10 @@ class FeatureMatcher:
         """Builds the index(es) once. ``views_per_point`` > 1 (asift views, pyramid levels) raises the default k."""
         self.n_templates_ = len(templates)
         self.binary_ = templates[0].binary if templates else False
+        views = any(len(t) and t.view.max() > 0 for t in templates)  # simulated views (module docstring)
+        self.pooled_idx_ = [np.flatnonzero((t.view != 0) | (t.level >= 1.0)) for t in templates] if views else None
+        everything, templates = templates, templates if not views else [
+            Features(t.xy[i], t.descriptors[i], t.binary, t.level[i], t.view[i]) for t, i in zip(templates, self.pooled_idx_)]
         self.float_index_ = self.float_index or "kdtree"
         per_k = self.knn or (8 if views_per_point > 1 else 3)
         self.k_ = per_k if self.strategy == "per_template" else (self.knn or per_k + len(templates) - 1)
@@ -385,9 +399,9 @@ class FeatureMatcher:
             else:
                 self.pools_ = [_Pool(labels, np.zeros((0, 2)), np.ones(0), np.zeros(0, np.int64))]
         self.identity_ = None
-        if any(len(t) and t.view.max() > 0 for t in templates):  # simulated views: the identity view's own test too
-            self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in templates]
-            subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(templates, self.identity_idx_)]
+        if views:  # simulated views: the identity view's own test too
+            self.identity_idx_ = [np.flatnonzero(t.view == 0) for t in everything]
+            subsets = [Features(t.xy[i], t.descriptors[i], t.binary, t.level[i]) for t, i in zip(everything, self.identity_idx_)]
             self.identity_ = FeatureMatcher(self.strategy, self.ratio, self.knn, self.same_point_px, self.flann_trees,
                                             self.flann_checks, self.binary_index, self.seed, self.float_index_,
                                             self.flann_branching)
@@ -410,6 +424,9 @@ class FeatureMatcher:
                           self.ratio, self.same_point_px)
             for t, m in enumerate(out):
                 m.template_idx = m.template_idx - self.offsets_[t]
+        if self.pooled_idx_ is not None:
+            for m, idx in zip(out, self.pooled_idx_):
+                m.template_idx = idx[m.template_idx]
         if self.identity_ is not None:
             out = [_union(own, first, idx) for own, first, idx in zip(self.identity_.match(frame), out, self.identity_idx_)]
         return out
