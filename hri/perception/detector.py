@@ -291,8 +291,18 @@ class ObjectDetector:
 
         def fit(i):
             template, feats, m = self.templates[i], self.template_features[i], all_matches[i]
-            return self.homography.estimate(feats.xy[m.template_idx], frame.xy[m.frame_idx], template.corners_px,
-                                            template.gray, gray)
+
+            def estimate(sel):
+                return self.homography.estimate(feats.xy[m.template_idx[sel]], frame.xy[m.frame_idx[sel]],
+                                                template.corners_px, template.gray, gray)
+
+            # asift: the base extractor's own matches first, all views' when that fit is rejected
+            # (`hri.perception.matching`, simulated views), so it detects whatever its base detects
+            if m.identity is not None and not m.identity.all():
+                own = estimate(m.identity)
+                if own.reason is None:
+                    return own
+            return estimate(slice(None))
 
         # One RANSAC per template, in parallel threads (OpenCV releases the GIL; the same results).
         homs = parallel_map(fit, indices)

@@ -43,6 +43,11 @@ seed 2 40.3 / 37.2, 40.3 / 36.4 (40.3 / 36.7); six_objects seed 1 63.8 / 58.8, 6
 frame descriptor that the two tests send to different points (41.9 / 38.9 at hard_textures seed
 2, 42.2 / 38.1 at seed 1) fitted a wrong but consistent homography on the low-texture face (20
 inliers, corners 31 px off at 30 deg pitch; SIFT 40 deg): rejected.
+More matches are not a better fit, though: on a low-texture face one pooled match the 3 px RANSAC
+threshold admits among 15 moves the corners 5.5 px (hard_textures, seed 0, face-on: SIFT 1.1 px).
+So the detector fits a template's identity-view matches (`Matches.identity`) alone first, which is
+its base extractor's own fit, and the union only when that fit is rejected: asift detects every
+frame its base detects, the same way (`hri.perception.detector.ObjectDetector`).
 """
 
 from __future__ import annotations
@@ -101,6 +106,9 @@ class Matches:
     frame_idx: np.ndarray
     template_idx: np.ndarray
     distance: np.ndarray
+    # asift: True at the matches of the identity view's own test (its base extractor's matches,
+    # in their order), None without simulated views; the detector fits those alone first
+    identity: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.frame_idx)
@@ -438,5 +446,6 @@ def _union(identity: Matches, pooled: Matches, identity_idx: np.ndarray) -> Matc
     rest = ~np.isin(pooled.frame_idx, identity.frame_idx)
     frame_idx = np.concatenate([identity.frame_idx, pooled.frame_idx[rest]])
     order = np.argsort(frame_idx, kind="stable")
+    own = np.concatenate([np.ones(len(identity), bool), np.zeros(int(rest.sum()), bool)])
     return Matches(frame_idx[order], np.concatenate([identity_idx[identity.template_idx], pooled.template_idx[rest]])[order],
-                   np.concatenate([identity.distance, pooled.distance[rest]])[order])
+                   np.concatenate([identity.distance, pooled.distance[rest]])[order], own[order])

@@ -35,7 +35,7 @@ from tests.evaluation.tiny_suite import SUITE as TINY
 
 REPO = Path(__file__).resolve().parents[2]
 RAY = Path(sys.executable).parent / "ray"
-ROTATION = {"objects": 1, "angles": [0, 40]}  # 8 frames x sift: a quick real suite
+ROTATION = {"objects": 1, "angles": [0, 40], "limit_scenes": []}  # 8 frames x sift: a quick real suite
 NO_AUTH = {"RAY_AUTH_MODE": "disabled"}  # test clusters and drivers agree on no token
 
 

@@ -16,7 +16,7 @@ TIMES = ("time_ms", "cpu_ms", "paper_ms", "ippe_ms", "depth_plane_ms")
 
 
 def test_limit_search_cases_are_the_grid_s_grouped_by_series_in_increasing_angle():
-    extra = {"objects": 2, "angles": [0, 20, 40], "seeds": 2}
+    extra = {"objects": 2, "angles": [0, 20, 40], "seeds": 2, "limit_scenes": []}
     full = ROTATION.cases(SuiteOptions(seed=3, extra=extra, descriptors=("sift", "orb")))
     limits = ROTATION.cases(SuiteOptions(seed=3, extra={**extra, "limit_search": True}, descriptors=("sift", "orb")))
     assert sorted((c["case_id"], c["seed"], c["frame"]) for c in full) == \
@@ -105,7 +105,7 @@ def test_limit_scene_summary_is_the_scene_s_own_limit_search(tmp_path):
 
 
 def test_limit_search_of_some_descriptors_keeps_the_others_on_every_angle():
-    options = SuiteOptions(extra={"objects": 1, "angles": [0, 30], "limit_search": ["orb"]}, descriptors=("sift", "orb"))
+    options = SuiteOptions(extra={"objects": 1, "angles": [0, 30], "limit_search": ["orb"], "limit_scenes": []}, descriptors=("sift", "orb"))
     cases = ROTATION.cases(options)
     assert {c["descriptor"] for c in cases if c["stop_at_failure"]} == {"orb"}
     assert len({c["group"] for c in cases}) == 4  # one per series (axes x signs)
@@ -120,3 +120,14 @@ def test_limit_search_of_some_descriptors_keeps_the_others_on_every_angle():
     assert summary["orb"]["max_out_of_plane_deg"] == summary["sift"]["max_out_of_plane_deg"] == {"yaw": 0.0, "pitch": 0.0}
     with pytest.raises(InputError, match="not among the run's descriptors"):
         ROTATION.cases(SuiteOptions(extra={"limit_search": ["kaze"]}, descriptors=("sift",)))
+
+
+def test_a_full_run_of_the_default_scene_takes_the_default_limit_scenes_and_nothing_else_does():
+    from evaluation.suite import SuiteOptions
+    from evaluation.suites.rotation import DEFAULT_LIMIT_SCENES, limit_scenes
+    from scenes import bundled_scene
+
+    assert limit_scenes(SuiteOptions()) == [bundled_scene(n) for n in DEFAULT_LIMIT_SCENES]
+    assert limit_scenes(SuiteOptions(quick=True)) == []
+    assert limit_scenes(SuiteOptions(scenes=(bundled_scene("single_object"),))) == []
+    assert limit_scenes(SuiteOptions(extra={"limit_scenes": []})) == []

@@ -79,7 +79,8 @@ def strip_timing(obj):
 @pytest.mark.slow
 def test_real_mini_run_keys_plots_and_jobs_equality(tmp_path):
     cfg = runner.EvalConfig(suites=("rotation", "multi_object"), descriptors=("sift",), seed=0,
-                            extra={"angles": [0, 40], "objects": 1, "seeds": 1, "counts": [1, 2], "repeats": 1})
+                            extra={"angles": [0, 40], "objects": 1, "seeds": 1, "counts": [1, 2], "repeats": 1,
+                                   "limit_scenes": []})
     one = runner.run_eval(cfg, tmp_path / "j1", jobs=1, progress=False).summary
     two = runner.run_eval(cfg, tmp_path / "j2", jobs=2, progress=False).summary
     assert strip_timing(one) == strip_timing(two)

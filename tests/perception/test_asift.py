@@ -82,3 +82,32 @@ def test_asift_over_a_template_pyramid_keeps_every_match_sift_makes_with_it(astr
         out[name] = {(int(f), tuple(np.round(template.xy[t], 6))) for f, t in zip(m.frame_idx, m.template_idx)}
     assert len(out["sift"]) >= 10
     assert out["sift"] <= out["asift"]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_asift_fits_the_identity_views_matches_first_so_it_detects_what_sift_detects_as_sift(seed, K):
+    """A pooled match the RANSAC threshold admits can move a low-texture face's corners by pixels
+    (hard_textures, face-on: 5.5 px against SIFT's 1.1), so asift fits its identity view's matches,
+    SIFT's own in SIFT's order, first: wherever SIFT detects, asift's homography is SIFT's."""
+    from hri.perception.describe import make_describer
+    from hri.perception.matching import FeatureMatcher
+
+    template = low_texture_template(seed)
+    for pitch_deg in (0.0, 30.0):
+        render = render_planes([(template, facing_pose(0.0, 0.0, 1.0, (pitch_deg, 0.0, 0.0)))], K)
+        gray = cv2.cvtColor(render.rgb, cv2.COLOR_RGB2GRAY)
+        matches = {}
+        for name in ("sift", "asift"):
+            describer = make_describer(name)
+            t = describer.describe_template(template.gray)
+            m = FeatureMatcher("shared").fit([t], views_per_point=describer.views_per_point()).match(describer.describe(gray))[0]
+            matches[name] = (m, t)
+        (ms, ts), (ma, ta) = matches["sift"], matches["asift"]
+        assert ms.identity is None and ma.identity is not None
+        np.testing.assert_array_equal(ma.frame_idx[ma.identity], ms.frame_idx)
+        np.testing.assert_array_equal(ta.xy[ma.template_idx[ma.identity]], ts.xy[ms.template_idx])
+        sift = ObjectDetector([template], "sift", pose=None).detect(render.rgb)
+        asift = ObjectDetector([template], "asift", pose=None).detect(render.rgb)
+        if sift:
+            assert asift
+            np.testing.assert_array_equal(asift[0].corners_px, sift[0].corners_px)
