@@ -6,8 +6,7 @@ from sentences of the command generator's training families, over only the words
 use, with pronunciation variants for the British LOT and TRAP vowels the en-us acoustic model
 otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
 mono, resampled to 16 kHz with soxr (a high-pitched voice read lowered in frequency,
-`HIGH_PITCH_HZ`, decoded with a vocal-tract-length-normalising filterbank warp), padded with silence
-and dithered.
+`HIGH_PITCH_HZ`), padded with silence and dithered.
 """
 
 from __future__ import annotations
@@ -29,26 +28,26 @@ from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tok
 from hri.verbal.pitch import median_pitch_hz
 
 MODEL_RATE = 16000
-# A voice pitched above HIGH_PITCH_HZ is decoded with pocketsphinx's vocal tract length normalisation:
-# the mel filterbank's frequencies warped piecewise-linearly by HIGH_PITCH_WARP (the spectral
-# envelope alone; the timing and the pitch stay as spoken), as the en-us acoustic model misheard
-# espeak-ng's female voice en-us+f3 (median pitch 213-245 Hz; en and en-us 103-115 Hz; the threshold
-# between them is not tuned): "bring me the red book" as "bring me the middle", box as knife.
-# Until 2026-12-18 the audio was instead resampled as if recorded at 0.85 of its rate, which also
-# slowed it by 1/0.85 and lowered its pitch; with it en-us+f3's utterance-final "book" (espeak-ng
-# [U], which even en-us's male voice has decoded by phone as B OW K) came out as bowl, ball, block or
-# apple, while without any warp it was mostly right: on the development grid below the book commands
-# were exact 18/45 at 0.85 and 34/45 unwarped (the others 84/108 and 54/108). f3's formants are not
-# one factor above the male voice's (espeak-ng's variant: F1 x1.2 - 50 Hz, F2 x1.35 - 250 Hz, so a
-# back rounded vowel's low F2 is raised far less than a front vowel's): a uniform factor strong
-# enough for the front vowels pushes U's F2 down to OW/AO, the nonuniform female/male scaling Fant
-# describes. The factor was chosen on development utterances of en-us+f3: the fusion suite's 17
-# command texts x rates 140/160/180 x espeak-ng pitch 40/50/60, white noise SNR uniform 20-40 dB
-# (numpy seeds 100+), exact transcripts of 153: resampling 0.85 102; filterbank warp 0.65 108,
-# 0.7 111, 0.72 115, 0.75 121, 0.78 116, 0.8 117, 0.82 114 (affine 0.85 107, 0.9 90) (0.8: the middle of
-# the 0.75-0.82 plateau, the smoother neighbourhood; the book commands 28/45, the others 89/108).
+# A voice pitched above HIGH_PITCH_HZ is decoded read at HIGH_PITCH_WARP of its sample rate (every
+# frequency, pitch and formants, lowered that much: vocal tract length normalisation by resampling),
+# as the en-us acoustic model misheard espeak-ng's female voice en-us+f3 (median pitch 213-245 Hz;
+# en and en-us 103-115 Hz; the threshold between them is not tuned): "bring me the red book" as
+# "bring me the middle", box as knife. The factor was chosen on development utterances of
+# en-us+f3, mean over dither seeds 0-2, sentence exact rate / WER, as is -> 0.8 / 0.85 / 0.9: the
+# fusion suite's commands 0.77 / 7.4 % -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %; 15 training-family
+# commands 0.51 / 15.5 % -> 0.51 / 12.9 %, 0.69 / 7.4 %, 0.64 / 9.2 %; 15 validation-family commands
+# (model without their families) 0.09 / 30.1 % -> 0.13 / 30.1 %, 0.13 / 25.2 %, 0.07 / 26.2 %.
+# Known failure (2026-12-18, development grid: the suite's 17 command texts x en-us+f3 x 140/160/180
+# wpm x espeak-ng -p 40/50/60 x white noise SNR 20-40 dB, numpy seeds 100+): the warp lowers f3's
+# [U] to OW/AO, so its "book" is heard as bowl, ball, block or apple (book commands exact 18/45;
+# unwarped 34/45, but the others 54/108). espeak-ng's f3 raises F2 as 1.35 F2 - 250 Hz, far less for
+# a back rounded vowel than a front one, so no single factor suits both (pocketsphinx's allphone
+# decode hears even en-us's male [U] as OW). pocketsphinx's own piecewise-linear filterbank warp 0.8
+# (`warp_type`) instead of resampling gave 117/153 exact (resampling 0.85: 102; 0.75: 121) and the
+# book commands 28/45, but "bring me the red book" 0/9 (heard "bring me the middle"; 3/9 now), so
+# it is not shipped (branch asr, commit f9c385c).
 HIGH_PITCH_HZ = 165.0
-HIGH_PITCH_WARP = 0.8
+HIGH_PITCH_WARP = 0.85
 # Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
 EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
@@ -248,40 +247,37 @@ class SpeechRecognizer:
             "pad_s": pad_s, "dither": dither, "seed": seed,
             "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py")})
         self._tmp = None
-        self._decoders = {}
+        self._decoder = None
 
-    def _get_decoder(self, high_pitch: bool):
-        """The decoder for a voice at or below (False) or above (True) `HIGH_PITCH_HZ`; the latter's
-        filterbank warped by `HIGH_PITCH_WARP`."""
-        if high_pitch not in self._decoders:
+    def _get_decoder(self):
+        if self._decoder is None:
             from pocketsphinx import Decoder
 
-            if self._tmp is None:
-                self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
-                Path(self._tmp.name, "commands.lm").write_text(self._language["arpa"])
-                Path(self._tmp.name, "commands.dict").write_text(self._language["dict"])
-            warp = {"warp_type": "piecewise_linear", "warp_params": str(HIGH_PITCH_WARP)} if high_pitch else {}
-            self._decoders[high_pitch] = Decoder(hmm=self._hmm, lm=str(Path(self._tmp.name, "commands.lm")),
-                                                 dict=str(Path(self._tmp.name, "commands.dict")), loglevel="FATAL", **warp)
-        return self._decoders[high_pitch]
+            self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
+            lm, dic = Path(self._tmp.name) / "commands.lm", Path(self._tmp.name) / "commands.dict"
+            lm.write_text(self._language["arpa"])
+            dic.write_text(self._language["dict"])
+            self._decoder = Decoder(hmm=self._hmm, lm=str(lm), dict=str(dic), loglevel="FATAL")
+        return self._decoder
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
         is recognised. Depends on the audio alone (not on earlier calls). A voice pitched above
-        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded with the filterbank's
-        frequencies warped by `HIGH_PITCH_WARP`."""
+        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded with its frequencies times
+        `HIGH_PITCH_WARP`."""
         import soxr
 
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
-        high_pitch = pitch is not None and pitch > HIGH_PITCH_HZ
+        if pitch is not None and pitch > HIGH_PITCH_HZ:
+            rate = int(round(rate * HIGH_PITCH_WARP))
         if rate != MODEL_RATE:
             samples = soxr.resample(samples, rate, MODEL_RATE)
         pad = np.zeros(int(self.pad_s * MODEL_RATE), np.float32)
         x = np.concatenate([pad, samples.astype(np.float32), pad])
         x = x + np.random.default_rng(self.seed).normal(0.0, self.dither, x.shape).astype(np.float32)
         pcm = (np.clip(x, -1.0, 1.0) * 32767).astype(np.int16).tobytes()
-        decoder = self._get_decoder(high_pitch)
+        decoder = self._get_decoder()
         # From the initial feature state every time: pocketsphinx's noise and cepstral-mean
         # estimates otherwise carry over from the utterances decoded before, so a transcript
         # depended on which commands this process had heard (and --jobs changed the numbers).

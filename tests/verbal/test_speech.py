@@ -153,3 +153,11 @@ def test_a_high_voice_is_decoded_lowered_in_frequency(espeak, recognizer):
     assert median_pitch_hz(high, rate) > HIGH_PITCH_HZ > median_pitch_hz(low, rate)
     assert recognizer.transcribe(high, rate) == "bring me the red book"
     assert recognizer.transcribe(low, rate) == "bring me the red book"
+
+
+@pytest.mark.xfail(strict=True, reason="known: the x0.85 warp lowers en-us+f3's [U] of book to OW/AO (speech.py, HIGH_PITCH_WARP)")
+def test_the_high_voice_says_book_and_is_heard_so(espeak, recognizer):
+    """espeak-ng's en-us+f3 at its own rate and pitch: "bring me the blue book" decodes as "bring me
+    the blue block" (strict: this test fails once the recogniser hears it, so the mark is removed)."""
+    samples, rate = synthesize("bring me the blue book", voice="en-us+f3", speed=160)
+    assert recognizer.transcribe(samples, rate) == "bring me the blue book"
