@@ -37,6 +37,15 @@ MODEL_RATE = 16000
 # fusion suite's commands 0.77 / 7.4 % -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %; 15 training-family
 # commands 0.51 / 15.5 % -> 0.51 / 12.9 %, 0.69 / 7.4 %, 0.64 / 9.2 %; 15 validation-family commands
 # (model without their families) 0.09 / 30.1 % -> 0.13 / 30.1 %, 0.13 / 25.2 %, 0.07 / 26.2 %.
+# Known failure (2026-12-18, development grid: the suite's 17 command texts x en-us+f3 x 140/160/180
+# wpm x espeak-ng -p 40/50/60 x white noise SNR 20-40 dB, numpy seeds 100+): the warp lowers f3's
+# [U] to OW/AO, so its "book" is heard as bowl, ball, block or apple (book commands exact 18/45;
+# unwarped 34/45, but the others 54/108). espeak-ng's f3 raises F2 as 1.35 F2 - 250 Hz, far less for
+# a back rounded vowel than a front one, so no single factor suits both (pocketsphinx's allphone
+# decode hears even en-us's male [U] as OW). pocketsphinx's own piecewise-linear filterbank warp 0.8
+# (`warp_type`) instead of resampling gave 117/153 exact (resampling 0.85: 102; 0.75: 121) and the
+# book commands 28/45, but "bring me the red book" 0/9 (heard "bring me the middle"; 3/9 now), so
+# it is not shipped (branch asr, commit f9c385c).
 HIGH_PITCH_HZ = 165.0
 HIGH_PITCH_WARP = 0.85
 # Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
