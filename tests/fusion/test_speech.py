@@ -1,24 +1,14 @@
 """The fusion suite's spoken commands: speech conditions drawn per case seed, the synthesis, and the
 transcript cache keyed on the audio."""
 
-import os
-
 import numpy as np
 import pytest
 
-from evaluation.speech_synth import espeak_available, synthesize
+from evaluation.speech_synth import synthesize
 from evaluation.suite import SuiteOptions
 from evaluation.suites.fusion import cases as fusion_cases
 from evaluation.suites.fusion.speech import CachedRecognizer, speak
 from hri.errors import InputError
-
-
-@pytest.fixture(scope="module")
-def espeak():
-    if not espeak_available():
-        if os.environ.get("CI"):
-            pytest.fail("espeak-ng is required in CI (apt-get install espeak-ng)")
-        pytest.skip("espeak-ng is not installed (apt-get install espeak-ng)")
 
 
 def _e2e(seed: int, per_group: bool = False) -> dict[str, dict]:

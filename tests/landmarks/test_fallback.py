@@ -70,16 +70,21 @@ def test_face_found_as_given_is_bit_for_bit_the_same_with_the_fallback():
         assert second.detect(np.zeros((120, 160, 3), np.uint8)) == []
 
 
-def test_pose_found_as_given_is_bit_for_bit_the_same_with_the_fallback():
+def pointing_frame(distance_m: float, preset: str, hand: str, seed: int) -> np.ndarray:
+    """An RGB frame of the pointing suite's person at ``distance_m`` with one arm in ``preset``."""
     from evaluation.suites.pointing import build_world
 
     world, person = build_world(False)
     try:
-        person.place(2.44)
-        person.set_arm_preset("extended_outward", "left")
-        rgb = world.render(seed=2).rgb
+        person.place(distance_m)
+        person.set_arm_preset(preset, hand)
+        return world.render(seed=seed).rgb
     finally:
         world.close()
+
+
+def test_pose_found_as_given_is_bit_for_bit_the_same_with_the_fallback():
+    rgb = pointing_frame(2.44, "extended_outward", "left", seed=2)
     plain, second = PoseLandmarker(), PoseLandmarker(fallback="gamma:0.5")
     try:
         (a, how_a), (b, how_b) = plain.search_landmarks(rgb), second.search_landmarks(rgb)
@@ -91,15 +96,7 @@ def test_pose_found_as_given_is_bit_for_bit_the_same_with_the_fallback():
 
 
 def test_pose_contrast_takes_any_enhancement_on_every_image():
-    from evaluation.suites.pointing import build_world
-
-    world, person = build_world(False)
-    try:
-        person.place(3.66)
-        person.set_arm_preset("straight", "right")
-        rgb = world.render(seed=1).rgb
-    finally:
-        world.close()
+    rgb = pointing_frame(3.66, "straight", "right", seed=1)
     normalised, plain = PoseLandmarker(contrast="gamma:0.7"), PoseLandmarker()
     try:
         (a, how_a), (b, how_b) = normalised.search_landmarks(rgb), plain.search_landmarks(lift_shadows(rgb, 0.7))

@@ -1,22 +1,13 @@
 """Speech: espeak-ng -> pocketsphinx -> parser round trip."""
 
-import os
 import wave
 
 import numpy as np
 import pytest
 
-from evaluation.speech_synth import espeak_available, synthesize
+from evaluation.speech_synth import synthesize
 from hri.errors import InputError
 from hri.verbal.speech import arpa_trigram, load_audio, lot_vowel_variants, trap_vowel_variants
-
-
-@pytest.fixture(scope="module")
-def espeak():
-    if not espeak_available():
-        if os.environ.get("CI"):
-            pytest.fail("espeak-ng is required in CI (apt-get install espeak-ng)")
-        pytest.skip("espeak-ng is not installed (apt-get install espeak-ng)")
 
 
 @pytest.fixture(scope="module")
