@@ -28,7 +28,8 @@ are left out; ``frames_tested`` counts the cases run and the times are over thos
 ``--set 'limit_search=["akaze", "orb"]'``: those descriptors' series alone stop at their first
 failure; the others keep every angle (and every figure), on the frames rendered for them anyway.
 ``--set 'limit_scenes=["hard_textures"]'`` (bundled scene names or scene files; a full run of the
-default scene takes `DEFAULT_LIMIT_SCENES`, ``--set 'limit_scenes=[]'`` none): those scenes' limits too, beside the grid of the run's scenes, by a limit search with ``limit_descriptors``
+default scene takes `DEFAULT_LIMIT_SCENES`, ``--set 'limit_scenes=[]'`` none): those scenes'
+limits too, beside the grid of the run's scenes, by a limit search with ``limit_descriptors``
 (default `LIMIT_DESCRIPTORS`, SIFT and ASIFT: issue 14's pair), in the summary under
 ``rotation.limits.<scene file stem>.<descriptor>`` (``by_object``, ``worst_object``, margins).
 
@@ -60,7 +61,7 @@ DESCRIPTORS = ("sift", "akaze", "brisk", "orb", "kaze", "asift", "sift_depth")  
 QUICK_DESCRIPTORS = ("sift", "brisk")
 LIMIT_DESCRIPTORS = ("sift", "asift")  # a limit scene's (`--set limit_scenes`), unless `--set limit_descriptors`
 # A full run of the default scene also runs these limit scenes (issue 14's planar goals, gated;
-# ~60 CPU s in make run); a quick run or a run of --scene files none, unless --set limit_scenes
+# ~60 CPU s in make run); a quick run, a run of --scene files or a BOP export none, unless --set limit_scenes
 DEFAULT_LIMIT_SCENES = ("hard_textures",)
 POSE_METHODS = ("paper", "ippe", "depth_plane")
 ANGLES = tuple(range(0, 90, 5))
@@ -304,10 +305,12 @@ def _limits(rows: list[dict], labels: dict, sift: dict | None) -> dict:
 
 def limit_scenes(options: SuiteOptions) -> list[Path]:
     """``--set limit_scenes=[...]``: bundled scene names or scene files (default
-    `DEFAULT_LIMIT_SCENES` in a full run of the default scene, else none; ``[]``: none)."""
+    `DEFAULT_LIMIT_SCENES` in a full run of the default scene without ``--bop-results``, else
+    none; ``[]``: none)."""
     from scenes import BUNDLED, bundled_scene
 
-    value = options.extra.get("limit_scenes", [] if options.quick or options.scenes else list(DEFAULT_LIMIT_SCENES))
+    own = options.quick or options.scenes or options.extra.get("bop_results")  # a BOP export is of one scene
+    value = options.extra.get("limit_scenes", [] if own else list(DEFAULT_LIMIT_SCENES))
     if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
         raise InputError(f"--set limit_scenes={value!r}: must be a list of bundled scene names or scene files")
     paths = [bundled_scene(v) if v in BUNDLED else Path(v) for v in value]

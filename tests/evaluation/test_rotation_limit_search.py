@@ -131,3 +131,4 @@ def test_a_full_run_of_the_default_scene_takes_the_default_limit_scenes_and_noth
     assert limit_scenes(SuiteOptions(quick=True)) == []
     assert limit_scenes(SuiteOptions(scenes=(bundled_scene("single_object"),))) == []
     assert limit_scenes(SuiteOptions(extra={"limit_scenes": []})) == []
+    assert limit_scenes(SuiteOptions(extra={"bop_results": "out"})) == []
