@@ -117,8 +117,8 @@ class RotationSuite(ContextSuite):
             names = extra.get("limit_descriptors", list(LIMIT_DESCRIPTORS))
             if not isinstance(names, list) or not names or not all(isinstance(d, str) for d in names):
                 raise InputError(f"--set limit_descriptors={names!r}: must be a non-empty list of descriptor names")
+            names = _descriptors(options, tuple(names))
             for si, path in enumerate(side):
-                names = _descriptors(options, tuple(names))
                 cases += _scene_cases(options, path, si, names, angles, n_seeds, max_objects, set(names), side=True)
         return cases
 

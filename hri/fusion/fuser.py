@@ -53,11 +53,11 @@ class Fuser:
         suite's development scenes (populations/development.toml: seeds 1 and 2, 138 scenes, and
         seed 1 --set per_group=full, the 273 pointing and gaze scenes of voice en-us): of the 4
         scenes with both a pointed and a gazed object, all gaze scenes whose person's arms were
-        hidden behind the table while MediaPipe drew a forearm "pointing" across (the
-        short 1.58 m group's; wrist visibility 0.72), it changes the 2 where the user said "give me that book" and gazed nearest at the blue
-        book while the guessed arm met the cracker box: wrong -> right, none right -> wrong (the
-        other 2 said "give me that" / "that box", which the pointed box fits). No paper scenario has
-        both cues.
+        hidden behind the table while MediaPipe drew a forearm "pointing" across (the short 1.58 m
+        group's; wrist visibility 0.72), it changes the 2 where the user said "give me that book"
+        and gazed nearest at the blue book while the guessed arm met the cracker box: wrong ->
+        right, none right -> wrong (the other 2 said "give me that" / "that box", which the pointed
+        box fits). No paper scenario has both cues.
     """
 
     def __init__(self, position_margin_px: float = 20.0, navigation_actions: Sequence[str] = NAVIGATION_ACTIONS,
