@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from evaluation import scoring
-from evaluation.suites.rotation import AXES, PAPER_TABLE1, POSE_MAX_ANGLE, POSE_METHODS, place, tested
+from evaluation.suites.rotation import PAPER_TABLE1, POSE_MAX_ANGLE, POSE_METHODS, place
+from evaluation.suites.rotation_limits import AXES, tested
 
 OVERLAY_ANGLES = (0, 30, 60)
 

@@ -128,13 +128,13 @@ def test_population_world_one_per_kind_and_appearance():
 
 
 def test_rotation_limit_per_object():
-    from evaluation.suites.rotation import _object_labels, _per_object
+    from evaluation.suites.rotation_limits import object_labels, per_object
 
     rows = [dict(scene=sc, object=o, axis=axis, sign=sign, seed_index=0, angle_deg=a,
                  recognised=a <= (10 if (o, axis) == ("b", "yaw") else 15))
             for sc in ("x/one.toml", "x/two.toml") for o in ("a", "b") if not (sc == "x/two.toml" and o == "b")
             for axis in ("yaw", "pitch") for sign in (1, -1) for a in (0, 5, 10, 15, 20)]
-    out = _per_object(rows, _object_labels(rows))
+    out = per_object(rows, object_labels(rows))
     assert set(out["by_object"]) == {"one:a", "two:a", "b"}  # a name in two scenes is told apart by the scene
     assert out["by_object"]["b"]["max_out_of_plane_deg"] == {"yaw": 10.0, "pitch": 15.0}
     assert out["worst_object"]["max_out_of_plane_deg"] == {"yaw": 10.0, "pitch": 15.0}

@@ -124,7 +124,7 @@ def test_limit_search_of_some_descriptors_keeps_the_others_on_every_angle():
 
 def test_a_full_run_of_the_default_scene_takes_the_default_limit_scenes_and_nothing_else_does():
     from evaluation.suite import SuiteOptions
-    from evaluation.suites.rotation import DEFAULT_LIMIT_SCENES, limit_scenes
+    from evaluation.suites.rotation_limits import DEFAULT_LIMIT_SCENES, limit_scenes
     from scenes import bundled_scene
 
     assert limit_scenes(SuiteOptions()) == [bundled_scene(n) for n in DEFAULT_LIMIT_SCENES]
