@@ -7,11 +7,14 @@ median against the sensor's speckle) wherever two neighbouring pixels differ by 
 at least ``min_area_px`` frame pixels whose metric extent (the larger side of the bounding box,
 ``pixels * mean depth / f``) is between ``min_extent`` times the smallest template's longer side
 and ``max_extent`` times the largest template's diagonal: the wall, floor and table are metres
-wide, a face turned by 80 deg is still as tall as the template. The kept boxes, widened by
-``margin`` of their size and ``pad_px`` pixels (descriptor support), their top-left corners
-moved to a multiple of `ALIGN_PX` pixels, clipped and merged, are described at full resolution
-(`hri.perception.search.describe_regions`); matching, homography and pose are the full search's. The whole frame is described when the frame has no depth or K, when
-no patch fits (``fallback``), or when the boxes cover more than ``max_region_fraction`` of it.
+wide, a face turned by 80 deg is still as tall as the template. Each kept box, widened by
+``margin`` of its size, is a region whose keypoints are kept (`hri.perception.search.Crop`); the
+crop described around it is ``context_px`` pixels wider on every side (SIFT's blur, extremum
+and descriptor support), its top-left corner moved to a multiple of `ALIGN_PX` pixels, clipped;
+overlapping crops are merged. So the keypoints the region path returns are the whole frame's
+own, not a crop's edge effects (`CONTEXT_PX`). Matching, homography and pose are the full
+search's. The whole frame is described when the frame has no depth or K, when no patch fits
+(``fallback``), or when the crops cover more than ``max_region_fraction`` of it.
 
 Limits: an object touching something at its own depth (standing on a table with its lower edge
 on it, or against another object) merges with it, and a merged patch too large for any template
@@ -41,9 +44,22 @@ from hri.errors import InputError
 # frame's 10 inliers from unaligned crops (whatever the margin and pad: 24-64 px, 0.1-0.25) and
 # all 10 from aligned ones (32 keeps the first six octaves on the frame's grid).
 ALIGN_PX = 32
+# SIFT (OpenCV's, octaves -1 (the frame doubled) up) keypoints of octave o need about 16 * 2^(o+2)
+# frame pixels of image around them to be the whole frame's (Gaussian blurs of 4 sigma chained over
+# the octaves, then the extremum, orientation and descriptor windows). Measured on the rotation
+# suite's six_objects, validation seed 1 (camera, coffee, coins, both axes and signs, 0/30/50 deg,
+# 36 frames): whole-frame keypoints within 8 px of the object's true box reproduced exactly
+# (position and descriptor) by a crop of that box plus C pixels, octave -1 / 0 / 1 / 2 of
+# 1577 / 1060 / 439 / 54: C 16: all / 1047 / 318 / 1; 32: all / all / 407 / 8; 48: all / all /
+# 436 / 20; 64: all / all / all / 26; 96: all / all / all / 54 (crop 0.22 of the frame at 64,
+# 0.34 at 96). SIFT's inliers on its recognised frames at 40-55 deg of the same seed (62 frames,
+# five objects): octave -1 1227, 0 638, 1 119, 2 13, 3 none. 64 keeps every keypoint of octaves
+# -1 to 1 (99.3 % of the inliers) the whole frame's; the old 24 px pad changed a third of
+# octave 1's near the crop edge, and on validation seed 3 the camera at -50 deg pitch was found
+# 6.0 px off (SIFT 2.6 px, the whole frame's keypoints inside the box 2.6 px).
+CONTEXT_PX = 64
 DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
-                  "margin": 0.1, "pad_px": 24, "fallback": True, "max_region_fraction": 0.5}
-
+                  "margin": 0.1, "context_px": CONTEXT_PX, "fallback": True, "max_region_fraction": 0.5}
 
 class DepthRegions:
     """Regions of the frame to describe, from its depth (module docstring). ``templates``: the
@@ -59,37 +75,37 @@ class DepthRegions:
         if not p["jump"] > 0 or not 0 <= p["min_extent"] < p["max_extent"]:
             raise InputError(f"depth_roi: need jump > 0 and 0 <= min_extent < max_extent, got {p['jump']}, "
                              f"{p['min_extent']}, {p['max_extent']}")
-        if p["margin"] < 0 or p["pad_px"] < 0:
-            raise InputError(f"depth_roi: margin and pad_px must be >= 0, got {p['margin']}, {p['pad_px']}")
+        if p["margin"] < 0 or p["context_px"] < 0:
+            raise InputError(f"depth_roi: margin and context_px must be >= 0, got {p['margin']}, {p['context_px']}")
         self.params = p
         self.extent_m = (p["min_extent"] * min(max(t.width_m, t.height_m) for t in templates),
                          p["max_extent"] * max(float(np.hypot(t.width_m, t.height_m)) for t in templates))
 
-    def boxes(self, gray: np.ndarray, depth: np.ndarray | None, K: np.ndarray | None
-              ) -> list[tuple[int, int, int, int]] | None:
-        """Regions (x0, y0, x1, y1), pixel bounds [x0, x1) x [y0, y1) of the frame, around every
-        depth patch of a template's size; None (the whole frame) without depth or K, or when they
-        cover more than ``max_region_fraction`` of the frame."""
+    def boxes(self, gray: np.ndarray, depth: np.ndarray | None, K: np.ndarray | None) -> list[Crop] | None:
+        """Crops of the frame to describe (`hri.perception.search.Crop`: pixel bounds [x0, x1) x
+        [y0, y1) and the regions inside whose keypoints are kept), around every depth patch of a
+        template's size; None (the whole frame) without depth or K, or when they cover more than
+        ``max_region_fraction`` of the frame."""
         if depth is None or K is None:
             return None
-        from hri.perception.search import merge_boxes
+        from hri.perception.search import Crop, merge_boxes
 
         p, s = self.params, self.params["step"]
         h, w = gray.shape[:2]
         stats, z_mean = patches(depth[::s, ::s], p["jump"])
-        boxes = []
+        crops = []
         for (x, y, bw, bh, area), z in zip(stats, z_mean):
             size_m = max(bw * s * z / K[0, 0], bh * s * z / K[1, 1])
             if area * s * s < p["min_area_px"] or not self.extent_m[0] <= size_m <= self.extent_m[1]:
                 continue
             lo, hi = np.array([x, y]) * s, np.array([x + bw, y + bh]) * s
-            grow = p["margin"] * (hi - lo) + p["pad_px"]
-            x0, y0 = (np.clip(lo - grow, 0, [w, h]).astype(int) // ALIGN_PX) * ALIGN_PX
-            x1, y1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
-            boxes.append((int(x0), int(y0), int(x1), int(y1)))
-        boxes = merge_boxes(boxes)
-        return None if sum((x1 - x0) * (y1 - y0) for x0, y0, x1, y1 in boxes) > p["max_region_fraction"] * w * h else boxes
-
+            grow = p["margin"] * (hi - lo)
+            k0, k1 = np.floor(np.clip(lo - grow, 0, [w, h])).astype(int), np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
+            x0, y0 = (np.clip(k0 - p["context_px"], 0, [w, h]) // ALIGN_PX) * ALIGN_PX
+            x1, y1 = np.clip(k1 + p["context_px"], 0, [w, h])
+            crops.append(Crop(int(x0), int(y0), int(x1), int(y1), ((int(k0[0]), int(k0[1]), int(k1[0]), int(k1[1])),)))
+        crops = merge_boxes(crops)
+        return None if sum((c.x1 - c.x0) * (c.y1 - c.y0) for c in crops) > p["max_region_fraction"] * w * h else crops
 
 def patches(depth: np.ndarray, jump: float) -> tuple[np.ndarray, np.ndarray]:
     """The smooth-depth patches of a depth map (H, W) metres (NaN or <= 0: none): per patch its

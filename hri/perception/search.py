@@ -17,6 +17,8 @@ matches at all. A frame where the coarse pass finds one object but misses anothe
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import cv2
 import numpy as np
 
@@ -146,8 +148,21 @@ def _similar_quad(t_xy: np.ndarray, f_xy: np.ndarray, corners: np.ndarray, p: di
     return corners @ A[:, :2].T + A[:, 2]
 
 
-def merge_boxes(boxes: list[tuple[int, int, int, int]]) -> list[tuple[int, int, int, int]]:
-    """Boxes (x0, y0, x1, y1) with every overlapping pair replaced by their union, until none overlap."""
+class Crop(NamedTuple):
+    """A crop of the frame to describe, [x0, x1) x [y0, y1) pixels, of which only the keypoints
+    inside one of the ``keep`` boxes (x0, y0, x1, y1, frame pixels) are used: the rest of the crop
+    is context for them (`hri.perception.depth_regions`). A plain (x0, y0, x1, y1) box keeps all."""
+
+    x0: int
+    y0: int
+    x1: int
+    y1: int
+    keep: tuple[tuple[int, int, int, int], ...]
+
+
+def merge_boxes(boxes: list) -> list:
+    """Boxes (x0, y0, x1, y1) or `Crop`s with every overlapping pair replaced by their union (a
+    crop's with both crops' ``keep`` boxes), until none overlap."""
     boxes = list(boxes)
     merged = True
     while merged:
@@ -156,7 +171,8 @@ def merge_boxes(boxes: list[tuple[int, int, int, int]]) -> list[tuple[int, int, 
             for j in range(i + 1, len(boxes)):
                 a, b = boxes[i], boxes[j]
                 if a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]:
-                    boxes[i] = (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+                    union = (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+                    boxes[i] = Crop(*union, a.keep + b.keep) if isinstance(a, Crop) else union
                     del boxes[j]
                     merged = True
                     break
@@ -165,13 +181,23 @@ def merge_boxes(boxes: list[tuple[int, int, int, int]]) -> list[tuple[int, int, 
     return sorted(boxes)
 
 
-def describe_regions(describer, gray: np.ndarray, boxes: list[tuple[int, int, int, int]], dim: int) -> Features:
+def describe_regions(describer, gray: np.ndarray, boxes: list, dim: int) -> Features:
     """The frame's `Features` from ``describer.describe`` run on each box's crop of ``gray``
-    (uint8 (H, W)), keypoints in frame pixels; no keypoints (descriptors (0, ``dim``)) without a box."""
+    (uint8 (H, W)), keypoints in frame pixels, of a `Crop` only those inside its ``keep`` boxes;
+    no keypoints (descriptors (0, ``dim``)) without a box."""
     xy, desc = [np.zeros((0, 2))], [np.zeros((0, dim), np.uint8 if describer.binary else np.float32)]
-    for x0, y0, x1, y1 in boxes:
+    for box in boxes:
+        x0, y0, x1, y1 = box[:4]
         part = describer.describe(np.ascontiguousarray(gray[y0:y1, x0:x1]))
-        if len(part):
-            xy.append(part.xy + (x0, y0))
-            desc.append(part.descriptors)
+        at = part.xy + (x0, y0)
+        if isinstance(box, Crop):
+            inside = np.zeros(len(at), bool)
+            for k0, l0, k1, l1 in box.keep:
+                inside |= (at[:, 0] >= k0) & (at[:, 0] < k1) & (at[:, 1] >= l0) & (at[:, 1] < l1)
+            at, part = at[inside], part.descriptors[inside]
+        else:
+            part = part.descriptors
+        if len(at):
+            xy.append(at)
+            desc.append(part)
     return Features(np.vstack(xy), np.vstack(desc), describer.binary)

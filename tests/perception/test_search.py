@@ -4,7 +4,7 @@ import pytest
 from hri.errors import InputError
 from hri.perception import ObjectDetector
 from hri.perception.describe import make_describer
-from hri.perception.search import describe_regions, detector_options, merge_boxes
+from hri.perception.search import Crop, describe_regions, detector_options, merge_boxes
 from hri.perception.synthetic import facing_pose, render_planes
 
 
@@ -12,6 +12,8 @@ def test_merge_boxes_joins_overlapping_boxes_only():
     assert merge_boxes([(0, 0, 10, 10), (5, 5, 20, 20), (30, 30, 40, 40)]) == [(0, 0, 20, 20), (30, 30, 40, 40)]
     assert merge_boxes([(0, 0, 10, 10), (10, 0, 20, 10)]) == [(0, 0, 10, 10), (10, 0, 20, 10)]  # touching, not overlapping
     assert merge_boxes([(0, 0, 10, 10), (20, 0, 30, 10), (5, 0, 25, 5)]) == [(0, 0, 30, 10)]  # a chain
+    crops = merge_boxes([Crop(0, 0, 10, 10, ((2, 2, 8, 8),)), Crop(5, 5, 20, 20, ((7, 7, 18, 18),))])
+    assert crops == [Crop(0, 0, 20, 20, ((2, 2, 8, 8), (7, 7, 18, 18)))]  # both crops' kept boxes
 
 
 def test_regions_describe_keypoints_in_frame_pixels(mild_scene):
@@ -84,9 +86,9 @@ def test_depth_patches_split_at_depth_jumps():
 
 
 def test_depth_roi_finds_what_the_full_search_finds(astronaut, K, background):
-    """Depth regions: one box around the face (in front of a 2 m background), its corner on the
-    ALIGN_PX grid, the same detection as the full search; no depth or no K: the whole frame is
-    described, the object still found."""
+    """Depth regions: one crop around the face (in front of a 2 m background), its kept box holding
+    the face, the crop's corner on the ALIGN_PX grid, the same detection as the full search; no
+    depth or no K: the whole frame is described, the object still found."""
     import cv2
 
     from hri.perception.depth_regions import ALIGN_PX
@@ -97,9 +99,10 @@ def test_depth_roi_finds_what_the_full_search_finds(astronaut, K, background):
     gray = cv2.cvtColor(mild_scene.rgb, cv2.COLOR_RGB2GRAY)
     boxes = det.regions.boxes(gray, mild_scene.depth, K)
     quad = mild_scene.corners_px["astronaut"]
-    assert len(boxes) == 1
-    x0, y0, x1, y1 = boxes[0]
+    assert len(boxes) == 1 and len(boxes[0].keep) == 1
+    x0, y0, x1, y1 = boxes[0].keep[0]
     assert x0 <= quad[:, 0].min() and y0 <= quad[:, 1].min() and x1 >= quad[:, 0].max() and y1 >= quad[:, 1].max()
+    x0, y0, x1, y1 = boxes[0][:4]
     assert (x1 - x0) * (y1 - y0) < 0.5 * gray.size and x0 % ALIGN_PX == 0 and y0 % ALIGN_PX == 0
     full = ObjectDetector([astronaut]).run(mild_scene.rgb, mild_scene.depth, K)
     got = det.run(mild_scene.rgb, mild_scene.depth, K)
@@ -141,3 +144,33 @@ def test_an_aligned_crop_has_the_whole_frame_s_keypoints(mild_scene):
     inner = (part.xy[:, 0] > x0 + 60) & (part.xy[:, 0] < x0 + 260) & (part.xy[:, 1] > y0 + 60) & (part.xy[:, 1] < y0 + 196)
     dist = np.linalg.norm(part.xy[inner][:, None] - full.xy[None], axis=2).min(axis=1)
     assert inner.sum() > 50 and np.mean(dist < 0.01) > 0.98
+
+
+def test_depth_regions_keep_the_whole_frame_s_keypoints(astronaut, K, background):
+    """The depth path's keypoints are the whole frame's: on a rendered frame (a turned face in
+    front of a brick wall 1 m behind it), every whole-frame SIFT keypoint of octaves -1 to 1 (size
+    < 14 px, 99 % of SIFT's inliers on the rotation suite) inside a kept box comes back with the
+    same position and descriptor, and nothing comes back from outside the kept boxes. (With a
+    24 px pad and every keypoint of the crop kept, octave-1 keypoints near its edge differ.)"""
+    import cv2
+
+    scene = render_planes([(astronaut, facing_pose(0.02, 0.01, 1.0, (35, 10, 5)))], K, background=background,
+                          background_depth_m=2.0)
+    gray = cv2.cvtColor(scene.rgb, cv2.COLOR_RGB2GRAY)
+    det = ObjectDetector([astronaut], **detector_options("sift_depth"))
+    crops = det.regions.boxes(gray, scene.depth, K)
+    assert crops and all(len(c) == 5 for c in crops)
+    keep = [k for c in crops for k in c.keep]
+    got = describe_regions(det.features, gray, crops, 128)
+    keypoints, descriptors = cv2.SIFT_create().detectAndCompute(gray, None)
+    xy, size = cv2.KeyPoint_convert(keypoints).astype(np.float64), np.array([k.size for k in keypoints])
+
+    def kept(points):
+        return np.any([(points[:, 0] >= x0) & (points[:, 0] < x1) & (points[:, 1] >= y0) & (points[:, 1] < y1)
+                       for x0, y0, x1, y1 in keep], axis=0)
+
+    fine = kept(xy) & (size < 14)
+    assert fine.sum() > 100 and kept(got.xy).all()
+    same_place = np.linalg.norm(xy[fine][:, None] - got.xy[None], axis=2) < 1e-3
+    same_descriptor = np.linalg.norm(descriptors[fine][:, None] - got.descriptors[None], axis=2) < 1e-3
+    assert np.all(np.any(same_place & same_descriptor, axis=1))
