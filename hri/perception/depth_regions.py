@@ -18,7 +18,10 @@ search's. The whole frame is described when the frame has no depth or K, when no
 
 Limits: an object touching something at its own depth (standing on a table with its lower edge
 on it, or against another object) merges with it, and a merged patch too large for any template
-is dropped; when nothing else fits, the whole frame is described.
+is dropped; when nothing else fits, the whole frame is described. The whole frame's matches
+outside the kept boxes (background keypoints, nearly all outliers) are not there, so RANSAC draws
+other samples and may settle on another of two equally supported fits; and keypoints of octave 2
+and up (0.7 % of SIFT's inliers, `CONTEXT_PX`) may differ slightly from the whole frame's.
 """
 
 from __future__ import annotations
@@ -27,16 +30,15 @@ import cv2
 import numpy as np
 
 from hri.errors import InputError
+from hri.perception.search import Crop, merge_boxes
 
 # Set from the scenes' sizes before any run, then checked on the rotation suite's validation seeds
 # 1 and 2 (no change needed): every object placed alone at 1 m is one patch from 0 to 85 deg of
-# yaw or pitch (one box holding the true corners on all 540 frames of both scenes, one sign), the wall, floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, well
-# above kinect_v1's noise there (a few mm) and below the face's step of 0.2 m or more to what is
-# behind it. Validation, full grid, crops aligned (`ALIGN_PX`): sift_depth's max yaw / pitch and
-# every object's limits equal SIFT's, six_objects seed 1 49.6 / 49.2 deg, seed 2 50.4 / 48.8,
-# hard_textures seed 1 30.0 / 31.1, seed 2 32.8 / 29.7; side by side with SIFT in one run (crops
-# not yet aligned, load average ~20): per-frame CPU 0.27x and 0.23x SIFT's on six_objects, 0.13x
-# on hard_textures (wall 0.13-0.22x).
+# yaw or pitch (one box holding the true corners on all 540 frames of both scenes, one sign), the
+# wall, floor and table patches are >= 1 m wide; jump 0.03 is 3 cm at 1 m, well above kinect_v1's
+# noise there (a few mm) and below the face's step of 0.2 m or more to what is behind it. The kept
+# box's margin 0.1: the patch's own box held the object's true box within 2.1 px up to 55 deg
+# (six_objects, validation seed 1; up to 10 px short at 60-85 deg, past SIFT's limits).
 # A box's top-left corner is moved up and left to a multiple of ALIGN_PX frame pixels: each SIFT
 # octave keeps every second pixel of the one before, so a crop starting at an odd pixel samples
 # other pixels than the whole frame's pyramid from the second octave on, and finds other coarse
@@ -44,7 +46,7 @@ from hri.errors import InputError
 # frame's 10 inliers from unaligned crops (whatever the margin and pad: 24-64 px, 0.1-0.25) and
 # all 10 from aligned ones (32 keeps the first six octaves on the frame's grid).
 ALIGN_PX = 32
-# SIFT (OpenCV's, octaves -1 (the frame doubled) up) keypoints of octave o need about 16 * 2^(o+2)
+# SIFT (OpenCV's, octaves -1 (the frame doubled) up) keypoints of octave o need about 32 * 2^o
 # frame pixels of image around them to be the whole frame's (Gaussian blurs of 4 sigma chained over
 # the octaves, then the extremum, orientation and descriptor windows). Measured on the rotation
 # suite's six_objects, validation seed 1 (camera, coffee, coins, both axes and signs, 0/30/50 deg,
@@ -53,13 +55,16 @@ ALIGN_PX = 32
 # 1577 / 1060 / 439 / 54: C 16: all / 1047 / 318 / 1; 32: all / all / 407 / 8; 48: all / all /
 # 436 / 20; 64: all / all / all / 26; 96: all / all / all / 54 (crop 0.22 of the frame at 64,
 # 0.34 at 96). SIFT's inliers on its recognised frames at 40-55 deg of the same seed (62 frames,
-# five objects): octave -1 1227, 0 638, 1 119, 2 13, 3 none. 64 keeps every keypoint of octaves
-# -1 to 1 (99.3 % of the inliers) the whole frame's; the old 24 px pad changed a third of
-# octave 1's near the crop edge, and on validation seed 3 the camera at -50 deg pitch was found
-# 6.0 px off (SIFT 2.6 px, the whole frame's keypoints inside the box 2.6 px).
+# five objects): octave -1 1227, 0 638, 1 119, 2 13, 3 none, all inside the object's true box.
+# 64 makes every keypoint of octaves -1 to 1 (99.3 % of the inliers) the whole frame's. Before
+# (a 24 px pad, every keypoint of the crop kept, its edge's too), on validation seeds 1 / 2 / 3
+# 53 / 52 / 53 of SIFT's ~270 recognised frames had other inlier counts than SIFT's, and at seed 3
+# the camera at -50 deg pitch was found 6.0 px off (SIFT 2.6; the whole frame's keypoints inside
+# the box 2.6): its pitch limit 2.5 deg under SIFT's.
 CONTEXT_PX = 64
 DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
                   "margin": 0.1, "context_px": CONTEXT_PX, "fallback": True, "max_region_fraction": 0.5}
+
 
 class DepthRegions:
     """Regions of the frame to describe, from its depth (module docstring). ``templates``: the
@@ -88,8 +93,6 @@ class DepthRegions:
         ``max_region_fraction`` of the frame."""
         if depth is None or K is None:
             return None
-        from hri.perception.search import Crop, merge_boxes
-
         p, s = self.params, self.params["step"]
         h, w = gray.shape[:2]
         stats, z_mean = patches(depth[::s, ::s], p["jump"])
@@ -100,12 +103,14 @@ class DepthRegions:
                 continue
             lo, hi = np.array([x, y]) * s, np.array([x + bw, y + bh]) * s
             grow = p["margin"] * (hi - lo)
-            k0, k1 = np.floor(np.clip(lo - grow, 0, [w, h])).astype(int), np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
-            x0, y0 = (np.clip(k0 - p["context_px"], 0, [w, h]) // ALIGN_PX) * ALIGN_PX
+            k0 = np.floor(np.clip(lo - grow, 0, [w, h])).astype(int)  # the kept box
+            k1 = np.ceil(np.clip(hi + grow, 0, [w, h])).astype(int)
+            x0, y0 = (np.clip(k0 - p["context_px"], 0, [w, h]) // ALIGN_PX) * ALIGN_PX  # the crop around it
             x1, y1 = np.clip(k1 + p["context_px"], 0, [w, h])
-            crops.append(Crop(int(x0), int(y0), int(x1), int(y1), ((int(k0[0]), int(k0[1]), int(k1[0]), int(k1[1])),)))
+            crops.append(Crop(int(x0), int(y0), int(x1), int(y1), ((*map(int, k0), *map(int, k1)),)))
         crops = merge_boxes(crops)
         return None if sum((c.x1 - c.x0) * (c.y1 - c.y0) for c in crops) > p["max_region_fraction"] * w * h else crops
+
 
 def patches(depth: np.ndarray, jump: float) -> tuple[np.ndarray, np.ndarray]:
     """The smooth-depth patches of a depth map (H, W) metres (NaN or <= 0: none): per patch its

@@ -159,7 +159,7 @@ def test_depth_regions_keep_the_whole_frame_s_keypoints(astronaut, K, background
     gray = cv2.cvtColor(scene.rgb, cv2.COLOR_RGB2GRAY)
     det = ObjectDetector([astronaut], **detector_options("sift_depth"))
     crops = det.regions.boxes(gray, scene.depth, K)
-    assert crops and all(len(c) == 5 for c in crops)
+    assert crops and all(isinstance(c, Crop) for c in crops)
     keep = [k for c in crops for k in c.keep]
     got = describe_regions(det.features, gray, crops, 128)
     keypoints, descriptors = cv2.SIFT_create().detectAndCompute(gray, None)
