@@ -56,11 +56,16 @@ ALIGN_PX = 32
 # 436 / 20; 64: all / all / all / 26; 96: all / all / all / 54 (crop 0.22 of the frame at 64,
 # 0.34 at 96). SIFT's inliers on its recognised frames at 40-55 deg of the same seed (62 frames,
 # five objects): octave -1 1227, 0 638, 1 119, 2 13, 3 none, all inside the object's true box.
-# 64 makes every keypoint of octaves -1 to 1 (99.3 % of the inliers) the whole frame's. Before
-# (a 24 px pad, every keypoint of the crop kept, its edge's too), on validation seeds 1 / 2 / 3
-# 53 / 52 / 53 of SIFT's ~270 recognised frames had other inlier counts than SIFT's, and at seed 3
-# the camera at -50 deg pitch was found 6.0 px off (SIFT 2.6; the whole frame's keypoints inside
-# the box 2.6): its pitch limit 2.5 deg under SIFT's.
+# 64 makes every keypoint of octaves -1 to 1 (99.3 % of the inliers) the whole frame's. Rotation
+# suite, full grid, sift beside sift_depth in one run, validation seeds 1-5 (six_objects) and 1-2
+# (hard_textures, limit search), before (a 24 px pad, every keypoint of the crop kept, its edge's
+# too) -> after: frames with other inlier counts than SIFT's 53 / 52 / 53 / 49 / 51 and 34 / 32 ->
+# 2 / 1 / 0 / 1 / 1 and 0 / 1; at seed 3 the camera at -50 deg pitch was found 6.0 px off (SIFT
+# 2.6; the whole frame's keypoints inside the box 2.6), its pitch limit 2.5 deg under SIFT's ->
+# every object's limits SIFT's but at seed 1 the camera's pitch 2.5 deg over (one frame: 16
+# inliers either way, RANSAC's other fit; module docstring). Median CPU per frame against SIFT's,
+# same runs (load average 9-14): 0.25-0.28x and 0.28-0.30x -> 0.33-0.37x and 0.36x (wall
+# 0.19-0.26x -> 0.27-0.33x).
 CONTEXT_PX = 64
 DEPTH_DEFAULTS = {"step": 2, "jump": 0.03, "min_area_px": 400, "min_extent": 0.25, "max_extent": 1.5,
                   "margin": 0.1, "context_px": CONTEXT_PX, "fallback": True, "max_region_fraction": 0.5}
