@@ -189,15 +189,13 @@ def describe_regions(describer, gray: np.ndarray, boxes: list, dim: int) -> Feat
     for box in boxes:
         x0, y0, x1, y1 = box[:4]
         part = describer.describe(np.ascontiguousarray(gray[y0:y1, x0:x1]))
-        at = part.xy + (x0, y0)
+        at, descriptors = part.xy + (x0, y0), part.descriptors
         if isinstance(box, Crop):
             inside = np.zeros(len(at), bool)
             for k0, l0, k1, l1 in box.keep:
                 inside |= (at[:, 0] >= k0) & (at[:, 0] < k1) & (at[:, 1] >= l0) & (at[:, 1] < l1)
-            at, part = at[inside], part.descriptors[inside]
-        else:
-            part = part.descriptors
+            at, descriptors = at[inside], descriptors[inside]
         if len(at):
             xy.append(at)
-            desc.append(part)
+            desc.append(descriptors)
     return Features(np.vstack(xy), np.vstack(desc), describer.binary)
