@@ -9,7 +9,33 @@ centre and the corner on the crop's left and right; `learned_eyes(face, rgb)` is
 `hri.gaze.refine_eyes`-compatible entry point (the same `FaceLandmarks`, iris centres and corners
 replaced). Works on any RGB image; nothing here knows about the simulation.
 
-The shipped weights (WEIGHTS, 72k parameters) were made by
+The shipped weights (WEIGHTS, 72k parameters, sha256 d9125a0b4dcc...) are the weights below
+(a52df0c4f7de) fine-tuned on the development population's hard groups (2026-12-18):
+`PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --seeds 100-102
+--holdout 103 --epochs 6 --init <a52df0c4f7de> --lr 5e-4 --oversample skin_VI_side=4,skin_V_backlit_glasses=4,
+glasses_low_bald_heavy=4,light_side_left=4,skin_VI=2,light_backlit_window=2` (12 min on the shared CPU;
+11352 eyes drawn per epoch). The groups and factors came from the earlier weights' errors on the
+held-out seed 103 by group (pupil + corner median, crop px: skin_VI_side 6.5, skin_V_backlit_glasses
+4.2, glasses_low_bald_heavy 2.9, light_side_left 2.9, skin_VI 2.3, light_backlit_window 2.3, every
+other group 1.4-2.1) and about as large on their training seed 100: the net underfits these
+groups, it has not seen too few of them. Held-out seed 103: pupil 1.00 crop px (90th percentile
+2.49), corners 0.85 (2.29), against 1.11 (2.76) and 0.88 (2.71). Chosen on the development
+population's validation seed 1 with `--set per_group=full` (each hard group's 120 headline cases,
+scored offline on the stored MediaPipe faces with the shipped blend, calibrated / uncalibrated
+median error, earlier weights -> fine-tuned 4 epochs, factors 3 / 2, lr 5e-4 -> these):
+skin_VI_side 19.0 / 15.7 -> 14.6 / 12.2 -> 12.4 / 10.5 deg (gazed object 0.85 -> 0.89 -> 0.93);
+skin_V_backlit_glasses 15.7 / 9.7 -> 13.9 / 8.2 -> 12.1 / 6.9; glasses_low_bald_heavy 11.9 / 10.2
+-> 11.6 / 10.4 -> 11.2 / 9.9; light_side_left 11.2 / 10.2 -> 9.3 / 8.2 (these); skin_VI 9.2 / 6.1 ->
+8.0 / 5.7 -> 6.9 / 5.0; skin_II_green_dim 6.4 / 5.0 -> 6.8 / 5.0; light_dim_warm 3.9 / 4.0 -> 3.9 /
+3.9. Every group, seeds 1 and 2 (the spread grid, about 6 headline cases a group): pooled 3.50 /
+4.18 -> 3.50 / 3.87 deg, worst group 15.2 skin_VI_side / 15.8 skin_V_backlit_glasses -> 12.9
+skin_V_backlit_glasses / 14.2 skin_VI, uncalibrated worst 15.4 / 13.9 -> 10.5 / 10.7
+(glasses_low_bald_heavy), gazed object worst 0.80 / 0.83 -> 1.00 / 0.83, far band 7.07 / 5.59 ->
+7.50 / 5.94 (worst 29.2 / 27.8 -> 22.2 / 29.1). Photographs (`evaluation.suites.gaze.photos`,
+shipped eyes, deg off the camera): astronaut 6.1 -> 6.8 -> 5.6, Grace Hopper 6.5 -> 8.6 -> 11.0
+(mutual gaze under 15 in all; her margin shrinks as the hard groups weigh more).
+
+The weights before (a52df0c4f7de) were made by
 `PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data make --seeds 100-103 --out /tmp/eyenet/data`
 then `... eye_data train --data /tmp/eyenet/data --seeds 100-102 --holdout 103 --out hri/gaze/eye_net.pt`
 (10 epochs, batch 64, AdamW one-cycle 2e-3, torch and numpy seed 0, one thread; 13-15 min on the
@@ -26,15 +52,15 @@ camera; these read her 6.5 deg off it (the astronaut 17.1 against 14.6; her iris
 for the refinement, `hri.gaze.hybrid` keeps the blend there). Cost: 3.2 ms CPU per face (two eyes,
 one thread).
 
-Retrained and not shipped (2026-12-18; each scored offline on the development population's
+Retrained from scratch and not shipped (2026-12-18, before the fine-tuning; each scored offline on the development population's
 stored faces of validation seeds 1 and 2 with the shipped blend and the calibration check, and on
 the sweep's headline gaze looks, seed 1 (12 looks) and seed 2 with all four objects (24)): milder
 re-lighting and rims (GAMMA_MAX 2.0, SHADE_P 0.3, SHADE_DEPTH 0.7, RIM_P 0.2 / 0.1), and the same
 with the sweep's kind of look added (`evaluation.suites.gaze.eye_data make --wide`, seeds 104-105:
-the head turned 0-50 deg, the eyes up to 55 deg in the head, where these weights' pupils are 7-15 px
+the head turned 0-50 deg, the eyes up to 55 deg in the head, where the weights a52df0c4f7de's pupils are 7-15 px
 off, across the eye). Seed 1 / 2 calibrated median and worst group, far band worst group, sweep
 seed 1 median and gazed object, photographs (astronaut, Grace Hopper; deg off the camera):
-these weights 3.50 / 4.18, 15.2 / 15.8, 29.2 / 27.8, 18.5 deg 0.67, 6.1 / 6.5; milder 3.43 / 3.98,
+the weights a52df0c4f7de 3.50 / 4.18, 15.2 / 15.8, 29.2 / 27.8, 18.5 deg 0.67, 6.1 / 6.5; milder 3.43 / 3.98,
 13.3 / 14.2, 34.6 / 38.1, 14.3 0.83, 4.4 / 11.2; milder + wide seed 104 3.28 / 3.83, 13.7 / 15.8,
 30.8 / 44.5, 8.1 1.00, 6.3 / 14.9; milder + wide 104-105 3.87 / 4.84, 15.5 / 13.4, 35.0 / 47.7, 6.7
 1.00, 3.0 / 12.3; these augmentations + wide 104-105 3.15 / 4.04, 19.4 / 14.5, 35.5 / 39.7, 7.1

@@ -33,6 +33,8 @@ from hri.landmarks.face import FaceLandmarks
 # headline band, seed 1 / seed 2, and worst group: 0.0 4.16 / 4.98 deg, 16.2 / 17.9; 0.15 3.80 /
 # 4.60, 16.1 / 15.7; 0.25 3.50 / 4.18, 15.2 / 15.8; 0.35 3.79 / 4.49, 15.2 / 16.7; 0.5 4.07 / 5.14,
 # 15.2 / 20.6; 0.65 4.48 / 4.92, 15.4 / 23.3. (The earlier net, no fallback: 0.5 best, 3.97 / 5.28.)
+# Chosen with the weights a52df0c4f7de; kept, not re-chosen, with their fine-tuned successor
+# (`hri.gaze.eye_net`'s docstring gives its figures with this weight and FALLBACK_WIDTHS).
 LEARNED_WEIGHT = 0.25
 # An eye whose refined pupil lies further than this many eye widths (its learned corners' distance)
 # from the learned pupil is the learned one's (iris centre and corners): the refinement has lost

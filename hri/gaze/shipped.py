@@ -82,6 +82,27 @@ group 14.8 / 12.2, against 3.50 / 4.18, 15.2 / 15.8: in the worst groups both ey
 The nets trained with the sweep's kind of look (`evaluation.suites.gaze.eye_data make --wide`) are
 in `hri.gaze.eye_net`'s docstring.
 
+Where the error of the worst groups comes from (development population, validation seeds 1 and 2,
+the stored faces; the shipped eyes' iris offset from their corners' midpoint, look frame less
+calibration frame, against the truth's, median per eye in eye widths; 0.02 is about 3 deg): the
+easy groups 0.015-0.035; skin_VI_side 0.09-0.14, mostly its pupil (0.06-0.10; the corner
+midpoint 0.05); glasses_low_bald_heavy 0.07-0.08, light_side_left 0.06-0.08 and
+skin_V_backlit_glasses 0.08-0.10, mostly the corner midpoint (0.05-0.08; a low rim covers the
+corners). Head pose, face model and eyeball model are not it (both true: every group within 3.5
+deg). Carrying the calibration frame's corners into each look by a similarity fitted on the face
+mesh around the eyes (no corners found per frame) is no anchor: MediaPipe's mesh moves 3.5-5 px
+against the head between frames (the true midpoints carried so land 3.5-5 px off), 21-22 deg
+pooled. The learned eyes were fine-tuned on the hard groups (`hri.gaze.eye_net`: worst groups,
+seed 1 with per_group=full, 19.0 -> 12.4 deg skin_VI_side, 15.7 -> 12.1 skin_V_backlit_glasses).
+Not shipped: an iris centre fitted to the iris-sclera edge (rays from the shipped pupil, the
+strongest dark-to-bright step onto the white of the eye, a circle of 0.2 eye widths' radius prior)
+on the eyes whose refinement fell back: its horizontal position is good (0.2-0.5 px), its vertical
+one is not (1-3 px, the lids hide the arcs that fix it); seed 1 per_group=full with the fine-tuned
+net of 4 epochs: skin_VI_side 14.6 -> 13.2 deg, skin_VI 8.0 -> 7.0, skin_V_backlit_glasses 13.9 ->
+13.1, glasses_low_bald_heavy 11.6 -> 11.2, but the spread grid of seeds 1 and 2 lost elsewhere
+(glasses_thin_slim_short 8.5 -> 11.5, light_side_left 8.6 -> 10.9, seed 2 pooled 3.84 -> 4.03, far
+band 7.14 / 5.75 -> 8.99 / 7.38).
+
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """
 

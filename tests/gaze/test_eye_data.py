@@ -55,3 +55,48 @@ def test_a_wide_look_turns_the_head_by_a_seeded_angle_and_leaves_a_look_at_the_c
     assert eye_data.wide_look({**case, "seed": 8})["head_yaw_deg"] != a["head_yaw_deg"]
     camera = {**case, "target": "camera"}
     assert eye_data.wide_look(camera) == camera
+
+
+def test_an_oversampled_group_is_drawn_its_factor_times_per_epoch_and_the_rest_once():
+    groups = np.array(["dark"] * 10 + ["light"] * 30)
+    order = eye_data.balanced_order(groups, {"dark": 2.5}, np.random.default_rng(0))
+    counts = np.bincount(order, minlength=len(groups))
+    assert counts[10:].tolist() == [1] * 30  # every other eye exactly once
+    assert counts[:10].sum() == 25 and counts[:10].min() >= 2 and counts[:10].max() <= 3
+    again = eye_data.balanced_order(groups, {"dark": 2.5}, np.random.default_rng(0))
+    assert np.array_equal(order, again)  # the same epoch for the same seed
+    assert np.array_equal(np.sort(eye_data.balanced_order(groups, {}, np.random.default_rng(1))), np.arange(40))
+
+
+def test_oversampling_a_group_not_in_the_data_or_below_once_is_refused():
+    groups = np.array(["dark", "light"])
+    for bad in ({"nobody": 2.0}, {"dark": 0.5}):
+        try:
+            eye_data.balanced_order(groups, bad, np.random.default_rng(0))
+        except SystemExit as e:
+            assert "oversample" in str(e)
+        else:
+            raise AssertionError(f"{bad} was accepted")
+    assert eye_data._oversample("skin_VI_side=4,skin_VI=2") == {"skin_VI_side": 4.0, "skin_VI": 2.0}
+
+
+def test_fine_tuning_starts_from_the_given_weights(tmp_path):
+    import torch
+
+    from hri.gaze.eye_net import WEIGHTS
+
+    _, size = eye_data._patch_geometry()
+    rng = np.random.default_rng(0)
+    n = eye_data.BATCH
+    patches = rng.integers(0, 256, size=(n, size[1], size[0], 3), dtype=np.uint8)
+    truth = np.tile(np.array([[size[0] / 2, size[1] / 2], [size[0] * 0.4, size[1] / 2], [size[0] * 0.6, size[1] / 2]],
+                             np.float32), (n, 1, 1))
+    np.savez_compressed(tmp_path / "seed_100.npz", patches=patches, truth=truth, groups=np.array(["a", "b"] * (n // 2)))
+    tuned, fresh = tmp_path / "tuned.pt", tmp_path / "fresh.pt"
+    eye_data.train(tmp_path, tuned, [100], [], epochs=1, init=WEIGHTS, lr=1e-9, oversample={"a": 1.5})
+    eye_data.train(tmp_path, fresh, [100], [], epochs=1, lr=1e-9)
+    start = torch.load(WEIGHTS, weights_only=True)
+    a, b = torch.load(tuned, weights_only=True), torch.load(fresh, weights_only=True)
+    conv = "features.0.weight"
+    assert torch.allclose(a[conv], start[conv], atol=1e-6)  # a vanishing step leaves the shipped filters
+    assert not torch.allclose(b[conv], start[conv], atol=1e-3)  # a fresh net's are its own

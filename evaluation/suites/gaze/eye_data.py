@@ -5,13 +5,16 @@ population only, seeds >= 100.
     python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --out hri/gaze/eye_net.pt
     python -m evaluation.suites.gaze.eye_data make --wide --seeds 104-105 --out /tmp/eyenet/data  # the sweep's looks
     python -m evaluation.suites.gaze.eye_data train --seeds 100-102,104-105 --holdout 103 --out /tmp/eyenet/wide.pt
+    python -m evaluation.suites.gaze.eye_data train --init OLD.pt --lr 5e-4 --epochs 6 --oversample skin_VI_side=4,... --out NEW.pt
 
 `make` renders the gaze suite's cases (`cases.cases` over populations/development.toml at each
 seed, as `run.run_case` places and plays them: the calibration look at the camera and the
 N_FRAMES look) and keeps, for every eye of every frame whose face MediaPipe found, a patch
 PATCH_MARGIN times the net's crop (`hri.gaze.eye_net.crop_affine`) and the true pupil and corners
 (`run._true_eyes`) in its pixels: `seed_<n>.npz` (patches, truth, groups). `train` fits the
-EyeNet on random crops of those patches (`augment`), seeded, one thread, and saves its state_dict.
+EyeNet on random crops of those patches (`augment`), seeded, one thread, and saves its state_dict;
+`--init` fine-tunes given weights instead, `--oversample GROUP=FACTOR` draws a group's eyes that
+many times per epoch (`balanced_order`; the shipped weights' command is in `hri.gaze.eye_net`).
 """
 
 from __future__ import annotations
@@ -214,8 +217,24 @@ def evaluate(net, patches, truth, scale_px: np.ndarray | None = None) -> dict:
             "corner_med": float(np.median(e[:, 1:])), "corner_p90": float(np.percentile(e[:, 1:], 90))}
 
 
-def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: int = EPOCHS, seed: int = 0) -> None:
-    """Fit the EyeNet on the seed files `seeds` of `data` (`holdout`'s scored every 5 epochs), save the state_dict."""
+def balanced_order(groups: np.ndarray, oversample: dict[str, float], rng: np.random.Generator) -> np.ndarray:
+    """One epoch's sample indices: every eye once, in random order, and the eyes of each group in
+    `oversample` {group: factor} `factor` times in all (a fraction drawn at random)."""
+    idx = [np.arange(len(groups))]
+    for group, factor in oversample.items():
+        members = np.flatnonzero(groups == group)
+        if factor < 1.0 or not members.size:
+            raise SystemExit(f"oversample: group {group!r} has no eyes in the data or a factor under 1 ({factor})")
+        extra = factor - 1.0
+        idx += [members] * int(extra) + [rng.choice(members, int(round((extra % 1.0) * members.size)), replace=False)]
+    return rng.permutation(np.concatenate(idx))
+
+
+def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: int = EPOCHS, seed: int = 0,
+          init: Path | None = None, lr: float = LR, oversample: dict[str, float] | None = None) -> None:
+    """Fit the EyeNet on the seed files `seeds` of `data` (`holdout`'s scored every 5 epochs), save
+    the state_dict. init: start from these weights (fine-tuning) instead of a fresh net; lr: the
+    one-cycle peak; oversample: {group: factor} drawn that many times per epoch (`balanced_order`)."""
     import torch
 
     from hri.gaze.eye_net import build_net
@@ -223,20 +242,23 @@ def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: i
     torch.set_num_threads(1)
     torch.manual_seed(seed)
     torch.use_deterministic_algorithms(True)
-    patches, truth, _ = load(data, seeds)
+    patches, truth, groups = load(data, seeds)
     held = load(data, holdout) if holdout else None
-    print(f"{len(patches)} training eyes (seeds {seeds}), holdout {holdout}", flush=True)
     rng = np.random.default_rng(seed)
+    per_epoch = len(balanced_order(groups, oversample or {}, np.random.default_rng(seed)))
+    print(f"{len(patches)} training eyes (seeds {seeds}, {per_epoch} drawn per epoch), holdout {holdout}", flush=True)
     net = build_net()
-    opt = torch.optim.AdamW(net.parameters(), lr=LR, weight_decay=1e-4)
-    steps = epochs * (len(patches) // BATCH)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=LR, total_steps=steps, pct_start=0.15)
+    if init is not None:
+        net.load_state_dict(torch.load(init, map_location="cpu", weights_only=True))
+    opt = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=1e-4)
+    steps = epochs * (per_epoch // BATCH)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=lr, total_steps=steps, pct_start=0.15)
     t0 = time.time()
     for epoch in range(epochs):
         net.train()
-        order = rng.permutation(len(patches))
+        order = balanced_order(groups, oversample or {}, rng)
         total = 0.0
-        for k in range(len(patches) // BATCH):
+        for k in range(per_epoch // BATCH):
             x, y = _batch(patches, truth, order[k * BATCH:(k + 1) * BATCH], rng, train=True)
             loss = torch.nn.functional.smooth_l1_loss(net(torch.from_numpy(x)), torch.from_numpy(y), beta=0.02)
             opt.zero_grad()
@@ -244,13 +266,22 @@ def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: i
             opt.step()
             sched.step()
             total += float(loss.detach())
-        msg = f"epoch {epoch + 1}/{epochs} loss {total / (len(patches) // BATCH):.4f} {time.time() - t0:.0f} s"
+        msg = f"epoch {epoch + 1}/{epochs} loss {total / (per_epoch // BATCH):.4f} {time.time() - t0:.0f} s"
         if held is not None and ((epoch + 1) % 5 == 0 or epoch + 1 == epochs):
             msg += " holdout " + " ".join(f"{k} {v:.2f}" for k, v in evaluate(net, held[0], held[1]).items())
         print(msg, flush=True)
     out.parent.mkdir(parents=True, exist_ok=True)
     torch.save(net.state_dict(), out)
     print(f"saved {out} ({out.stat().st_size / 1e3:.0f} kB)")
+
+
+def _oversample(text: str) -> dict[str, float]:
+    """{group: factor} of "skin_VI_side=3,skin_VI=2"."""
+    out = {}
+    for part in filter(None, text.split(",")):
+        name, _, factor = part.partition("=")
+        out[name] = float(factor)
+    return out
 
 
 def _seeds(text: str) -> list[int]:
@@ -275,11 +306,14 @@ def main(argv=None) -> None:
     t.add_argument("--seeds", type=_seeds, default=_seeds("100-102"))
     t.add_argument("--holdout", type=_seeds, default=[])
     t.add_argument("--epochs", type=int, default=EPOCHS)
+    t.add_argument("--init", type=Path, default=None, help="fine-tune these weights instead of a fresh net")
+    t.add_argument("--lr", type=float, default=LR, help="the one-cycle schedule's peak learning rate")
+    t.add_argument("--oversample", type=_oversample, default={}, help="GROUP=FACTOR,...: draw a group's eyes FACTOR times per epoch")
     a = p.parse_args(argv)
     if a.cmd == "make":
         make(a.seeds, a.out, a.wide)
     else:
-        train(a.data, a.out, a.seeds, a.holdout, a.epochs)
+        train(a.data, a.out, a.seeds, a.holdout, a.epochs, init=a.init, lr=a.lr, oversample=a.oversample)
 
 
 if __name__ == "__main__":
