@@ -12,8 +12,9 @@ replaced). Works on any RGB image; nothing here knows about the simulation.
 The shipped weights (WEIGHTS, 72k parameters, sha256 d9125a0b4dcc...) are the weights below
 (a52df0c4f7de) fine-tuned on the development population's hard groups (2026-12-18):
 `PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --seeds 100-102
---holdout 103 --epochs 6 --init <a52df0c4f7de> --lr 5e-4 --oversample skin_VI_side=4,skin_V_backlit_glasses=4,
-glasses_low_bald_heavy=4,light_side_left=4,skin_VI=2,light_backlit_window=2` (12 min on the shared CPU;
+--holdout 103 --epochs 6 --init OLD.pt --lr 5e-4 --oversample skin_VI_side=4,skin_V_backlit_glasses=4,
+glasses_low_bald_heavy=4,light_side_left=4,skin_VI=2,light_backlit_window=2` with OLD.pt the earlier
+weights (`git show 819c0ca:hri/gaze/eye_net.pt`; 12 min on the shared CPU, torch and numpy seed 0;
 11352 eyes drawn per epoch). The groups and factors came from the earlier weights' errors on the
 held-out seed 103 by group (pupil + corner median, crop px: skin_VI_side 6.5, skin_V_backlit_glasses
 4.2, glasses_low_bald_heavy 2.9, light_side_left 2.9, skin_VI 2.3, light_backlit_window 2.3, every
