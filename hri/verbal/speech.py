@@ -5,8 +5,9 @@ recognizer decodes with a trigram model (absolute discounting with back-off, ARP
 from sentences of the command generator's training families, over only the words those sentences
 use, with pronunciation variants for the British LOT and TRAP vowels the en-us acoustic model
 otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
-mono, resampled to 16 kHz with soxr (a high-pitched voice read lowered in frequency,
-`HIGH_PITCH_HZ`), padded with silence and dithered.
+mono, resampled to 16 kHz with soxr, padded with silence and dithered; a high-pitched voice
+(`HIGH_PITCH_HZ`) is decoded at several frequency warps and transcribed as their consensus
+(`hri.verbal.warps`).
 """
 
 from __future__ import annotations
@@ -26,28 +27,21 @@ from hri.errors import InputError
 from hri.interfaces import SPEECH_RECOGNIZERS
 from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
 from hri.verbal.pitch import median_pitch_hz
+from hri.verbal.warps import HIGH_PITCH_WARPS, consensus, object_words
 
 MODEL_RATE = 16000
-# A voice pitched above HIGH_PITCH_HZ is decoded read at HIGH_PITCH_WARP of its sample rate (every
-# frequency, pitch and formants, lowered that much: vocal tract length normalisation by resampling),
-# as the en-us acoustic model misheard espeak-ng's female voice en-us+f3 (median pitch 213-245 Hz;
-# en and en-us 103-115 Hz; the threshold between them is not tuned): "bring me the red book" as
-# "bring me the middle", box as knife. The factor was chosen on development utterances of
-# en-us+f3, mean over dither seeds 0-2, sentence exact rate / WER, as is -> 0.8 / 0.85 / 0.9: the
-# fusion suite's commands 0.77 / 7.4 % -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %; 15 training-family
-# commands 0.51 / 15.5 % -> 0.51 / 12.9 %, 0.69 / 7.4 %, 0.64 / 9.2 %; 15 validation-family commands
-# (model without their families) 0.09 / 30.1 % -> 0.13 / 30.1 %, 0.13 / 25.2 %, 0.07 / 26.2 %.
-# Known failure (2026-12-18, development grid: the suite's 17 command texts x en-us+f3 x 140/160/180
-# wpm x espeak-ng -p 40/50/60 x white noise SNR 20-40 dB, numpy seeds 100+): the warp lowers f3's
-# [U] to OW/AO, so its "book" is heard as bowl, ball, block or apple (book commands exact 18/45;
-# unwarped 34/45, but the others 54/108). espeak-ng's f3 raises F2 as 1.35 F2 - 250 Hz, far less for
-# a back rounded vowel than a front one, so no single factor suits both (pocketsphinx's allphone
-# decode hears even en-us's male [U] as OW). pocketsphinx's own piecewise-linear filterbank warp 0.8
-# (`warp_type`) instead of resampling gave 117/153 exact (resampling 0.85: 102; 0.75: 121) and the
-# book commands 28/45, but "bring me the red book" 0/9 (heard "bring me the middle"; 3/9 now), so
-# it is not shipped (branch asr, commit f9c385c).
+# A voice pitched above HIGH_PITCH_HZ is decoded at each warp of `hri.verbal.warps.HIGH_PITCH_WARPS`
+# (vocal tract length normalisation, by resampling or by the filterbank) and transcribed as the
+# hypotheses' `consensus`, as the en-us acoustic model misheard espeak-ng's female voice en-us+f3
+# (median pitch 213-245 Hz; en and en-us 103-115 Hz; the threshold between them is not tuned) as is:
+# "bring me the red book" as "bring me the middle", box as knife. Until 2026-12-18 one warp,
+# resampling at 0.85 (chosen on en-us+f3's development utterances, mean over dither seeds 0-2,
+# sentence exact rate / WER, as is -> 0.8 / 0.85 / 0.9: the fusion suite's commands 0.77 / 7.4 %
+# -> 0.75 / 5.7 %, 0.83 / 4.0 %, 0.81 / 5.8 %), which lowers f3's [U] to OW/AO, so its "book" was
+# heard as bowl, ball, block or apple (book commands exact 18/45; unwarped 34/45, the others 54/108);
+# pocketsphinx's filterbank warp 0.8 alone gave the book commands 28/45 but "bring me the red book"
+# 0/9 ("bring me the middle"). The figures of the consensus are at HIGH_PITCH_WARPS.
 HIGH_PITCH_HZ = 165.0
-HIGH_PITCH_WARP = 0.85
 # Command words missing from pocketsphinx's CMU dictionary (ARPAbet).
 EXTRA_PRONUNCIATIONS = {"leftmost": "L EH F T M OW S T", "rightmost": "R AY T M OW S T"}
 
@@ -238,46 +232,62 @@ class SpeechRecognizer:
         self.pad_s, self.dither, self.seed = pad_s, dither, seed
         self._language = language_model(sentences)
         self.words = frozenset(self._language["words"])
+        self.object_words = object_words()
         self._hmm = get_model_path("en-us/en-us")
         here = Path(__file__).resolve().parent
         self.cache_identity = cache.key("pocketsphinx", {
             "arpa": hashlib.sha256(self._language["arpa"].encode()).hexdigest(),
             "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
             "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
-            "pad_s": pad_s, "dither": dither, "seed": seed,
-            "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py")})
+            "pad_s": pad_s, "dither": dither, "seed": seed, "object_words": sorted(self.object_words),
+            "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py", here / "warps.py")})
         self._tmp = None
-        self._decoder = None
+        self._decoders = {}
 
-    def _get_decoder(self):
-        if self._decoder is None:
+    def _get_decoder(self, filterbank_warp: float = 1.0):
+        """The decoder whose mel filterbank is warped piecewise-linearly by ``filterbank_warp``
+        (1.0: unwarped), loaded on first use."""
+        if filterbank_warp not in self._decoders:
             from pocketsphinx import Decoder
 
-            self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
-            lm, dic = Path(self._tmp.name) / "commands.lm", Path(self._tmp.name) / "commands.dict"
-            lm.write_text(self._language["arpa"])
-            dic.write_text(self._language["dict"])
-            self._decoder = Decoder(hmm=self._hmm, lm=str(lm), dict=str(dic), loglevel="FATAL")
-        return self._decoder
+            if self._tmp is None:
+                self._tmp = tempfile.TemporaryDirectory(prefix="hri_speech_")
+                Path(self._tmp.name, "commands.lm").write_text(self._language["arpa"])
+                Path(self._tmp.name, "commands.dict").write_text(self._language["dict"])
+            warp = {} if filterbank_warp == 1.0 else {"warp_type": "piecewise_linear", "warp_params": str(filterbank_warp)}
+            self._decoders[filterbank_warp] = Decoder(
+                hmm=self._hmm, lm=str(Path(self._tmp.name, "commands.lm")), dict=str(Path(self._tmp.name, "commands.dict")),
+                loglevel="FATAL", **warp)
+        return self._decoders[filterbank_warp]
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
         is recognised. Depends on the audio alone (not on earlier calls). A voice pitched above
-        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded with its frequencies times
-        `HIGH_PITCH_WARP`."""
-        import soxr
-
+        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded at every warp of
+        `hri.verbal.warps.HIGH_PITCH_WARPS` and transcribed as their `consensus`, preferring a text
+        that names an object (`object_words`)."""
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
-        if pitch is not None and pitch > HIGH_PITCH_HZ:
-            rate = int(round(rate * HIGH_PITCH_WARP))
+        if pitch is None or pitch <= HIGH_PITCH_HZ:
+            return self._decode(samples, rate)[0]
+        return consensus([self._decode(samples, rate, factor if kind == "resample" else 1.0,
+                                       factor if kind == "filterbank" else 1.0) for kind, factor in HIGH_PITCH_WARPS],
+                         self.object_words)
+
+    def _decode(self, samples: np.ndarray, rate: int, resample: float = 1.0,
+                filterbank_warp: float = 1.0) -> tuple[str, float]:
+        """(text, per-frame log score; -inf for no text) of mono float ``samples`` at ``rate``, read at
+        ``resample`` x their rate and decoded with the filterbank warped by ``filterbank_warp``."""
+        import soxr
+
+        rate = int(round(rate * resample))
         if rate != MODEL_RATE:
             samples = soxr.resample(samples, rate, MODEL_RATE)
         pad = np.zeros(int(self.pad_s * MODEL_RATE), np.float32)
         x = np.concatenate([pad, samples.astype(np.float32), pad])
         x = x + np.random.default_rng(self.seed).normal(0.0, self.dither, x.shape).astype(np.float32)
         pcm = (np.clip(x, -1.0, 1.0) * 32767).astype(np.int16).tobytes()
-        decoder = self._get_decoder()
+        decoder = self._get_decoder(filterbank_warp)
         # From the initial feature state every time: pocketsphinx's noise and cepstral-mean
         # estimates otherwise carry over from the utterances decoded before, so a transcript
         # depended on which commands this process had heard (and --jobs changed the numbers).
@@ -286,4 +296,7 @@ class SpeechRecognizer:
         decoder.process_raw(pcm, full_utt=True)
         decoder.end_utt()
         hyp = decoder.hyp()
-        return " ".join(tokenize(hyp.hypstr)) if hyp is not None else ""
+        text = " ".join(tokenize(hyp.hypstr)) if hyp is not None else ""
+        if not text or hyp.score <= 0:
+            return text, -math.inf
+        return text, math.log(hyp.score) / max(1, decoder.n_frames())

@@ -146,9 +146,36 @@ def test_a_high_voice_is_decoded_lowered_in_frequency(espeak, recognizer):
     assert recognizer.transcribe(low, rate) == "bring me the red book"
 
 
-@pytest.mark.xfail(strict=True, reason="known: the x0.85 warp lowers en-us+f3's [U] of book to OW/AO (speech.py, HIGH_PITCH_WARP)")
 def test_the_high_voice_says_book_and_is_heard_so(espeak, recognizer):
-    """espeak-ng's en-us+f3 at its own rate and pitch: "bring me the blue book" decodes as "bring me
-    the blue block" (strict: this test fails once the recogniser hears it, so the mark is removed)."""
+    """espeak-ng's en-us+f3 at its own rate and pitch: "bring me the blue book" decoded as "bring me
+    the blue block" when resampled at 0.85 alone (the book defect); the warps' consensus hears it."""
     samples, rate = synthesize("bring me the blue book", voice="en-us+f3", speed=160)
     assert recognizer.transcribe(samples, rate) == "bring me the blue book"
+
+
+def test_word_edit_distance_counts_whole_words():
+    from hri.verbal.warps import word_edit_distance
+
+    assert word_edit_distance("bring me the red book", "bring me the red book") == 0
+    assert word_edit_distance("bring me the red book", "bring me the middle") == 2
+    assert word_edit_distance("give me that", "") == 3
+    assert word_edit_distance("", "") == 0
+
+
+def test_consensus_takes_the_majority_and_prefers_a_named_object():
+    from hri.verbal.warps import consensus, object_words
+
+    hyps = [("bring me the blue block", -1.0), ("bring me the blue book", -2.0), ("bring me the blue book", -3.0),
+            ("bring me the blue bowl", -0.5)]
+    assert consensus(hyps) == "bring me the blue book"
+    # a tie in distance goes to the better score
+    assert consensus([("give me that box", -2.0), ("give me that knife", -1.0)]) == "give me that knife"
+    # the majority names no object: the best of those that do
+    middle = [("bring me the middle", -1.0), ("bring me the red book", -2.0), ("bring me the middle", -1.0),
+              ("bring me the red book", -2.5), ("bring me the middle", -1.5)]
+    assert consensus(middle) == "bring me the middle"
+    assert consensus(middle, object_words()) == "bring me the red book"
+    # none names one: the plain consensus
+    assert consensus([("follow me", -1.0), ("follow me", -1.0), ("hollow me", -0.1)], object_words()) == "follow me"
+    assert consensus([]) == ""
+    assert {"book", "box", "that", "it"} <= object_words() and "middle" not in object_words()

@@ -1,0 +1,71 @@
+"""How a high-pitched voice is decoded: at several frequency warps (`HIGH_PITCH_WARPS`), the
+transcript being the hypotheses' consensus (`consensus`). `hri.verbal.speech.SpeechRecognizer`
+uses both; call `consensus` on (text, score) pairs to combine any set of hypotheses.
+
+No single warp suits every high voice, nor every vowel of one voice: espeak-ng's female variants
+scale their formants by different affine maps (f3: F1 x1.2 - 50 Hz, F2 x1.35 - 250 Hz; f4: F2 x1.3
+- 200 Hz; f1, f2, f5 near-uniformly x1.0-1.2), so a uniform warp strong enough for the front vowels
+lowers a back rounded vowel's F2 too far (en-us+f3's "book" heard as bowl, ball or block when
+resampled at 0.85), while the filterbank warp, which keeps the pitch, heard "red book" as "middle".
+The warps err on different words, so the hypothesis that agrees most with the others is right more
+often than any one warp's. A hypothesis naming no object is chosen only when none names one: the
+robot's commands refer to an object (or to none at all), and the high voice's "red book" heard as
+"middle" by three of the five warps was otherwise the majority.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+from hri.verbal.vocabulary import Vocabulary
+
+# (kind, factor): "resample" decodes the audio read at factor x its sample rate (pitch and formants
+# lowered, the timing slowed); "filterbank" keeps the audio and warps pocketsphinx's mel filterbank
+# piecewise-linearly by the factor (`warp_type`). Chosen on development utterances (the fusion
+# suite's 17 command texts twice and 30 training-family commands of generator seed 100, voices
+# en-us, en, en-us+f3, en-us+f1, each at a rate 140-180 wpm, espeak-ng pitch 40-60 and white noise
+# SNR 20-40 dB drawn by numpy seeds 100/101; 128 of them above HIGH_PITCH_HZ), exact transcripts of
+# the 256 (f1 / f3 of 64 each): resampling 0.85 alone (the recogniser until 2026-12-18) 174 (39 /
+# 44). Consensus without the object preference: of resampling 1.0, 0.9, 0.85, 0.8 175 (42 / 42); of
+# those and filterbank 0.9, 0.85, 0.8, 0.75 176 (41 / 44); of the resampling four and filterbank 0.8
+# 178 (43 / 44), with it 180 (44 / 45; the fusion commands 109 -> 116 of 136, the generated ones 65
+# -> 64 of 120), shipped. Best single warps: resampling 0.85 174, filterbank 0.75 169; a warp from
+# the pitch, (165 Hz / pitch)^k with k 0.5-1.25, no better than 0.85; the warp of the decoder's best
+# per-frame score instead of the consensus 166-173. Pronunciation variants of UH as OW and AO (book
+# as B OW K) instead: 173.
+HIGH_PITCH_WARPS: tuple[tuple[str, float], ...] = (
+    ("resample", 1.0), ("resample", 0.9), ("resample", 0.85), ("resample", 0.8), ("filterbank", 0.8))
+
+
+def word_edit_distance(a: str, b: str) -> int:
+    """Levenshtein distance between the word sequences of ``a`` and ``b`` (substitutions,
+    insertions and deletions of whole words each cost 1)."""
+    x, y = a.split(), b.split()
+    row = list(range(len(y) + 1))
+    for i, wx in enumerate(x, 1):
+        diag, row[0] = row[0], i
+        for j, wy in enumerate(y, 1):
+            diag, row[j] = row[j], min(row[j] + 1, row[j - 1] + 1, diag + (wx != wy))
+    return row[-1]
+
+
+def consensus(hypotheses: Sequence[tuple[str, float]], preferred_words: Iterable[str] = ()) -> str:
+    """The text among ``hypotheses`` ((text, score) pairs, e.g. one per warp) with the least total
+    word edit distance to all of them (a minimum-Bayes-risk choice under equal weights); among
+    equals the highest score (the decoder's per-frame log score), then the earliest. When some
+    texts contain one of ``preferred_words`` (`object_words`), only those are chosen from (every
+    text still counts in the distances). "" for no hypotheses."""
+    if not hypotheses:
+        return ""
+    texts = [t for t, _ in hypotheses]
+    preferred = frozenset(preferred_words)
+    naming = [i for i, t in enumerate(texts) if preferred.intersection(t.split())]
+    risk = [sum(word_edit_distance(t, o) for o in texts) for t in texts]
+    return texts[min(naming or range(len(texts)), key=lambda i: (risk[i], -hypotheses[i][1], i))]
+
+
+def object_words(vocabulary: Vocabulary | None = None) -> frozenset[str]:
+    """The words by which a command refers to an object in ``vocabulary`` (default: the shipped
+    one): the object slot's labels and synonyms and the object fillers ("that", "it", "thing")."""
+    v = vocabulary or Vocabulary.load()
+    return frozenset(v.labels["object"]) | frozenset(v.synonyms["object"]) | frozenset(v.object_fillers)
