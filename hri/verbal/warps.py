@@ -32,7 +32,13 @@ from hri.verbal.vocabulary import Vocabulary
 # -> 64 of 120), shipped. Best single warps: resampling 0.85 174, filterbank 0.75 169; a warp from
 # the pitch, (165 Hz / pitch)^k with k 0.5-1.25, no better than 0.85; the warp of the decoder's best
 # per-frame score instead of the consensus 166-173. Pronunciation variants of UH as OW and AO (book
-# as B OW K) instead: 173.
+# as B OW K) instead: 173. Confirmed on voices and commands not used to choose: en-us+f2, +f4, +f5,
+# en+f2, en-us+belinda (the fusion texts once and 20 training-family commands of generator seed 200,
+# conditions by numpy seeds 200/201; 182 above HIGH_PITCH_HZ): exact 100 -> 125 (f2 25 -> 29, f4 20
+# -> 23, f5 28 -> 31, en+f2 20 -> 25, belinda 7 -> 17 of 37), slot accuracy up for each; en-us+m3,
+# en-gb-x-rp and en-029 are below HIGH_PITCH_HZ, unchanged. The fusion suite's en-us+f3 commands
+# (development population, seeds 1 and 2, each at its case's rate, pitch and SNR): exact 27 -> 35 of
+# 46, all slots 32 -> 37; "book" heard in 3 -> 7 of its 16 book commands (else apple 6, bowl 3).
 HIGH_PITCH_WARPS: tuple[tuple[str, float], ...] = (
     ("resample", 1.0), ("resample", 0.9), ("resample", 0.85), ("resample", 0.8), ("filterbank", 0.8))
 
