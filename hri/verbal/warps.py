@@ -10,7 +10,9 @@ resampled at 0.85), while the filterbank warp, which keeps the pitch, heard "red
 The warps err on different words, so the hypothesis that agrees most with the others is right more
 often than any one warp's. A hypothesis naming no object is chosen only when none names one: the
 robot's commands refer to an object (or to none at all), and the high voice's "red book" heard as
-"middle" by three of the five warps was otherwise the majority.
+"middle" by three of the five warps was otherwise the majority. The cost: a high voice takes five
+decodes instead of one (the fusion suite's en-us+f3 commands, median 0.5 -> 2.4 s each on two shared
+cores); a voice at or below `hri.verbal.speech.HIGH_PITCH_HZ` is decoded once, as before.
 """
 
 from __future__ import annotations
