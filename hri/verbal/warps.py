@@ -41,6 +41,9 @@ from hri.verbal.vocabulary import Vocabulary
 # en-gb-x-rp and en-029 are below HIGH_PITCH_HZ, unchanged. The fusion suite's en-us+f3 commands
 # (development population, seeds 1 and 2, each at its case's rate, pitch and SNR): exact 27 -> 35 of
 # 46, all slots 32 -> 37; "book" heard in 3 -> 7 of its 16 book commands (else apple 6, bowl 3).
+# The verbal suite's en-us+f3 utterances (its test-set commands, 140/180 wpm, clean/20/10 dB), seed
+# 1 / seed 2 of 120 each: exact 28 -> 32 / 48 -> 48, all slots 50 -> 54 / 59 -> 57, slot accuracy
+# 0.790 -> 0.819 / 0.836 -> 0.846, WER 27.4 -> 23.1 % / 23.4 -> 22.1 %.
 HIGH_PITCH_WARPS: tuple[tuple[str, float], ...] = (
     ("resample", 1.0), ("resample", 0.9), ("resample", 0.85), ("resample", 0.8), ("filterbank", 0.8))
 
