@@ -12,6 +12,20 @@ from hri.errors import InputError
 from hri.uoi.weights import recency_weights
 
 
+# `LipMotionDetector`'s median opening that means speaking on its own (units of `lip_distance`).
+# Every silent window on development data stays far below it and the speakers it rescues far above:
+# over every decided window of the uoi suite's Figure 23 scenes (per_group=full, development
+# population seeds 3 and 4, 378 scenes; and 72 scenes of eight groups combining the development
+# population's own dark skins, side / backlit / dim lights and glasses, seed 1) and every window of
+# the stored speaking dataset (140 sequences, both halves), silent medians reached at most 0.45
+# (a backlit window face), while the speakers whose range fell short of theta_m but read open had
+# medians 1.57-2.14 (dev seed 4 iris_blue: a facing speaker read 1.5-2.5 open throughout, range
+# 0.95-0.97, which failed two Figure 23 scenes). Any value from 0.5 to 1.25 scored the same there
+# (scenes 0.9983 of 2379 decided frames, 450 / 450 scenes; dataset calibration half 97.5 %, was
+# 95.9 %; test half 95.0 %, unchanged); 1.0, inside that gap, was chosen.
+THETA_OPEN = 1.0
+
+
 class SpeakingDetector:
     """Speaking when the recency-weighted vote of per-frame lip decisions reaches `threshold`.
 
@@ -57,32 +71,40 @@ class SpeakingDetector:
 
 
 class LipMotionDetector:
-    """Speaking when the lips MOVE: the range (max - min) of `lip_distance` over the last n frames.
+    """Speaking when the lips MOVE, or stay OPEN: over the last n frames of `lip_distance`, the range
+    (max - min) reaches theta_m, or the median opening reaches theta_open.
 
-    Not the paper's rule; the rule the framework ships (`SHIPPED_SPEAKING`): it ignores a constant
-    bias in the mouth opening (a face-landmark model that reads a silent mouth as slightly open, or
-    jittering open and shut in a backlit face) and still bridges lip closures. theta_m: range threshold (units of `lip_distance`); the default 1.0 is the
-    first best value (n = 15) on the same development calibration half as `SpeakingDetector`'s
-    theta_s (95.9 %; 95.7 % at 1.1).
+    Not the paper's rule; the rule the framework ships (`SHIPPED_SPEAKING`): the range ignores a
+    constant bias in the mouth opening (a face-landmark model that reads a silent mouth as slightly
+    open, or jittering open and shut in a backlit face) and still bridges lip closures; the median
+    catches a speaker whose mouth face mesh reads open in every frame, so that the range of its
+    syllables falls just short of theta_m (a face far above any silent face's opening).
+    theta_m: range threshold (units of `lip_distance`); the default 1.0 is the first best value
+    (n = 15) on the same development calibration half as `SpeakingDetector`'s theta_s (95.9 %;
+    95.7 % at 1.1). theta_open: median threshold, same units; see `THETA_OPEN` for the data.
+    score: max(range / theta_m, median / theta_open), so speaking is score >= 1 (`threshold`).
     Same interface as `SpeakingDetector`.
     """
 
-    def __init__(self, theta_m: float = 1.0, n_frames: int = 15):
-        if theta_m <= 0:
-            raise InputError(f"theta_m must be > 0, got {theta_m}")
+    def __init__(self, theta_m: float = 1.0, n_frames: int = 15, theta_open: float = THETA_OPEN):
+        for name, value in (("theta_m", theta_m), ("theta_open", theta_open)):
+            if value <= 0:
+                raise InputError(f"{name} must be > 0, got {value}")
         if n_frames < 2:
             raise InputError(f"n_frames must be >= 2 to see motion, got {n_frames}")
         self.theta_m = theta_m
+        self.theta_open = theta_open
         self.n_frames = n_frames
-        self.threshold = theta_m
+        self.threshold = 1.0
 
     def score(self, lip_distances: np.ndarray) -> np.ndarray:
-        """Range of the last n lip distances, (m,) or (N, m) oldest to newest -> () or (N,)."""
+        """max(range / theta_m, median / theta_open) of the last n lip distances, (m,) or (N, m)
+        oldest to newest -> () or (N,); speaking when >= 1."""
         d = np.asarray(lip_distances, dtype=np.float64)
         if d.ndim not in (1, 2) or d.shape[-1] == 0:
             raise InputError(f"lip distances must have shape (m,) or (N, m) with m >= 1, got {d.shape}")
         d = d[..., -self.n_frames :]
-        return d.max(axis=-1) - d.min(axis=-1)
+        return np.maximum((d.max(axis=-1) - d.min(axis=-1)) / self.theta_m, np.median(d, axis=-1) / self.theta_open)
 
     def predict(self, lip_distances: np.ndarray) -> np.ndarray:
         return self.score(lip_distances) >= self.threshold

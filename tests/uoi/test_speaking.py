@@ -113,7 +113,7 @@ def test_lip_motion_ignores_a_constant_bias_and_bridges_closures():
     assert SpeakingDetector(theta_s=0.05, n_frames=10).predict(biased_still)  # the paper's rule says speaking
     talking = np.array([0.3, 0.05, 0.4, 0.35, 0.0, 0.0, 0.3, 0.45, 0.1, 0.0])  # ends on a closure
     assert det.predict(talking)
-    assert det.score(talking) == pytest.approx(0.45)
+    assert det.score(talking) == pytest.approx(0.45 / 0.15)  # the range over theta_m
     with pytest.raises(InputError, match="n_frames must be >= 2"):
         LipMotionDetector(n_frames=1)
 
@@ -133,6 +133,26 @@ def test_the_shipped_lip_motion_reads_the_scenes_the_paper_rule_misreads():
     assert not shipped.predict(np.array(BACKLIT_SILENT)) and paper.predict(np.array(BACKLIT_SILENT))
     assert shipped.predict(np.array(TURNED_SPEAKER)) and not paper.predict(np.array(TURNED_SPEAKER))
     assert shipped.score(np.array(TURNED_SPEAKER)) == pytest.approx(1.54 - 0.03)
+
+
+# A speaker turned to the robot whose mouth face mesh reads open in every frame (development
+# population, uoi suite per_group=full seed 4, iris_blue, scene a:0, the right person's frames 1-15):
+# the syllables' range 0.97 falls short of theta_m, the median opening 2.1 does not.
+OPEN_SPEAKER = [2.26, 1.96, 2.33, 1.50, 1.60, 2.18, 2.47, 2.06, 1.55, 2.41, 2.41, 2.22, 1.60, 1.66, 2.14]
+
+
+def test_the_shipped_lip_motion_reads_a_mouth_open_throughout_as_speaking():
+    from hri.uoi import LipMotionDetector, make_speaking_detector
+
+    shipped = make_speaking_detector()
+    lips = np.array(OPEN_SPEAKER)
+    assert np.ptp(lips) < shipped.theta_m and shipped.predict(lips)
+    assert shipped.score(lips) == pytest.approx(np.median(lips) / shipped.theta_open)
+    assert not LipMotionDetector(theta_open=3.0).predict(lips)  # the range alone misses it
+    # a silent face read slightly open (below the median threshold) stays silent
+    assert not shipped.predict(np.array(BACKLIT_SILENT) + 0.4)
+    with pytest.raises(InputError, match="theta_open must be > 0"):
+        LipMotionDetector(theta_open=0.0)
 
 
 def test_speaking_rules_by_name_and_the_shipped_one():

@@ -60,7 +60,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
                   f"single frame {100 * sp['frame_accuracy']:.1f} %."]
         sm = summary["speaking_motion"]
         lines += ["", f"Beside it the rule the framework ships, lip motion (`LipMotionDetector`, `hri.uoi.SHIPPED_SPEAKING`: speaking when the lip distance varies by >= "
-                  f"theta_m = {sm['theta_m']} over the last {sm['n_frames']} frames; calibration half picks "
+                  f"theta_m = {sm['theta_m']} over the last {sm['n_frames']} frames or its median is >= theta_open = "
+                  f"{sm.get('theta_open')}; calibration half picks theta_m "
                   f"{sm['calibrated_theta_m']}): {100 * sm['accuracy']:.1f} %; facing {100 * sm['accuracy_facing']:.1f} %, "
                   f"not facing {100 * sm['accuracy_not_facing']:.1f} %."]
     length = sorted((r for r in rows if r.get("sweep") == "length"), key=lambda r: r["n_frames"])

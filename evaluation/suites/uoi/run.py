@@ -57,7 +57,7 @@ def _speaking_case(case: dict, ctx: Context) -> dict:
             accuracy_facing=speaking_accuracy(lips[facing], spk[facing], det),
             accuracy_not_facing=speaking_accuracy(lips[~facing], spk[~facing], det),
             frame_accuracy=speaking_accuracy(lips, spk, SpeakingDetector(theta, 1)),
-            motion_theta_m=motion.theta_m, motion_calibrated_theta_m=best_m, motion_n_frames=motion.n_frames,
+            motion_theta_m=motion.theta_m, motion_theta_open=motion.theta_open, motion_calibrated_theta_m=best_m, motion_n_frames=motion.n_frames,
             motion_accuracy=speaking_accuracy(lips, spk, motion),
             motion_accuracy_facing=speaking_accuracy(lips[facing], spk[facing], motion),
             motion_accuracy_not_facing=speaking_accuracy(lips[~facing], spk[~facing], motion),

@@ -76,6 +76,7 @@ def summarize(rows: list[dict], options: SuiteOptions) -> dict:
                                                   "accuracy_facing", "accuracy_not_facing", "frame_accuracy")}
         out["speaking_motion"] = {k: main[f"motion_{k}"] for k in ("accuracy", "accuracy_facing", "accuracy_not_facing",
                                                                    "theta_m", "calibrated_theta_m", "n_frames")}
+        out["speaking_motion"]["theta_open"] = main.get("motion_theta_open")  # None in a run resumed from older rows
     out["scenarios_passed"] = int(sum(r["passed"] for r in scen))
     out["scenarios_total"] = len(scen)
     out["scenarios_failed"] = len(scen) - out["scenarios_passed"]
