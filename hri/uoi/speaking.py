@@ -133,6 +133,18 @@ SPEAKING_RULES = {"paper": SpeakingDetector, "lip_motion": LipMotionDetector}
 # reads closed in over half the frames; no theta_s from 0.15 to 0.5 holds 0.95 in every group).
 # theta_m replayed on those traces: 0.9 -> 996 + 1003, 1.0 -> 996 + 1002, 1.1 -> 997 + 998 frames
 # right; kept at 1.0 (the calibration half: 94.5 % at 0.9, 95.7 % at 1.1).
+# With THETA_OPEN (a mouth read open throughout is speaking), replayed on recorded scenes (uoi
+# suite's Figure 23 scenes, per_group=full, development population; lip motion without / with it):
+# seed 1 0.999 / 0.999 of 997 decided frames (worst skin_V 0.979, the silent first frame), seed 3
+# 0.997 / 0.997 (worst glasses_low_bald_heavy 0.936: a speaker turned 47 deg whose range read
+# 0.95-0.96 and mouth 0.37 open), seed 4 0.991 / 0.999 (worst iris_blue 0.833 -> skin_II 0.979; a
+# speaker turned 52 deg read closed), Figure 23 189 / 189, 189 / 189, 187 / 189 -> 189 / 189; eight
+# groups combining the development population's dark skins, side, backlit and dim lights and glasses
+# (seed 1): 1.0 either way. The paper's rule there: 0.961, 0.969, 0.978 (worst 0.771
+# glasses_thin_slim_short, 0.872 skin_VI, 0.915 light_backlit_window).
+# theta_m 0.9 with THETA_OPEN on seeds 3 + 4: 1996 of 1997 frames right (1.0: 1993), but 96.0 % on
+# the dataset's calibration half (1.0: 97.5 %) and 93.4 % on its test half (95.0 %); kept at 1.0.
+# Turned speakers read closed (range < 0.1, median < 0.3) stay wrong: their mesh has no open mouth.
 SHIPPED_SPEAKING = "lip_motion"
 
 
