@@ -18,6 +18,16 @@ DATA_DIR = Path(__file__).resolve().parents[3] / "hri" / "uoi" / "data"
 FACING_DATA = DATA_DIR / "facing_dataset.npz"
 SPEAKING_DATA = DATA_DIR / "speaking_dataset.npz"
 FACING_MODEL = DATA_DIR / "facing_model.skops"
+# The stored facing dataset and model: `hri uoi-data --seed 101` (training data: development seeds
+# >= 100) with the suite's face landmarker (zoom windows searched, `fill_windows`): 273 of 320
+# sequences kept (was 253 at seed 7 without them); Table 4 split seed 0: GP 1.0 (82 / 82), split
+# seeds 1-4 326 / 328 (the seed-7 data: 302 / 304). Shipped because development did not get worse:
+# the suite's facing re-renders (per_group=full, dev seeds 1 + 2) 1441 / 1447 right (seed-7 model
+# 1440), worst group 33 / 35 light_backlit_window and 32 / 33 skin_VI_side (was 33 / 35 and 34 / 36
+# skin_V_backlit_glasses); Figure 23 scenes replayed with it (dev seeds 1, 3, 4): 189 / 189 each and
+# the same speaking accuracy, 9-18 fewer decided frames per seed. The speaking dataset re-rendered at
+# seed 102 was not shipped (it would move the paper's calibrated theta_s from 0.15 to 0.4, no better
+# on the dev scenes' worst group); the stored one is still the seed-8 render.
 
 N_FACING_FRAMES = 4  # frames per facing sample
 SPEAKING_WARMUP = 20  # speaking decisions are scored from this frame on (every n of `cases.SPEAKING_LENGTHS` has filled)
@@ -184,7 +194,7 @@ def build(facing_sequences: int, speaking_sequences: int, speaking_frames: int, 
 
 
 def uoi_data_command(
-    facing_sequences: int = 320, speaking_sequences: int = 140, speaking_frames: int = 30, seed: int = 7,
+    facing_sequences: int = 320, speaking_sequences: int = 140, speaking_frames: int = 30, seed: int = 101,
     population: Path | None = None, train: bool = True,
 ) -> None:
     """Render the facing and speaking landmark datasets through MediaPipe over a population (default
