@@ -23,6 +23,8 @@ from hri.uoi.weights import recency_weights
 # 0.95-0.97, which failed two Figure 23 scenes). Any value from 0.5 to 1.25 scored the same there
 # (scenes 0.9983 of 2379 decided frames, 450 / 450 scenes; dataset calibration half 97.5 %, was
 # 95.9 %; test half 95.0 %, unchanged); 1.0, inside that gap, was chosen.
+# On a re-render of the speaking dataset (seed 102, not shipped) one silent face turned away read
+# 0.6-2.0 open (median 1.40); the range alone calls it speaking too, and the accuracy is the same.
 THETA_OPEN = 1.0
 
 
@@ -140,7 +142,8 @@ SPEAKING_RULES = {"paper": SpeakingDetector, "lip_motion": LipMotionDetector}
 # 0.95-0.96 and mouth 0.37 open), seed 4 0.991 / 0.999 (worst iris_blue 0.833 -> skin_II 0.979; a
 # speaker turned 52 deg read closed), Figure 23 189 / 189, 189 / 189, 187 / 189 -> 189 / 189; eight
 # groups combining the development population's dark skins, side, backlit and dim lights and glasses
-# (seed 1): 1.0 either way. The paper's rule there: 0.961, 0.969, 0.978 (worst 0.771
+# (seed 1): 1.0 either way. Confirmed on seed 2: 0.999 / 0.999 of 1003 (worst skin_IV 0.979, a
+# speaker turned 50 deg read 0.95), Figure 23 189 / 189 either way. The paper's rule there: 0.961, 0.969, 0.978 (worst 0.771
 # glasses_thin_slim_short, 0.872 skin_VI, 0.915 light_backlit_window).
 # theta_m 0.9 with THETA_OPEN on seeds 3 + 4: 1996 of 1997 frames right (1.0: 1993), but 96.0 % on
 # the dataset's calibration half (1.0: 97.5 %) and 93.4 % on its test half (95.0 %); kept at 1.0.
