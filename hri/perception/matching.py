@@ -288,36 +288,39 @@ class _Pool:
 
 def _ratio_select(idx, dist, pool: _Pool, n_labels: int, ratio, same_point_px) -> list[_Selection]:
     """The ratio test of the module docstring for every template label 0..n_labels-1 over kNN
-    results (N, k), one column of neighbours at a time."""
+    results (N, k), all neighbours at once: per row and label, the first column of that label
+    (the nearest neighbour) and the first later column of that label lying farther than
+    ``same_point_px / level`` from it (the second)."""
     n, k = idx.shape
+    if not len(pool.labels):  # an empty index: no neighbours
+        return [_Selection(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0, bool))] * n_labels
     valid = idx >= 0
     safe = np.where(valid, idx, 0)
-    lab = np.where(valid, pool.labels[safe] if len(pool.labels) else -1, -1)
-    first = np.full((n, n_labels), -1, np.int64)  # column of the nearest neighbour per label
-    second = np.full((n, n_labels), -1, np.int64)  # column of the nearest other location
-    rows = np.arange(n)
-    for j in range(k):
-        ok = lab[:, j] >= 0
-        r, lj = rows[ok], lab[ok, j]
-        fc = first[r, lj]
-        new = fc < 0
-        first[r[new], lj[new]] = j
-        cand = ~new & (second[r, lj] < 0)
-        r, lj, fc = r[cand], lj[cand], fc[cand]
-        p1, pj = safe[r, fc], safe[r, j]
-        radius = same_point_px / np.minimum(pool.level[pj], pool.level[p1])
-        other = np.linalg.norm(pool.xy[pj] - pool.xy[p1], axis=1) > radius
-        second[r[other], lj[other]] = j
+    lab = np.where(valid, pool.labels[safe], -1)
+    of_label = lab[:, None, :] == np.arange(n_labels)[:, None]  # (N, labels, k)
+    first = _first_true(of_label, k)  # (N, labels) column of the nearest neighbour, k: none
+    fc = np.take_along_axis(first, np.maximum(lab, 0), axis=1)  # (N, k) the nearest's column of each entry's label
+    p1 = np.take_along_axis(safe, np.minimum(fc, k - 1), axis=1)
+    radius = same_point_px / np.minimum(pool.level[safe], pool.level[p1])
+    x, y = pool.xy[:, 0], pool.xy[:, 1]
+    dx, dy = x[safe] - x[p1], y[safe] - y[p1]
+    other = valid & (np.arange(k) > fc) & (np.sqrt(dx * dx + dy * dy) > radius)  # np.linalg.norm's arithmetic
+    second = _first_true(of_label & other[:, None, :], k)  # column of the nearest other location
     bound = _last_finite(dist) if n else np.zeros(0)
     out = []
     for t in range(n_labels):
-        r = np.nonzero(first[:, t] >= 0)[0]
+        r = np.nonzero(first[:, t] < k)[0]
         f, s2 = first[r, t], second[r, t]
         d1 = dist[r, f]
-        has2 = s2 >= 0
-        d2 = np.where(has2, dist[r, np.maximum(s2, 0)], bound[r])
+        d2 = np.where(s2 < k, dist[r, np.minimum(s2, k - 1)], bound[r])
         out.append(_Selection(r, safe[r, f], d1, d1 < ratio * d2))
     return out
+
+
+def _first_true(mask: np.ndarray, none: int) -> np.ndarray:
+    """Index of the first True along the last axis of ``mask``, ``none`` where there is none."""
+    i = mask.argmax(axis=-1)
+    return np.where(np.take_along_axis(mask, i[..., None], axis=-1)[..., 0], i, none)
 
 
 def _last_finite(dist: np.ndarray) -> np.ndarray:

@@ -180,3 +180,48 @@ def test_exact_search_returns_the_true_nearest_neighbours(n_data, k, rng):
     assert all(len(set(row)) == k for row in idx.tolist())
     tied = dist[:, 1:] == dist[:, :-1]
     assert np.all(idx[:, 1:][tied] > idx[:, :-1][tied]) and (tied.any() or k == 1)  # equal distances by index
+
+
+def _ratio_select_reference(idx, dist, pool, n_labels, ratio, same_point_px):
+    """The module docstring's ratio test, row by row and label by label in plain Python."""
+    rows = [[] for _ in range(n_labels)]
+    for r in range(len(idx)):
+        finite = [d for d in dist[r] if np.isfinite(d)]
+        for t in range(n_labels):
+            cols = [j for j in range(idx.shape[1]) if idx[r, j] >= 0 and pool.labels[idx[r, j]] == t]
+            if not cols:
+                continue
+            f, p1 = cols[0], idx[r, cols[0]]
+            d2 = max(finite)  # no second neighbour: the k-th distance bounds it
+            for j in cols[1:]:
+                pj = idx[r, j]
+                if np.linalg.norm(pool.xy[pj] - pool.xy[p1]) > same_point_px / min(pool.level[pj], pool.level[p1]):
+                    d2 = dist[r, j]
+                    break
+            rows[t].append((r, p1, dist[r, f], dist[r, f] < ratio * d2))
+    return rows
+
+
+@pytest.mark.parametrize("n_labels, k", [(1, 3), (3, 6), (6, 13)])
+def test_vectorised_ratio_test_equals_the_row_by_row_rule(n_labels, k, rng):
+    """`_ratio_select` (all rows and neighbours at once) keeps exactly the reference loop's nearest
+    points, distances and verdicts: neighbours of several labels interleaved, missing ones (-1),
+    copies of one template point within and just beyond the same-point radius on pyramid levels."""
+    from hri.perception.matching import _Pool, _ratio_select
+
+    n_points, n = 60, 400
+    xy = rng.uniform(0, 40, (n_points, 2))
+    xy[1::4] = xy[::4][: len(xy[1::4])] + rng.choice([0.5, 2.9, 3.1, 5.9, 6.1], len(xy[1::4]))[:, None] * [0.6, 0.8]
+    pool = _Pool(rng.integers(0, n_labels, n_points), xy, rng.choice([1.0, 0.5, 0.25], n_points),
+                 np.zeros(n_points, np.int64))
+    idx = np.array([rng.permutation(n_points)[:k] for _ in range(n)])
+    dist = np.sort(rng.uniform(1, 10, (n, k)), axis=1)
+    dist[:, 1] = np.where(rng.random(n) < 0.2, dist[:, 0], dist[:, 1])  # ties
+    missing = rng.random((n, k)) < 0.1
+    idx[missing], dist[missing] = -1, np.inf
+    got = _ratio_select(idx, dist, pool, n_labels, 0.75, 3.0)
+    want = _ratio_select_reference(idx, dist, pool, n_labels, 0.75, 3.0)
+    assert sum(len(w) for w in want) >= 0.9 * n and len({keep for w in want for *_, keep in w}) == 2
+    for s, w in zip(got, want):
+        assert [tuple(x) for x in zip(s.rows.tolist(), s.first.tolist(), s.d1.tolist(), s.keep.tolist())] == \
+            [(r, int(p), float(d), bool(keep)) for r, p, d, keep in w]
