@@ -29,6 +29,7 @@ from hri.perception.depth_regions import DepthRegions
 from hri.perception.describe import make_describer
 from hri.perception.homography import HomographyEstimator
 from hri.perception.matching import FeatureMatcher, parallel_map
+from hri.perception.memory import keep_heap
 from hri.perception.pose import PlanarPose
 from hri.perception.search import SEARCHES, CoarseToFine, describe_regions
 from hri.perception.template import Template, as_rgb_image
@@ -207,6 +208,7 @@ class ObjectDetector:
         if unknown:
             known = sorted(_MATCHER_PARAMS | set(_HOMOGRAPHY_PARAMS))
             raise InputError(f"unknown detector parameter(s) {sorted(unknown)}; known: {known}")
+        keep_heap()  # frames' temporaries reused, not page-faulted in afresh (`hri.perception.memory`)
         self.templates = templates
         looks = [] if second_look is None else [second_look] if isinstance(second_look, (str, Look, Enhancement)) else second_look
         try:

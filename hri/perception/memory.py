@@ -1,0 +1,52 @@
+"""The process's heap kept mapped between frames (issue 19, item 1): `keep_heap`, which
+`hri.perception.detector.ObjectDetector` calls once per process.
+
+By default glibc serves an allocation above 128 KB with its own mmap and unmaps it when freed, and
+gives the top of the heap back to the system once more than 128 KB of it is free. A frame's
+detection allocates and frees far more than that each time: SIFT's scale space of a 640x480 frame
+(float images at twice its size), the frame's descriptors (836 KB for 1633 SIFT keypoints). Every
+frame then page-faults its scale space in afresh, and every unmap of a multi-threaded process waits
+for the other cores to flush their TLBs. Measured on the benchmark's frames (`python -m
+hri.perception.benchmark`'s scenes; one process each, load average 12-14 on the 2 cores,
+2026-12-18): SIFT's ``detectAndCompute`` on the 6-face frame 6024 page faults and 141 ms of CPU
+per call by default, 1 fault and 104 ms with the heap kept (the mapping thresholds below); the
+whole 6-in-6 detection 194 -> 156 ms CPU; freeing the 1-face frame's descriptors 14 ms of wall time
+by default (the unmap), 0.005 ms kept. The same arrays either way: only where freed memory goes
+changes.
+
+The cost: freed memory stays with the process for its next allocations (its peak heap, plus at
+most `TRIM_THRESHOLD_BYTES` free at the top) instead of going back to the system. ``HRI_KEEP_HEAP=off``
+leaves glibc's defaults (to measure the difference).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import sys
+
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters (malloc.h)
+MMAP_THRESHOLD_BYTES = 32 * 1024 * 1024  # glibc's largest on 64-bit (HEAP_MAX_SIZE / 2): bigger blocks are mapped
+TRIM_THRESHOLD_BYTES = 256 * 1024 * 1024  # free heap top kept before any is given back (not tuned: above a frame's churn)
+
+_state: dict[str, bool] = {}
+
+
+def keep_heap() -> bool:
+    """Once per process, glibc's mmap threshold to `MMAP_THRESHOLD_BYTES` and its trim threshold
+    to `TRIM_THRESHOLD_BYTES` (module docstring). Returns whether they are set: False with
+    ``HRI_KEEP_HEAP=off``, off Linux or with another C library (nothing is changed then)."""
+    if "set" not in _state:
+        _state["set"] = os.environ.get("HRI_KEEP_HEAP", "").lower() != "off" and _mallopt()
+    return _state["set"]
+
+
+def _mallopt() -> bool:
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):  # not glibc (musl has no mallopt)
+        return False
+    mallopt.argtypes, mallopt.restype = [ctypes.c_int, ctypes.c_int], ctypes.c_int
+    return bool(mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)) and bool(mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES))
