@@ -13,7 +13,10 @@ Wall-clock timings are inflated by whatever else the machine runs (the load aver
 Overhead ratios (issue 19): each timed frame is followed by OpenCV's own ``detectAndCompute`` on
 the same grey frame (the extractor's OpenCV object; asift: its base's), so that both see the same
 load; printed per case: features / OpenCV (the feature stage's overhead: input checks, grey
-conversion, keypoint conversion) and total / features (matching, homography and pose).
+conversion, keypoint conversion) and total / features (matching, homography and pose). Then the
+matcher's kNN search alone (`search_ms`: every index of `hri.perception.matching.FeatureMatcher`
+queried with the frame's descriptors, as in matching, without the ratio test), printed as
+search / features: the part of total / features that only a cheaper search can remove (issue 19).
 
     python -m hri.perception.benchmark [--descriptors sift,orb] [--repeats 15] [--pose paper]
         [--search coarse_to_fine] [--feature-params '{"nOctaveLayers": 2}'] [--json out.json]
@@ -63,16 +66,27 @@ def opencv_of(detector: ObjectDetector):
     return getattr(extractor, "opencv", None) or getattr(getattr(extractor, "base", None), "opencv", None)
 
 
+def searches(matcher, descriptors: np.ndarray):
+    """A function running every kNN query `FeatureMatcher.match` makes for a frame's descriptors
+    (its indexes' and, with simulated views, its identity matcher's), without the ratio test."""
+    parts = []
+    while matcher is not None:
+        parts += [(index, matcher.k_) for index in matcher.indexes_]
+        matcher = matcher.identity_
+    return lambda: [index.query(descriptors, k) for index, k in parts]
+
+
 def measure(detector: ObjectDetector, render, K, repeats: int) -> dict:
     """Median wall-clock milliseconds per stage, and of the process CPU time (all threads), over
     ``repeats`` frames after two warm-up frames; each frame followed by OpenCV's own
-    ``detectAndCompute`` on the same grey frame (``opencv_ms``), and the per-frame ratios'
-    medians."""
+    ``detectAndCompute`` on the same grey frame (``opencv_ms``) and by the matcher's kNN search
+    alone (``search_ms``, `searches`), and the per-frame ratios' medians."""
     gray = cv2.cvtColor(render.rgb, cv2.COLOR_RGB2GRAY)
     opencv = opencv_of(detector)
+    search = None if detector.search != "full" else searches(detector.matcher, detector.features.describe(gray).descriptors)
     for _ in range(2):
         detector.run(render.rgb, render.depth, K)
-    runs, cpu, raw = [], [], []
+    runs, cpu, raw, knn = [], [], [], []
     for _ in range(repeats):
         c0 = time.process_time()
         runs.append(detector.run(render.rgb, render.depth, K))
@@ -81,6 +95,10 @@ def measure(detector: ObjectDetector, render, K, repeats: int) -> dict:
             t0 = time.perf_counter()
             opencv.detectAndCompute(gray, None)
             raw.append(1000 * (time.perf_counter() - t0))
+        if search is not None:
+            t0 = time.perf_counter()
+            search()
+            knn.append(1000 * (time.perf_counter() - t0))
     stages = runs[0].timings_ms.keys()
     out = {f"{s}_ms": float(np.median([r.timings_ms[s] for r in runs])) for s in stages}
     out["cpu_ms"] = float(np.median(cpu))
@@ -89,6 +107,9 @@ def measure(detector: ObjectDetector, render, K, repeats: int) -> dict:
     if raw:
         out["opencv_ms"] = float(np.median(raw))
         out["features_over_opencv"] = float(np.median([r.timings_ms["features"] / t for r, t in zip(runs, raw)]))
+    if knn:
+        out["search_ms"] = float(np.median(knn))
+        out["search_over_features"] = float(np.median([t / r.timings_ms["features"] for r, t in zip(runs, knn)]))
     return out
 
 
@@ -110,7 +131,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"# 640x480, OpenCV {cv2.__version__}, {cv2.getNumThreads()} threads, {os.cpu_count()} cores, "
           f"load average {os.getloadavg()[0]:.1f}, {platform.processor() or platform.machine()}")
     print(f"{'descriptor':10} {'matcher':13} {'case':>7} {'found':>5} {'total ms':>9} {'cpu ms':>7} {'features':>9} "
-          f"{'matching':>9} {'homog.':>7} {'pose':>6} {'opencv':>7} {'feat/ocv':>8} {'total/feat':>10}")
+          f"{'matching':>9} {'homog.':>7} {'pose':>6} {'opencv':>7} {'feat/ocv':>8} {'total/feat':>10} {'search/feat':>11}")
     results = []
     for descriptor in args.descriptors.split(","):
         for matcher in args.matchers.split(","):
@@ -122,7 +143,8 @@ def main(argv: list[str] | None = None) -> None:
                 row[n] = m
                 print(f"{descriptor:10} {matcher:13} {n:>7} {m['detected']:5d} {m['total_ms']:9.1f} {m['cpu_ms']:7.1f} {m['features_ms']:9.1f} "
                       f"{m['matching_ms']:9.1f} {m['homography_ms']:7.1f} {m['pose_ms']:6.1f} {m.get('opencv_ms', np.nan):7.1f} "
-                      f"{m.get('features_over_opencv', np.nan):7.2f}x {m['total_over_features']:9.2f}x")
+                      f"{m.get('features_over_opencv', np.nan):7.2f}x {m['total_over_features']:9.2f}x "
+                      f"{m.get('search_over_features', np.nan):10.2f}x")
             for key in ("total_ms", "cpu_ms"):
                 row[f"ratio_same_frame_{key}"] = row["6 in 6"][key] / row["1 in 6"][key]
                 row[f"ratio_vs_single_{key}"] = row["6 in 6"][key] / row["1 in 1"][key]
