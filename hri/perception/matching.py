@@ -96,6 +96,13 @@ FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # sweep suite (development population) sift max yaw at 0.5 m 60 -> 50 deg, recognition 0.630 ->
 # 0.593, kaze 50 -> 40 deg; multi_object the same detections. (Exact search with a looser ratio
 # might recover them; not tried.)
+# Where the 6-in-6 overhead goes (issue 19 item 1, 2026-12-18, load average 14-16 on the 2 cores):
+# the kd forest's search. The benchmark's new search / features column (the search alone after
+# each frame) is 0.20-0.28 of total / features 1.26-1.35; the ratio test is 2 ms of CPU, the six
+# homographies and poses together 0.03-0.06 of the feature stage. Fewer checks loosen the test
+# rather than keep its matches: 6-in-6 frame, one thread, checks 32 / 24 / 16: search 38 / 27 / 25
+# ms CPU, 819 / 865 / 1114 ratio-test matches of which 819 / 785 / 749 are the 32-check ones, RANSAC
+# inliers the same within 1-4 per object (not tried on validation data).
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
