@@ -1,22 +1,25 @@
 """The process's heap kept mapped between frames (issue 19, item 1): `keep_heap`, which
 `hri.perception.detector.ObjectDetector` calls once per process.
 
-By default glibc serves an allocation above 128 KB with its own mmap and unmaps it when freed, and
-gives the top of the heap back to the system once more than 128 KB of it is free. A frame's
-detection allocates and frees far more than that each time: SIFT's scale space of a 640x480 frame
-(float images at twice its size), the frame's descriptors (836 KB for 1633 SIFT keypoints). Every
-frame then page-faults its scale space in afresh, and every unmap of a multi-threaded process waits
-for the other cores to flush their TLBs. Measured on the benchmark's frames (`python -m
-hri.perception.benchmark`'s scenes; one process each, load average 12-14 on the 2 cores,
-2026-12-18): SIFT's ``detectAndCompute`` on the 6-face frame 6024 page faults and 141 ms of CPU
-per call by default, 1 fault and 104 ms with the heap kept (the mapping thresholds below); the
-whole 6-in-6 detection 194 -> 156 ms CPU; freeing the 1-face frame's descriptors 14 ms of wall time
-by default (the unmap), 0.005 ms kept. The same arrays either way: only where freed memory goes
-changes.
+By default glibc maps each allocation above its mmap threshold (128 KB, raised to the largest
+block freed so far) on its own and unmaps it when freed, and gives the top of the heap back to the
+system once more than its trim threshold (twice that) is free. A frame's detection allocates and
+frees far more each time: SIFT's scale space of a 640x480 frame (float images at twice its size),
+the frame's descriptors (836 KB for 1633 SIFT keypoints). Every frame then page-faults its scale
+space in afresh, and every unmap of a multi-threaded process waits for the other cores to flush
+their TLBs. Measured on the benchmark's frames (`python -m hri.perception.benchmark`'s scenes,
+load average 12-16 on the 2 cores, 2026-12-18): SIFT's ``detectAndCompute`` on the 6-face frame
+6024 page faults and 141 ms of CPU a call by default, 1 fault and 104 ms with the heap kept; the
+whole 6-in-6 detection 194 -> 156 ms CPU; freeing the 1-face frame's descriptors 14 ms of wall
+time (the unmap) against 0.005 ms. The benchmark, two rounds of each interleaved: 6-in-6 total
+1062-1107 -> 719-775 ms wall, 199-212 -> 152-154 ms CPU; 1-in-1 816-912 -> 481-564 ms wall. Its
+total / features rises (6 in 6: 1.26-1.32 -> 1.34-1.35; HRI_KEEP_HEAP=off 1.28, 1.28): the
+feature stage gains more than the kNN search, which does not page-fault. The same arrays either
+way: only where freed memory goes changes.
 
 The cost: freed memory stays with the process for its next allocations (its peak heap, plus at
-most `TRIM_THRESHOLD_BYTES` free at the top) instead of going back to the system. ``HRI_KEEP_HEAP=off``
-leaves glibc's defaults (to measure the difference).
+most `TRIM_THRESHOLD_BYTES` free at the top) instead of going back to the system.
+``HRI_KEEP_HEAP=off`` leaves glibc's defaults (to measure the difference).
 """
 
 from __future__ import annotations
