@@ -15,7 +15,11 @@ time (the unmap) against 0.005 ms. The benchmark, two rounds of each interleaved
 1062-1107 -> 719-775 ms wall, 199-212 -> 152-154 ms CPU; 1-in-1 816-912 -> 481-564 ms wall. Its
 total / features rises (6 in 6: 1.26-1.32 -> 1.34-1.35; HRI_KEEP_HEAP=off 1.28, 1.28): the
 feature stage gains more than the kNN search, which does not page-fault. The same arrays either
-way: only where freed memory goes changes.
+way: only where freed memory goes changes. Validation, every figure of summary.json the same
+(rotation seed 1 with the hard textures' limits, 422 keys; seed 2 without, 357; multi_object
+seed 1, 65), median CPU per rotation frame at seeds 1 / 2: sift 96.8 / 104.7 -> 57.9 / 55.4 ms,
+asift 110 / 116 -> 71 / 68, kaze 201 / 214 -> 130 / 131, but sift_depth 26.0 / 25.9 -> 29.3 / 31.8
+(not examined); runs 30-45 min apart on the shared machine.
 
 The cost: freed memory stays with the process for its next allocations (its peak heap, plus at
 most `TRIM_THRESHOLD_BYTES` free at the top) instead of going back to the system.
