@@ -166,6 +166,7 @@ class World:
             self.model.vis.quality.offsamples = 0
         # the metering state: data as built (scene people placed), extra-builder people placed below
         self._initial = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
+        self._cam_quat = self.model.cam_quat[self._cam_id].copy()  # the camera's aim as built (metering)
 
     def set_lighting(self, lighting: Lighting | None) -> None:
         """Light the scene with the `lighting` rig, or with the scene's own lights (None); no rebuild."""
@@ -207,7 +208,9 @@ class World:
         from sim.human import Person
 
         posed = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
+        aim = self.model.cam_quat[self._cam_id].copy()
         self.data.qpos[:], self.data.mocap_pos[:], self.data.mocap_quat[:] = self._initial
+        self.model.cam_quat[self._cam_id] = self._cam_quat
         for i in range(self.model.nnumeric):
             name = self.model.numeric(i).name
             if name.endswith("/placement"):
@@ -217,6 +220,7 @@ class World:
             self._scale_radiance(gain)
         finally:
             self.data.qpos[:], self.data.mocap_pos[:], self.data.mocap_quat[:] = posed
+            self.model.cam_quat[self._cam_id] = aim
             self._forward()
         return gain
 
@@ -251,6 +255,16 @@ class World:
         """4x4 pose of the camera (OpenCV convention) in the world, for the current joints."""
         self._forward()
         return T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
+
+    def aim_camera(self, look_at_m) -> None:
+        """Turn a free camera (``mount="free"``) to look at ``look_at_m`` (world, metres; image up ~
+        world +z) from where it stands; exposure stays metered with the aim as built. SceneError
+        for a head camera."""
+        if self.scene.camera.mount != "free":
+            raise SceneError("World.aim_camera: only a free camera (mount = 'free') can be aimed")
+        R = robot.look_at_rotation(self.model.cam_pos[self._cam_id], look_at_m)
+        self.model.cam_quat[self._cam_id] = Rotation.from_matrix(R).as_quat(scalar_first=True)
+        self._forward()
 
     def T_world_obj(self, name: str) -> np.ndarray:
         """4x4 pose of object ``name`` (its face frame) in the world."""

@@ -82,26 +82,40 @@ class PoseLandmarks:
     saw — outside it, MediaPipe's position is an extrapolation; world_m: (33, 3) metres in
     MediaPipe's world frame: origin between the hips, x toward the image right, y down, z away
     from the camera (axes roughly parallel to the camera's, scale metric from a body model, not
-    measured).
+    measured); beside: (33,) bool or None, the landmark lies left or right of that image within its
+    rows (None: none does).
     """
 
     image_px: np.ndarray
     visibility: np.ndarray
     in_view: np.ndarray
     world_m: np.ndarray
+    beside: np.ndarray | None = None
 
     def body(self) -> BodyKeypoints:
         """The BodyKeypoints subset (`MEDIAPIPE_INDEX`). A landmark outside the image MediaPipe saw
-        gets visibility 0 (not observed), the others MediaPipe's visibility."""
+        gets visibility 0 (not observed), the others MediaPipe's visibility; but a wrist beside the
+        image (`beside`) whose elbow is inside keeps its visibility: a forearm reaching out past the
+        image's side, its wrist MediaPipe's extrapolation along it."""
+        # Chosen on the development population (pointing suite, seed 1 per_group=full, camera turned to
+        # the person): at 1.22 m every one of a 1.95 m person's 14 missed outstretched arms had its wrist
+        # 1-40 px beside the image (20-100 px from the true wrist on 230-330 px forearms, elbow
+        # visibility 1.0); observed, all 14 point and no other hand sample changes. Hanging wrists leave
+        # the image through its bottom and stay not observed.
+        observed = np.asarray(self.in_view, bool).copy()
+        if self.beside is not None:
+            for wrist, elbow in ((15, 13), (16, 14)):
+                observed[wrist] |= bool(self.beside[wrist] and self.in_view[elbow])
         return BodyKeypoints(**{
             name: Keypoint(float(self.image_px[i, 0]), float(self.image_px[i, 1]),
-                           float(self.visibility[i]) if self.in_view[i] else 0.0)
+                           float(self.visibility[i]) if observed[i] else 0.0)
             for name, i in MEDIAPIPE_INDEX.items()
         })
 
     def shifted(self, dx: float, dy: float) -> PoseLandmarks:
         """The same landmarks with the image points moved by (dx, dy) pixels (crop -> full image)."""
-        return PoseLandmarks(self.image_px + np.array([dx, dy], float), self.visibility, self.in_view, self.world_m)
+        return PoseLandmarks(self.image_px + np.array([dx, dy], float), self.visibility, self.in_view, self.world_m,
+                             self.beside)
 
 
 INSTALL_HINT = (
@@ -281,7 +295,7 @@ class PoseLandmarker:
         idx = list(MIRROR_INDEX)
         image = lm.image_px[idx] * np.array([-1.0, 1.0]) + np.array([img.shape[1], 0.0])
         world = lm.world_m[idx] * np.array([-1.0, 1.0, 1.0])
-        return PoseLandmarks(image, lm.visibility[idx], lm.in_view[idx], world)
+        return PoseLandmarks(image, lm.visibility[idx], lm.in_view[idx], world, lm.beside[idx])
 
     def close(self) -> None:
         """Free MediaPipe's graph."""
@@ -306,8 +320,9 @@ def _landmarks(res, w: int, h: int) -> PoseLandmarks:
     vis = np.array([p.visibility for p in lm], float)
     wl = res.pose_world_landmarks
     world = np.array([[p.x, p.y, p.z] for p in wl.landmark], float) if wl is not None else np.full((len(lm), 3), np.nan)
-    in_view = (image[:, 0] >= 0) & (image[:, 0] < w) & (image[:, 1] >= 0) & (image[:, 1] < h)
-    return PoseLandmarks(image, vis, in_view, world)
+    rows = (image[:, 1] >= 0) & (image[:, 1] < h)
+    in_view = (image[:, 0] >= 0) & (image[:, 0] < w) & rows
+    return PoseLandmarks(image, vis, in_view, world, rows & ~in_view)
 
 
 def _check_rgb(rgb) -> np.ndarray:

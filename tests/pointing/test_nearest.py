@@ -121,6 +121,26 @@ def test_pose_landmarks_outside_the_image_get_visibility_zero():
     assert (moved.left_wrist.x_px, moved.left_wrist.y_px, moved.left_wrist.visibility) == (320.0, 725.0, 0.0)
 
 
+def test_a_wrist_beside_the_image_stays_observed_while_its_elbow_is_inside():
+    """A forearm reaching out past the image's side keeps its wrist (MediaPipe's extrapolation along
+    it); a wrist below the image, or beside it with its elbow outside too, is not observed."""
+    image = np.tile([300.0, 200.0], (N_LANDMARKS, 1))
+    image[MEDIAPIPE_INDEX["left_wrist"]] = [1290.0, 400.0]  # right of a 1280-column image
+    image[MEDIAPIPE_INDEX["right_wrist"]] = [-30.0, 400.0]  # left of it, its elbow outside too
+    image[MEDIAPIPE_INDEX["right_elbow"]] = [-5.0, 380.0]
+    vis = np.full(N_LANDMARKS, 0.6)
+    in_view = np.ones(N_LANDMARKS, bool)
+    beside = np.zeros(N_LANDMARKS, bool)
+    for name in ("left_wrist", "right_wrist", "right_elbow"):
+        in_view[MEDIAPIPE_INDEX[name]], beside[MEDIAPIPE_INDEX[name]] = False, True
+    body = PoseLandmarks(image, vis, in_view, np.zeros((N_LANDMARKS, 3)), beside).body()
+    assert body.left_wrist.visibility == pytest.approx(0.6)
+    assert body.right_wrist.visibility == 0.0 and body.right_elbow.visibility == 0.0
+    assert PoseLandmarks(image, vis, in_view, np.zeros((N_LANDMARKS, 3))).body().left_wrist.visibility == 0.0
+    assert PointingClassifier().classify(PoseLandmarks(image, vis, in_view, np.zeros((N_LANDMARKS, 3)),
+                                                       beside).body()).hands["left"].visible
+
+
 def test_mirror_index_swaps_left_and_right():
     m = np.array(MIRROR_INDEX)
     assert len(m) == N_LANDMARKS and np.array_equal(m[m], np.arange(N_LANDMARKS))  # an involution

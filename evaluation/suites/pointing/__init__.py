@@ -2,9 +2,13 @@
 interest (Algorithm 3), on a rendered mannequin scored against its ground truth.
 
 Camera: a webcam-like free camera (the paper used a webcam for this module), 1280x720, vertical
-field of view 43.3 deg (a Logitech C920's 78 deg diagonal), 1.45 m above the floor, tilted a few
-degrees down, RGB noise sigma 2; no depth is used. The room's back wall is moved to 6.6 m so a
-person fits at 4.88 m.
+field of view 43.3 deg (a Logitech C920's 78 deg diagonal), 1.45 m above the floor, RGB noise
+sigma 2; no depth is used. For every Table-5 frame it turns to the person (`aim_at_person`: centred
+on their mid-height, tilted up just enough to keep the top of the head in view), so every height
+of either population keeps the head and the pointing forearm in the image (at 1.22 m the image is
+~0.97 m high: a tall person's hanging wrists fall below it, and a tall person's outstretched wrist
+can leave its sides). The object-of-interest camera keeps its fixed aim. The room's back wall is
+moved to 6.6 m so a person fits at 4.88 m.
 
 Table 5 part: one mannequin stands 1.22, 2.44, 3.66 or 4.88 m from the camera (random bearing
 +-4 deg, body yaw +-20 deg) and performs one of the arm presets of `sim.human` with either hand

@@ -32,7 +32,7 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "## Pointing gestures (paper Section 4.4, Table 5)",
         "",
         f"Mannequin rendered by MuJoCo with a webcam-like camera ({CAMERA['width_px']}x{CAMERA['height_px']}, "
-        f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high); two samples per frame (one per "
+        f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high, turned to the person); two samples per frame (one per "
         "hand), TP/FP/TN/FN as in Section 4.4. *MediaPipe*: real MediaPipe pose (full model, static "
         "image mode, mirror and zoom retries when nobody is found, a mirrored second opinion when an elbow or "
         f"wrist has visibility < {MIRROR_CHECK_VISIBILITY:g}) on the render. A raised forearm lying on the "
@@ -43,7 +43,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         f"Gesture rules: the shipped `{shipped}` (`hri.pointing.SHIPPED_RULE`, chosen on the development "
         f"population: {_rule(RULES[shipped])}; the headline and the gates) and the paper's ({_rule(RULES['paper'])}). "
         "A MediaPipe joint outside the image is not observed (visibility 0): a hand whose elbow or wrist is "
-        "outside never points (at 1.22 m the hanging wrists are below the image).",
+        "outside never points. The camera turns to each Table-5 person, head at the top edge when they do "
+        "not fit (at 1.22 m a tall person's hanging wrists fall below the image).",
         "",
         f"| Distance (m) | Paper acc | Paper prec | Paper rec | MediaPipe `{shipped}` acc | prec | rec | "
         f"MediaPipe paper rule acc | detected | median joint err (px) | Keypoints `{shipped}` acc | prec | rec | "

@@ -14,7 +14,7 @@ import numpy as np
 from evaluation import modules
 from evaluation.context import Context
 from evaluation.suites.pointing.cases import HANDS
-from evaluation.suites.pointing.scene import CAMERA, OOI_PERSON_M, case_world, default_world
+from evaluation.suites.pointing.scene import CAMERA, OOI_PERSON_M, aim_at_person, case_world, default_world
 
 KEYPOINT_NOISE_PX = 3.0
 JITTER_DEG = 12.0
@@ -65,11 +65,12 @@ def run_case(case: dict, ctx: Context) -> dict:
     ooi = case["part"] == "ooi"
     world, person = case_world(case, ctx)
     distance = OOI_PERSON_M if ooi else case["distance_m"]
-    person.place(distance, case["bearing_deg"], case["yaw_deg"])
     if ooi:
+        person.place(distance, case["bearing_deg"], case["yaw_deg"])
         target = world.T_world_obj(case["target"])[:3, 3]
         person.point_at(target, case["hand"], bent=case["bent"], target=case["target"])
-    else:
+    else:  # Table 5: the camera looks at the person, whatever their height (`aim_at_person`)
+        aim_at_person(world, person, distance, case["bearing_deg"], case["yaw_deg"])
         person.set_arm_preset(case["preset"], case["hand"] or "right", jitter_deg=JITTER_DEG, seed=case["seed"])
     t0 = time.perf_counter()
     frame = world.render(seed=case["seed"], noise=True, depth_and_masks=False)  # RGB and the objects' corners

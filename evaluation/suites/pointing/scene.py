@@ -6,13 +6,32 @@ Use `build_world` for a (World, Person) of either part (Table 5 or the object of
 
 from __future__ import annotations
 
+import numpy as np
+
 from evaluation.context import Context
 from evaluation.scenes_shared import population_world
 
 # the webcam the paper points at: RGB noise and auto-exposure as a real one (sim.camera.AUTO_EXPOSURE)
 CAMERA = dict(width_px=1280, height_px=720, fovy_deg=43.3, position_m=(0.0, 0.0, 1.45), rgb_noise_sigma=2.0,
               auto_exposure=True)
-TABLE5_LOOK_AT = (5.0, 0.0, 1.25)
+TABLE5_LOOK_AT = (5.0, 0.0, 1.25)  # the camera's aim as built; Table-5 frames aim at the person (`aim_at_person`)
+# Table 5's camera turns to the person ("positioned in the center of the image frame", paper
+# Section 4.4; `aim_at_person`), from geometry alone, never from scores. MediaPipe's pose detector
+# is a face detector standing in for a person detector and assumes the head is visible (BlazePose,
+# arXiv 2006.10204 Sec. 2.2; its model card lists "head is not visible" out of scope), so the whole
+# head comes first: the camera centres the person's mid-height unless that cuts the head, and then
+# tilts up until the top of the head lies CROWN_MARGIN_PX below the top edge (2.7 cm at 1.22 m, room
+# for hair). With the webcam's 43.3 deg the image is ~0.97 m high at 1.22 m: for the shortest person
+# of either population (1.58 m) everything down to the hanging wrists is in view, for the tallest
+# (1.95 m) every pointing elbow and wrist (the lowest, bent across, 66 px above the bottom) but not
+# the hanging wrists (0.49 h below the crown); tests/pointing/test_framing.py holds it. The aim as
+# built (TABLE5_LOOK_AT) framed 0.91-1.88 m above the floor at 1.22 m: the tallest person's head was
+# cut above the eyes and a 1.58 m person's bent wrists fell below the image (dev seed 1
+# per_group=full: 21 of the 79 wrong MediaPipe hand samples at 1.22 m had the pointing forearm out of
+# the image, 25 more a hanging wrist below it that MediaPipe drew inside). Sideways no aim helps:
+# at 1.22 m a 1.95 m person's outstretched wrist reaches |x/z| 0.73 facing the camera and 0.99 at
+# +-20 deg yaw with 12 deg jitter, beyond the webcam's 0.71 (70.4 deg).
+CROWN_MARGIN_PX = 20.0
 OOI_LOOK_AT = (5.0, 0.0, 0.9)
 OOI_TABLE_M, OOI_PERSON_M = 1.6, 3.0
 # name, texture, width, height, thickness, lateral (robot's right, m), attributes
@@ -53,6 +72,24 @@ def pointing_scene(with_objects: bool):
                                               TablePose(lateral_m=lateral)))
     table = TableConfig(enabled=with_objects, distance_m=OOI_TABLE_M, width_m=1.6, depth_m=0.6)
     return Scene(objects=objects, camera=camera, lights=lights, table=table, robot=RobotConfig(enabled=False))
+
+
+def aim_at_person(world, person, distance_m: float, bearing_deg: float, yaw_deg: float) -> None:
+    """Stand `person` as `Person.place` says (distance and bearing from the camera's aim as built,
+    TABLE5_LOOK_AT) and turn the camera to them: centred on their mid-height, tilted up just enough
+    to keep the top of the head CROWN_MARGIN_PX below the image's top edge. The framing depends on
+    where the person stands and how tall they are, never on their gesture."""
+    world.aim_camera(TABLE5_LOOK_AT)
+    person.place(distance_m, bearing_deg, yaw_deg)
+    feet = person.T_world_person()[:3, 3]
+    cam = world.T_world_cam()[:3, 3]
+    height = person.appearance.height_m
+    ground = float(np.hypot(*(feet - cam)[:2]))
+    f_px = 0.5 * CAMERA["height_px"] / np.tan(np.radians(CAMERA["fovy_deg"] / 2))
+    crown = np.arctan2(feet[2] + height - cam[2], ground)  # elevation of the top of the head
+    centre = np.arctan2(feet[2] + 0.5 * height - cam[2], ground)
+    elevation = max(centre, crown - np.arctan((0.5 * CAMERA["height_px"] - CROWN_MARGIN_PX) / f_px))
+    world.aim_camera(cam + [feet[0] - cam[0], feet[1] - cam[1], ground * np.tan(elevation)])
 
 
 def build_world(with_objects: bool, person_name: str = "user", appearance=None):
