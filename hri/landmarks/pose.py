@@ -100,8 +100,8 @@ class PoseLandmarks:
         # Chosen on the development population (pointing suite, seed 1 per_group=full, camera turned to
         # the person): at 1.22 m every one of a 1.95 m person's 14 missed outstretched arms had its wrist
         # 1-40 px beside the image (20-100 px from the true wrist on 230-330 px forearms, elbow
-        # visibility 1.0); observed, all 14 point and no other hand sample changes. Hanging wrists leave
-        # the image through its bottom and stay not observed.
+        # visibility 1.0); observed, all 14 point and no other hand sample changes (seed 2: 13 better,
+        # none worse). Hanging wrists leave the image through its bottom and stay not observed.
         observed = np.asarray(self.in_view, bool).copy()
         if self.beside is not None:
             for wrist, elbow in ((15, 13), (16, 14)):

@@ -30,7 +30,10 @@ TABLE5_LOOK_AT = (5.0, 0.0, 1.25)  # the camera's aim as built; Table-5 frames a
 # per_group=full: 21 of the 79 wrong MediaPipe hand samples at 1.22 m had the pointing forearm out of
 # the image, 25 more a hanging wrist below it that MediaPipe drew inside). Sideways no aim helps:
 # at 1.22 m a 1.95 m person's outstretched wrist reaches |x/z| 0.73 facing the camera and 0.99 at
-# +-20 deg yaw with 12 deg jitter, beyond the webcam's 0.71 (70.4 deg).
+# +-20 deg yaw with 12 deg jitter, beyond the webcam's 0.71 (70.4 deg). Measured after (the same
+# seed 1 grid, with `PoseLandmarks.body`'s wrist beside the image): wrong MediaPipe hand samples at
+# 1.22 / 2.44 / 3.66 / 4.88 m 79 / 12 / 14 / 7 -> 34 / 18 / 10 / 3, worst cell 0.901 / 0.979 /
+# 0.974 / 0.984 -> 0.969 / 0.969 / 0.974 / 0.990.
 CROWN_MARGIN_PX = 20.0
 OOI_LOOK_AT = (5.0, 0.0, 0.9)
 OOI_TABLE_M, OOI_PERSON_M = 1.6, 3.0
