@@ -9,8 +9,9 @@ one hand points at a time, so the other arm hangs unforeshortened (both arms tow
 are missed). A gesture pointing straight DOWN looks like a hanging arm and is not detected.
 A keypoint with visibility 0 is not observed (the pose adapter gives 0 to a joint outside the
 image, whose position is the model's extrapolation, but for a wrist beside the image whose elbow is
-inside: `PoseLandmarks.body`) and is treated as missing whatever min_visibility: a hand whose elbow or wrist is not observed never points, and its forearm has no
-measured length, so neither hand gets rho_a.
+inside: `PoseLandmarks.body`) and is treated as missing whatever min_visibility: a hand whose
+elbow or wrist is not observed never points, and its forearm has no measured length, so neither
+hand gets rho_a.
 
 The shipped rule (`SHIPPED_RULE` "margin", `PointingClassifier()`; the paper's is
 `pointing_classifier("paper")`, the yardstick the suites report beside it) keeps the paper's

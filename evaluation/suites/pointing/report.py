@@ -32,7 +32,8 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "## Pointing gestures (paper Section 4.4, Table 5)",
         "",
         f"Mannequin rendered by MuJoCo with a webcam-like camera ({CAMERA['width_px']}x{CAMERA['height_px']}, "
-        f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high, turned to the person); two samples per frame (one per "
+        f"vertical FOV {CAMERA['fovy_deg']} deg, {CAMERA['position_m'][2]} m high, turned to the person); two samples "
+        "per frame (one per "
         "hand), TP/FP/TN/FN as in Section 4.4. *MediaPipe*: real MediaPipe pose (full model, static "
         "image mode, mirror and zoom retries when nobody is found, a mirrored second opinion when an elbow or "
         f"wrist has visibility < {MIRROR_CHECK_VISIBILITY:g}) on the render. A raised forearm lying on the "
