@@ -31,7 +31,9 @@ def test_a_full_profile_mesh_is_not_facing_and_its_mouth_is_not_read():
         row = run_case(case, ctx)
     assert row["left_truth_facing"] is False and row["left_facing_angle_deg"] > 85
     assert row["left_detected"], "face mesh no longer finds the profile: the test lost its subject"
-    assert 0.5 <= row["left_facing_score"] < FACING_THRESHOLD  # the 0.5 vote would call it facing
+    # near the 0.5 a Gaussian process answers for a mesh unlike its training data (the model of
+    # before 2026-12-18 >= 0.5, the one retrained on the re-rendered dataset 0.495): a coin toss for the 0.5 vote
+    assert abs(row["left_facing_score"] - 0.5) < 0.1 and row["left_facing_score"] < FACING_THRESHOLD
     assert row["left_facing"] is False
     assert row["left_speaking"] is None and row["left_speaking_undecided_frames"] > 0  # the left person speaks
     assert row["right_speaking"] is True and row["right_speaking_undecided_frames"] == 0
