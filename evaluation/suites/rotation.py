@@ -28,7 +28,7 @@ are left out; ``frames_tested`` counts the cases run and the times are over thos
 ``--set 'limit_search=["akaze", "orb"]'``: those descriptors' series alone stop at their first
 failure; the others keep every angle (and every figure), on the frames rendered for them anyway.
 ``--set 'limit_scenes=["hard_textures"]'`` (bundled scene names or scene files; a full run of the
-default scene takes `DEFAULT_LIMIT_SCENES`, ``--set 'limit_scenes=[]'`` none): those scenes'
+default scene takes `rotation_limits.DEFAULT_LIMIT_SCENES`, ``--set 'limit_scenes=[]'`` none): those scenes'
 limits too, beside the grid of the run's scenes, by a limit search with ``limit_descriptors``
 (default `LIMIT_DESCRIPTORS`, SIFT and ASIFT: issue 14's pair), in the summary under
 ``rotation.limits.<scene file stem>.<descriptor>`` (``by_object``, ``worst_object``, margins).
