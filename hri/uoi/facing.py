@@ -26,6 +26,9 @@ DEFAULT_MODEL = Path(__file__).parent / "data" / "facing_model.skops"
 # facing. Chosen in the gap between them and the stored development facing dataset's facing samples
 # (lowest 0.77; not-facing samples at most 0.48 but one error at 0.85). In the seed-1 run with it, a
 # re-render turned 26 deg at 0.37 m (glasses_low_bald_heavy) scored 0.62: right, but near the line.
+# The model retrained on the dataset re-rendered with the suite's face finder (`fill_windows`, seed
+# 101, 2026-12-18): facing samples lowest 0.80 (training split) / 0.81 (test split), not-facing at
+# most 0.40 / 0.41; the threshold still in the gap (not re-chosen).
 FACING_THRESHOLD = 0.65
 # Below FACING_THRESHOLD and at least this, the model cannot place the mesh, facing or turned away
 # (`FacingClassifier.unplaced`): `UserOfInterest` then makes no speaking decision, as the mouth it
@@ -33,7 +36,8 @@ FACING_THRESHOLD = 0.65
 # meshes scored 0.48-0.55 (five heads in full profile, one 57 deg head whose mesh flipped to -108 deg)
 # and all six read a closed mouth on a speaker; turned heads read right scored 0.20-0.35 in the
 # frames printed, and the stored development facing dataset's not-facing samples at most 0.36
-# (training split; 0.40 and 0.48 in the test split). Checked after: over every Figure 23 person
+# (training split; 0.40 and 0.48 in the test split; with the model retrained on the re-rendered
+# dataset, 2026-12-18: 0.40 / 0.41). Checked after: over every Figure 23 person
 # given an undecided frame with it (dev seed 1 spread and per_group=full on the seven hardest
 # groups and quick; seed 2 spread), the speaking rule had been right in 3 of those people's 85
 # scored frames without it (the 3: a 51 deg head scoring 0.45, skin_VI_side).
