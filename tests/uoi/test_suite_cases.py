@@ -5,6 +5,7 @@ from collections import Counter, defaultdict
 
 import pytest
 
+from evaluation.populations import load_population
 from evaluation.suite import SuiteOptions
 from evaluation.suites.uoi.cases import SCENARIOS, SPEAKING_SCENARIO, cases
 from evaluation.suites.uoi.summary import _scene_speaking, _scene_undecided
@@ -21,7 +22,7 @@ def test_a_spread_run_gives_every_group_a_decidable_scene_and_one_other():
     per_group = defaultdict(list)
     for c in scenes:
         per_group[c["population_group"]].append(c["scenario"])
-    assert len(per_group) == 21 and len({c["case_id"] for c in scenes}) == len(scenes)
+    assert len(per_group) == len(load_population(DEV).groups) and len({c["case_id"] for c in scenes}) == len(scenes)
     for got in per_group.values():
         assert sorted(got)[0] == SPEAKING_SCENARIO and len(got) == 2 and got[0] != got[1]
     others = Counter(c["scenario"] for c in scenes if c["scenario"] != SPEAKING_SCENARIO)
