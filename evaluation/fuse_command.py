@@ -37,16 +37,13 @@ def fuse_command(
             _print(record, as_json)
         return
 
-    transcript = None
+    samples = None
     if audio is not None:
-        from hri.verbal.speech import SpeechRecognizer, load_audio
+        from hri.verbal.speech import load_audio
 
         if not audio.is_file():
             raise InputError(f"--audio {audio}: file not found")
-        samples = load_audio(audio)  # a bad file fails before the recogniser is built
-        transcript = text = SpeechRecognizer().transcribe(*samples)
-    else:
-        text = command
+        samples = load_audio(audio)  # a bad file fails before the scene is rendered or the recogniser built
     if scenario is not None:
         from hri.fusion.scenario import load_scenarios
 
@@ -59,6 +56,14 @@ def fuse_command(
             pointed, gazed = found[0].pointed, list(found[0].gazed)
     else:
         objects = _detect_scene_objects(scene, seed)
+    transcript = None
+    if samples is not None:
+        from hri.verbal.speech import SpeechRecognizer
+
+        # the nouns of the objects in view settle what a hesitant recogniser heard, as in hri.Pipeline
+        transcript = text = SpeechRecognizer().transcribe(*samples, context_words={o.name for o in objects})
+    else:
+        text = command
     from hri.fusion import Fuser
     from hri.verbal.parser import CommandParser
 

@@ -24,6 +24,8 @@ with one `hri.errors.InputError` line naming the plugin (`Registry.label`) and w
 
 from __future__ import annotations
 
+import inspect
+from collections.abc import Iterable
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
@@ -107,7 +109,11 @@ class SpeechRecognizer(Protocol):
     """Audio -> text."""
 
     def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
-        """``samples`` (N,) float32 mono in [-1, 1] at ``rate_hz`` -> lower-case text ("" if none)."""
+        """``samples`` (N,) float32 mono in [-1, 1] at ``rate_hz`` -> lower-case text ("" if none).
+
+        A recogniser may also take a keyword ``context_words`` (a frozenset of lower-case words the
+        speaker is likely to say: the nouns of the objects in view) and favour them where it hesitates
+        between hypotheses; `call_recognizer` passes it only to a ``transcribe`` that names it."""
         ...
 
 
@@ -248,29 +254,41 @@ def call_parser(parser, text: str, registry: Registry = COMMAND_PARSERS) -> "Par
     return out
 
 
-def call_recognizer(recognizer, samples: np.ndarray, rate_hz: int, registry: Registry = SPEECH_RECOGNIZERS) -> str:
-    """``recognizer.transcribe(samples, rate_hz)``, checked to be a string."""
-    out = _call(registry, recognizer, "transcribe", samples, rate_hz)
+def call_recognizer(recognizer, samples: np.ndarray, rate_hz: int, context_words: Iterable[str] = (),
+                    registry: Registry = SPEECH_RECOGNIZERS) -> str:
+    """``recognizer.transcribe(samples, rate_hz)``, checked to be a string; with ``context_words``
+    (`SpeechRecognizer`) as the keyword of that name when given and ``transcribe`` takes it."""
+    words = frozenset(w.lower() for w in context_words)
+    extra = {"context_words": words} if words and _takes(getattr(recognizer, "transcribe", None), "context_words") else {}
+    out = _call(registry, recognizer, "transcribe", samples, rate_hz, **extra)
     if not isinstance(out, str):
         raise InputError(f"{registry.label(recognizer)}: transcribe returned {_what(out)}, expected a string")
     return out
 
 
-def _call(registry: Registry, module, method: str, *args):
-    """``module.method(*args)``; a missing method, or an exception raised by a module from outside
-    `hri`, becomes one InputError line naming the module."""
+def _call(registry: Registry, module, method: str, *args, **kwargs):
+    """``module.method(*args, **kwargs)``; a missing method, or an exception raised by a module from
+    outside `hri`, becomes one InputError line naming the module."""
     fn = getattr(module, method, None)
     if not callable(fn):
         raise InputError(f"{registry.label(module)}: {_what(module)} has no method {method}() "
                          f"(not a {registry.kind})")
     if type(module).__module__.split(".")[0] == "hri":
-        return fn(*args)
+        return fn(*args, **kwargs)
     try:
-        return fn(*args)
+        return fn(*args, **kwargs)
     except InputError as err:
         raise InputError(f"{registry.label(module)}: {err}") from None
     except Exception as err:  # third-party code: one line naming the plugin
         raise InputError(f"{registry.label(module)}: {method} raised {type(err).__name__}: {err}") from None
+
+
+def _takes(fn, keyword: str) -> bool:
+    """Whether the callable ``fn`` has a parameter named ``keyword`` (False for no callable or no signature)."""
+    try:
+        return callable(fn) and keyword in inspect.signature(fn).parameters
+    except (TypeError, ValueError):
+        return False
 
 
 def _what(value) -> str:

@@ -284,7 +284,7 @@ class Pipeline:
                 raise InputError("Pipeline.step: audio given but the pipeline has no speech recognizer")
             from hri.verbal.speech import load_audio
 
-            transcript = text = call_recognizer(self.speech, *load_audio(audio))
+            transcript = text = call_recognizer(self.speech, *load_audio(audio), context_words={o.name for o in objects})
         lap("speech")
         command = task = None
         if text is not None:

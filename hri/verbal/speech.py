@@ -260,19 +260,20 @@ class SpeechRecognizer:
                 loglevel="FATAL", **warp)
         return self._decoders[filterbank_warp]
 
-    def transcribe(self, samples: np.ndarray, rate_hz: int) -> str:
+    def transcribe(self, samples: np.ndarray, rate_hz: int, context_words: Iterable[str] = ()) -> str:
         """Text of ``samples`` (N,) mono (float in [-1, 1], or int16) at ``rate_hz``; "" when nothing
-        is recognised. Depends on the audio alone (not on earlier calls). A voice pitched above
-        `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded at every warp of
-        `hri.verbal.warps.HIGH_PITCH_WARPS` and transcribed as their `consensus`, preferring a text
-        that names an object (`object_words`)."""
+        is recognised. Depends on the audio and ``context_words`` alone (not on earlier calls). A
+        voice pitched above `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded at every
+        warp of `hri.verbal.warps.HIGH_PITCH_WARPS` and transcribed as their `consensus`, preferring a
+        text that names one of ``context_words`` (the nouns of the objects in view), then one that
+        names any object (`object_words`)."""
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
         if pitch is None or pitch <= HIGH_PITCH_HZ:
             return self._decode(samples, rate)[0]
         return consensus([self._decode(samples, rate, factor if kind == "resample" else 1.0,
                                        factor if kind == "filterbank" else 1.0) for kind, factor in HIGH_PITCH_WARPS],
-                         self.object_words)
+                         frozenset(context_words) & self.object_words, self.object_words)
 
     def _decode(self, samples: np.ndarray, rate: int, resample: float = 1.0,
                 filterbank_warp: float = 1.0) -> tuple[str, float]:

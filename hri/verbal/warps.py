@@ -10,8 +10,11 @@ resampled at 0.85), while the filterbank warp, which keeps the pitch, heard "red
 The warps err on different words, so the hypothesis that agrees most with the others is right more
 often than any one warp's. A hypothesis naming no object is chosen only when none names one: the
 robot's commands refer to an object (or to none at all), and the high voice's "red book" heard as
-"middle" by three of the five warps was otherwise the majority. The cost: a high voice takes five
-decodes instead of one (the fusion suite's en-us+f3 commands, median 0.5 -> 2.4 s each on two shared
+"middle" by three of the five warps was otherwise the majority. Given the nouns of the objects in
+view (`hri.Pipeline` passes them as ``context_words``), a hypothesis naming one of those comes first:
+a speaker asks for what the robot can see, and the warps that hear "book" as "bowl" or "apple" name
+an object too (figures above `HIGH_PITCH_WARPS`). The cost: a high voice takes five decodes
+instead of one (the fusion suite's en-us+f3 commands, median 0.5 -> 2.4 s each on two shared
 cores); a voice at or below `hri.verbal.speech.HIGH_PITCH_HZ` is decoded once, as before.
 """
 
@@ -44,6 +47,13 @@ from hri.verbal.vocabulary import Vocabulary
 # The verbal suite's en-us+f3 utterances (its test-set commands, 140/180 wpm, clean/20/10 dB), seed
 # 1 / seed 2 of 120 each: exact 28 -> 32 / 48 -> 48, all slots 50 -> 54 / 59 -> 57, slot accuracy
 # 0.790 -> 0.819 / 0.836 -> 0.846, WER 27.4 -> 23.1 % / 23.4 -> 22.1 %.
+# The objects in view first (twelfth session), chosen on the fusion suite's
+# en-us+f3 commands of the development population, seeds 1 and 2 (46 high-voice utterances, the
+# table's nouns "book" and "box" in view): 4 transcripts change, each to the exact text (a book
+# heard as apple 2, bowl 2); 0 change for the worse. Fusion suite, development population, seeds
+# 1 / 2 (`hri eval --suite fusion --population populations/development.toml --seed N`): transcripts
+# exact 0.899 -> 0.913 / 0.870 -> 0.913, end to end 0.958 -> 0.958 / 0.958 -> 0.979, nothing worse.
+# A noun that is not in view still wins when no warp hears one that is.
 HIGH_PITCH_WARPS: tuple[tuple[str, float], ...] = (
     ("resample", 1.0), ("resample", 0.9), ("resample", 0.85), ("resample", 0.8), ("filterbank", 0.8))
 
@@ -60,19 +70,24 @@ def word_edit_distance(a: str, b: str) -> int:
     return row[-1]
 
 
-def consensus(hypotheses: Sequence[tuple[str, float]], preferred_words: Iterable[str] = ()) -> str:
+def consensus(hypotheses: Sequence[tuple[str, float]], *preferred_words: Iterable[str]) -> str:
     """The text among ``hypotheses`` ((text, score) pairs, e.g. one per warp) with the least total
     word edit distance to all of them (a minimum-Bayes-risk choice under equal weights); among
-    equals the highest score (the decoder's per-frame log score), then the earliest. When some
-    texts contain one of ``preferred_words`` (`object_words`), only those are chosen from (every
-    text still counts in the distances). "" for no hypotheses."""
+    equals the highest score (the decoder's per-frame log score), then the earliest.
+    ``preferred_words``: word sets in order of preference (e.g. the nouns of the objects in view,
+    then `object_words`): the texts containing a word of the first set that any text contains are
+    the only ones chosen from (every text still counts in the distances). "" for no hypotheses."""
     if not hypotheses:
         return ""
     texts = [t for t, _ in hypotheses]
-    preferred = frozenset(preferred_words)
-    naming = [i for i, t in enumerate(texts) if preferred.intersection(t.split())]
+    choose = range(len(texts))
+    for words in map(frozenset, preferred_words):
+        naming = [i for i, t in enumerate(texts) if words.intersection(t.split())]
+        if naming:
+            choose = naming
+            break
     risk = [sum(word_edit_distance(t, o) for o in texts) for t in texts]
-    return texts[min(naming or range(len(texts)), key=lambda i: (risk[i], -hypotheses[i][1], i))]
+    return texts[min(choose, key=lambda i: (risk[i], -hypotheses[i][1], i))]
 
 
 def object_words(vocabulary: Vocabulary | None = None) -> frozenset[str]:

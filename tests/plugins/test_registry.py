@@ -72,6 +72,18 @@ def test_toy_modules_pass_the_checks(toy_distribution):
     (face,) = I.call_face_landmarker(I.FACE_LANDMARKERS.create("toy"), RGB)
     assert face.points_px.shape == (478, 3)
     assert I.call_recognizer(I.SPEECH_RECOGNIZERS.create("toy"), np.zeros(16000, np.float32), 16000) == "bring me the book"
+    # the words in view go only to a transcribe that takes them
+    assert I.call_recognizer(I.SPEECH_RECOGNIZERS.create("toy"), np.zeros(16000, np.float32), 16000, {"book"}) == "bring me the book"
+
+
+class _SaysWhatItSees:
+    def transcribe(self, samples, rate_hz, context_words=frozenset()):
+        return " ".join(sorted(context_words))
+
+
+def test_the_words_in_view_reach_a_recogniser_that_takes_them():
+    assert I.call_recognizer(_SaysWhatItSees(), np.zeros(10, np.float32), 16000, ["Box", "book"]) == "book box"
+    assert I.call_recognizer(_SaysWhatItSees(), np.zeros(10, np.float32), 16000) == ""
 
 
 @pytest.mark.parametrize("call, reg, wrong", [

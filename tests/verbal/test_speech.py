@@ -178,4 +178,21 @@ def test_consensus_takes_the_majority_and_prefers_a_named_object():
     # none names one: the plain consensus
     assert consensus([("follow me", -1.0), ("follow me", -1.0), ("hollow me", -0.1)], object_words()) == "follow me"
     assert consensus([]) == ""
+    # word sets in order of preference: the objects in view first, then any object
+    bowl = [("give me the book", -2.0), ("give me the bowl", -1.0), ("give me the bowl", -1.0), ("give me the apple", -1.0)]
+    assert consensus(bowl, object_words()) == "give me the bowl"
+    assert consensus(bowl, {"book", "box"}, object_words()) == "give me the book"
+    assert consensus(middle, {"cup"}, object_words()) == "bring me the red book"
     assert {"book", "box", "that", "it"} <= object_words() and "middle" not in object_words()
+
+
+def test_the_objects_in_view_settle_what_a_high_voice_said(espeak, recognizer):
+    """The fusion suite's development case e2e/13 (seed 2, en-us+f3 at its rate, pitch and SNR): three
+    of the five warps hear "book" as "bowl"; with the table's nouns in view (as `hri.Pipeline` passes
+    them, through `call_recognizer`) the warp that heard "book" is chosen."""
+    from hri.interfaces import call_recognizer
+
+    audio = synthesize("give me the book", voice="en-us+f3", speed=145, pitch=48, noise_db=28.05, seed=645666735)
+    assert recognizer.transcribe(*audio) == "give me the bowl"
+    assert call_recognizer(recognizer, *audio, context_words={"book", "box"}) == "give me the book"
+    assert call_recognizer(recognizer, *audio, context_words={"cup"}) == "give me the bowl"
