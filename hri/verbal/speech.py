@@ -27,7 +27,7 @@ from hri.errors import InputError
 from hri.interfaces import SPEECH_RECOGNIZERS
 from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
 from hri.verbal.pitch import median_pitch_hz
-from hri.verbal.warps import HIGH_PITCH_WARPS, consensus, object_words
+from hri.verbal.warps import HIGH_PITCH_WARPS, consensus, naming, object_nouns, object_words
 
 MODEL_RATE = 16000
 # A voice pitched above HIGH_PITCH_HZ is decoded at each warp of `hri.verbal.warps.HIGH_PITCH_WARPS`
@@ -232,7 +232,7 @@ class SpeechRecognizer:
         self.pad_s, self.dither, self.seed = pad_s, dither, seed
         self._language = language_model(sentences)
         self.words = frozenset(self._language["words"])
-        self.object_words = object_words()
+        self.object_words, self.object_nouns = object_words(), object_nouns()
         self._hmm = get_model_path("en-us/en-us")
         here = Path(__file__).resolve().parent
         self.cache_identity = cache.key("pocketsphinx", {
@@ -265,15 +265,19 @@ class SpeechRecognizer:
         is recognised. Depends on the audio and ``context_words`` alone (not on earlier calls). A
         voice pitched above `HIGH_PITCH_HZ` (`hri.verbal.pitch.median_pitch_hz`) is decoded at every
         warp of `hri.verbal.warps.HIGH_PITCH_WARPS` and transcribed as their `consensus`, preferring a
-        text that names one of ``context_words`` (the nouns of the objects in view), then one that
-        names any object (`object_words`)."""
+        text that refers to the view (names one of ``context_words``, the nouns of the objects in
+        view, or says "that", "it", and names no other object), then one that names any object
+        (`object_words`)."""
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
         if pitch is None or pitch <= HIGH_PITCH_HZ:
             return self._decode(samples, rate)[0]
-        return consensus([self._decode(samples, rate, factor if kind == "resample" else 1.0,
-                                       factor if kind == "filterbank" else 1.0) for kind, factor in HIGH_PITCH_WARPS],
-                         frozenset(context_words) & self.object_words, self.object_words)
+        hypotheses = [self._decode(samples, rate, factor if kind == "resample" else 1.0,
+                                   factor if kind == "filterbank" else 1.0) for kind, factor in HIGH_PITCH_WARPS]
+        in_view = frozenset(context_words) & self.object_nouns
+        fillers = self.object_words - self.object_nouns
+        views = [naming(in_view | fillers, self.object_nouns - in_view)] if in_view else []
+        return consensus(hypotheses, *views, naming(self.object_words))
 
     def _decode(self, samples: np.ndarray, rate: int, resample: float = 1.0,
                 filterbank_warp: float = 1.0) -> tuple[str, float]:

@@ -11,16 +11,17 @@ The warps err on different words, so the hypothesis that agrees most with the ot
 often than any one warp's. A hypothesis naming no object is chosen only when none names one: the
 robot's commands refer to an object (or to none at all), and the high voice's "red book" heard as
 "middle" by three of the five warps was otherwise the majority. Given the nouns of the objects in
-view (`hri.Pipeline` passes them as ``context_words``), a hypothesis naming one of those comes first:
-a speaker asks for what the robot can see, and the warps that hear "book" as "bowl" or "apple" name
-an object too (figures above `HIGH_PITCH_WARPS`). The cost: a high voice takes five decodes
+view (`hri.Pipeline` passes them as ``context_words``), a hypothesis that refers to the view (names
+one of those, or says "that", "it", and names no object out of view) comes first: a speaker asks for
+what the robot can see, and the warps that hear "book" as "bowl" or "apple" name an object too
+(figures above `HIGH_PITCH_WARPS`). The cost: a high voice takes five decodes
 instead of one (the fusion suite's en-us+f3 commands, median 0.5 -> 2.4 s each on two shared
 cores); a voice at or below `hri.verbal.speech.HIGH_PITCH_HZ` is decoded once, as before.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 from hri.verbal.vocabulary import Vocabulary
 
@@ -47,13 +48,16 @@ from hri.verbal.vocabulary import Vocabulary
 # The verbal suite's en-us+f3 utterances (its test-set commands, 140/180 wpm, clean/20/10 dB), seed
 # 1 / seed 2 of 120 each: exact 28 -> 32 / 48 -> 48, all slots 50 -> 54 / 59 -> 57, slot accuracy
 # 0.790 -> 0.819 / 0.836 -> 0.846, WER 27.4 -> 23.1 % / 23.4 -> 22.1 %.
-# The objects in view first (twelfth session), chosen on the fusion suite's
-# en-us+f3 commands of the development population, seeds 1 and 2 (46 high-voice utterances, the
-# table's nouns "book" and "box" in view): 4 transcripts change, each to the exact text (a book
-# heard as apple 2, bowl 2); 0 change for the worse. Fusion suite, development population, seeds
-# 1 / 2 (`hri eval --suite fusion --population populations/development.toml --seed N`): transcripts
-# exact 0.899 -> 0.913 / 0.870 -> 0.913, end to end 0.958 -> 0.958 / 0.958 -> 0.979, nothing worse.
-# A noun that is not in view still wins when no warp hears one that is.
+# The objects in view first (twelfth session), chosen on the fusion suite's en-us+f3 commands of the
+# development population, seeds 1 and 2 (46 high-voice utterances, the table's nouns "book" and "box"
+# in view): exact 35 -> 39 (a book heard as apple 2, bowl 2, now heard), none right before and wrong
+# after. Preferring only texts that name an object in view, without "that" / "it", gave the same 39
+# but, on held-out high voices (en-us+f2, +f4, +f5, en+f2, en-us+belinda saying the fusion texts,
+# conditions from numpy seed 200; 84 utterances), turned en+f2's "give me that" into "your green
+# box" (exact 58 -> 58 either way). Fusion suite, development population, seeds 1 / 2 (`hri eval
+# --suite fusion --population populations/development.toml --seed N`): transcripts exact 0.899 ->
+# 0.913 / 0.870 -> 0.913, end to end 0.958 -> 0.958 / 0.958 -> 0.979, nothing worse.
+# A noun that is not in view still wins when no warp hears one that is or says "that".
 HIGH_PITCH_WARPS: tuple[tuple[str, float], ...] = (
     ("resample", 1.0), ("resample", 0.9), ("resample", 0.85), ("resample", 0.8), ("filterbank", 0.8))
 
@@ -70,28 +74,41 @@ def word_edit_distance(a: str, b: str) -> int:
     return row[-1]
 
 
-def consensus(hypotheses: Sequence[tuple[str, float]], *preferred_words: Iterable[str]) -> str:
+def consensus(hypotheses: Sequence[tuple[str, float]], *preferences: Callable[[str], bool]) -> str:
     """The text among ``hypotheses`` ((text, score) pairs, e.g. one per warp) with the least total
     word edit distance to all of them (a minimum-Bayes-risk choice under equal weights); among
     equals the highest score (the decoder's per-frame log score), then the earliest.
-    ``preferred_words``: word sets in order of preference (e.g. the nouns of the objects in view,
-    then `object_words`): the texts containing a word of the first set that any text contains are
-    the only ones chosen from (every text still counts in the distances). "" for no hypotheses."""
+    ``preferences``: tests of a text in order of preference (`naming`: e.g. refers to the objects
+    in view, then names any object): the texts passing the first test that any text passes are the
+    only ones chosen from (every text still counts in the distances). "" for no hypotheses."""
     if not hypotheses:
         return ""
     texts = [t for t, _ in hypotheses]
     choose = range(len(texts))
-    for words in map(frozenset, preferred_words):
-        naming = [i for i, t in enumerate(texts) if words.intersection(t.split())]
-        if naming:
-            choose = naming
+    for test in preferences:
+        passing = [i for i, t in enumerate(texts) if test(t)]
+        if passing:
+            choose = passing
             break
     risk = [sum(word_edit_distance(t, o) for o in texts) for t in texts]
     return texts[min(choose, key=lambda i: (risk[i], -hypotheses[i][1], i))]
 
 
+def naming(words: Iterable[str], excluding: Iterable[str] = ()) -> Callable[[str], bool]:
+    """A test of a text for `consensus`: it contains a word of ``words`` and none of ``excluding``."""
+    wanted, unwanted = frozenset(words), frozenset(excluding)
+    return lambda text: bool(wanted.intersection(text.split())) and not unwanted.intersection(text.split())
+
+
+def object_nouns(vocabulary: Vocabulary | None = None) -> frozenset[str]:
+    """The nouns by which a command names an object in ``vocabulary`` (default: the shipped one):
+    the object slot's labels and synonyms."""
+    v = vocabulary or Vocabulary.load()
+    return frozenset(v.labels["object"]) | frozenset(v.synonyms["object"])
+
+
 def object_words(vocabulary: Vocabulary | None = None) -> frozenset[str]:
     """The words by which a command refers to an object in ``vocabulary`` (default: the shipped
-    one): the object slot's labels and synonyms and the object fillers ("that", "it", "thing")."""
+    one): `object_nouns` and the object fillers ("that", "it", "thing")."""
     v = vocabulary or Vocabulary.load()
-    return frozenset(v.labels["object"]) | frozenset(v.synonyms["object"]) | frozenset(v.object_fillers)
+    return object_nouns(v) | frozenset(v.object_fillers)

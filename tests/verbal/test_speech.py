@@ -163,7 +163,7 @@ def test_word_edit_distance_counts_whole_words():
 
 
 def test_consensus_takes_the_majority_and_prefers_a_named_object():
-    from hri.verbal.warps import consensus, object_words
+    from hri.verbal.warps import consensus, naming, object_nouns, object_words
 
     hyps = [("bring me the blue block", -1.0), ("bring me the blue book", -2.0), ("bring me the blue book", -3.0),
             ("bring me the blue bowl", -0.5)]
@@ -174,16 +174,21 @@ def test_consensus_takes_the_majority_and_prefers_a_named_object():
     middle = [("bring me the middle", -1.0), ("bring me the red book", -2.0), ("bring me the middle", -1.0),
               ("bring me the red book", -2.5), ("bring me the middle", -1.5)]
     assert consensus(middle) == "bring me the middle"
-    assert consensus(middle, object_words()) == "bring me the red book"
+    assert consensus(middle, naming(object_words())) == "bring me the red book"
     # none names one: the plain consensus
-    assert consensus([("follow me", -1.0), ("follow me", -1.0), ("hollow me", -0.1)], object_words()) == "follow me"
+    assert consensus([("follow me", -1.0), ("follow me", -1.0), ("hollow me", -0.1)], naming(object_words())) == "follow me"
     assert consensus([]) == ""
-    # word sets in order of preference: the objects in view first, then any object
-    bowl = [("give me the book", -2.0), ("give me the bowl", -1.0), ("give me the bowl", -1.0), ("give me the apple", -1.0)]
-    assert consensus(bowl, object_words()) == "give me the bowl"
-    assert consensus(bowl, {"book", "box"}, object_words()) == "give me the book"
-    assert consensus(middle, {"cup"}, object_words()) == "bring me the red book"
     assert {"book", "box", "that", "it"} <= object_words() and "middle" not in object_words()
+    assert "that" not in object_nouns() and {"book", "box"} <= object_nouns()
+    # tests in order of preference: a text that refers to the objects in view first, then any object
+    view = naming({"book", "box", "that"}, object_nouns() - {"book", "box"})
+    bowl = [("give me the book", -2.0), ("give me the bowl", -1.0), ("give me the bowl", -1.0), ("give me the apple", -1.0)]
+    assert consensus(bowl, naming(object_words())) == "give me the bowl"
+    assert consensus(bowl, view, naming(object_words())) == "give me the book"
+    # "that" refers to the view too, and a text naming an object out of view does not
+    that = [("give me that", -1.0), ("give me that", -1.0), ("your green box", -1.0), ("give me that apple", -0.5)]
+    assert consensus(that, view) == "give me that"
+    assert consensus(middle, naming({"cup"}), naming(object_words())) == "bring me the red book"
 
 
 def test_the_objects_in_view_settle_what_a_high_voice_said(espeak, recognizer):
