@@ -15,6 +15,7 @@ import numpy as np
 from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
 from hri.landmarks.contrast import Enhancement, second_look
+from hri.landmarks.dark import dark_face_enhancement
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -77,7 +78,7 @@ class FaceLandmarks:
     points_px: (478, 3) float — x, y in pixels (x right, y down); z is MediaPipe's relative depth
         (smaller = nearer the camera, origin near the head centre), scaled like x, i.e. in pixels.
     image_size: (width, height) of the image in pixels.
-    enhanced: found only on the enhanced image of the landmarker's fallback (`FaceMeshLandmarker`).
+    enhanced: found on an enhanced image: the landmarker's fallback or its dark-face look (`FaceMeshLandmarker`).
     """
 
     points_px: np.ndarray
@@ -154,12 +155,16 @@ class FaceMeshLandmarker:
     image as given yields no face (zoom windows included), the same search runs once on the
     enhanced image (those faces say `enhanced`); None = no second look. In video mode the tracker
     then follows a face the second look found.
+    dark_relook (off by default): when a face found reads dark in a dim room (`hri.landmarks.dark`),
+    search again on the shadow-lifted image and return those faces (`enhanced`), whose lips jitter
+    less; in video mode later frames are searched on the lifted image while a face found stays dark
+    (the search runs twice only on a frame where that choice changes).
     """
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
                  min_detection_confidence: float = MIN_DETECTION_CONFIDENCE,
                  zoom_retry: bool = True, fallback: str | Enhancement | None = FACE_FALLBACK,
-                 fill_windows: bool = False):
+                 fill_windows: bool = False, dark_relook: bool = False):
         if max_faces < 1:
             raise InputError(f"max_faces must be >= 1, got {max_faces}")
         self.zoom_retry = zoom_retry and static_image_mode
@@ -168,6 +173,8 @@ class FaceMeshLandmarker:
         self._hits: list[tuple[int, int, int, int]] = []  # the windows that gave the last frame a face
         self._turn = 0  # video mode: where the next frame's turn of windows starts
         self.fallback = Enhancement.parse(fallback)
+        self.dark_relook = bool(dark_relook)
+        self._lift: Enhancement | None = None  # video mode: the dark-face look the last frame's faces called for
         quiet_env()
         try:
             face_mesh = solution("face_mesh")
@@ -184,11 +191,24 @@ class FaceMeshLandmarker:
         rgb = np.asarray(rgb)
         if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
             raise InputError(f"face mesh needs an RGB uint8 HxWx3 image, got dtype {rgb.dtype} shape {rgb.shape}")
-        faces, enhanced = second_look(self._search, rgb, self.fallback)
+        faces, enhanced = self._look(rgb)
         if enhanced:
             faces = [replace(f, enhanced=True) for f in faces]
         faces.sort(key=lambda f: f.center_px[0])
         return faces
+
+    def _look(self, rgb: np.ndarray) -> tuple[list[FaceLandmarks], bool]:
+        """(faces, found on an enhanced image?): the search with its fallback (`second_look`), on the
+        image as given or, with dark_relook, on the one the faces' lightness calls for."""
+        lift = self._lift if self.dark_relook and not self.static_image_mode else None
+        faces, enhanced = second_look(self._search, rgb if lift is None else lift.apply(rgb), self.fallback)
+        if not self.dark_relook:
+            return faces, enhanced
+        want = dark_face_enhancement(rgb, faces) if faces else lift
+        if want != lift:
+            faces, enhanced = second_look(self._search, rgb if want is None else want.apply(rgb), self.fallback)
+        self._lift = want
+        return faces, enhanced or want is not None
 
     def _search(self, rgb: np.ndarray) -> list[FaceLandmarks]:
         """Faces in the whole image; then (fill_windows) more from the zoom windows up to

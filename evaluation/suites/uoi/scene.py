@@ -16,6 +16,19 @@ from hri.interfaces import call_face_landmarker
 
 HEIGHTS_M = (1.85, 1.95)  # mannequin heights: the faces sit at different heights in the image
 PEOPLE = ("left", "right")  # the two mannequins of every world, as seen from the robot
+# The built-in face mesh looks again at a dark face in a dim room (`FaceMeshLandmarker(dark_relook=True)`,
+# `hri.landmarks.dark`). Development population, uoi suite, per_group=full over skin_VI_side,
+# skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, seeds 1 / 2, off -> on: skin_VI_dim_warm
+# paper-rule speaking 0.870 -> 1.0 / 0.792 -> 1.0, lip motion 0.935 -> 1.0 / 0.979 -> 0.958, rendered
+# facing 0.978 -> 1.0 / 1.0 -> 1.0; Figure 23 scenes by the paper rule 33 -> 35 of 36 both seeds (lip motion
+# 36 of 36 either way); the other three groups unchanged. Still wrong there: the backlit silent face's
+# jitter (paper rule, skin_V_backlit_glasses 0.913 / 0.917: no relook against a bright surround) and
+# speakers turned 42-49 deg whose mouth reads nearly closed. Whole development population, seed 1 (spread),
+# off -> on: every group figure the same but skin_VI_dim_warm's lip motion 1.0 -> 0.8 (2 of its 10 decided
+# frames: a speaker turned 46 deg whose range read 0.9 on the lifted image, 1.47 as given; the facing silent
+# face there read 0.01-0.03 open lifted, 0.01-0.42 as given). The lift reads turned speakers' mouths less open
+# (per_group=full seed 2: the same, 0.979 -> 0.958); the cost, not yet fixed.
+DARK_RELOOK = True
 
 
 def face_scene():
@@ -78,9 +91,11 @@ def cached_stage(height_m: float, ctx: Context, case: dict | None = None) -> Sta
 def landmarker(options: SuiteOptions, people: int = 2):
     """A fresh face landmarker for `people` faces in view, one per sequence (``--set
     face_landmarker=NAME``; the built-in face mesh in video mode: it tracks faces from frame to
-    frame, and searches the zoom windows when it finds fewer than `people`, `fill_windows`).
+    frame, searches the zoom windows when it finds fewer than `people`, `fill_windows`, and looks
+    again at a dark face, `DARK_RELOOK`).
     Close it with `modules.close`."""
-    return modules.build(options, "face_landmarker", max_faces=people, static_image_mode=False, fill_windows=True)
+    return modules.build(options, "face_landmarker", max_faces=people, static_image_mode=False, fill_windows=True,
+                         dark_relook=DARK_RELOOK)
 
 
 def random_face_spec(rng: np.random.Generator) -> dict:
