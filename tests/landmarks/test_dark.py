@@ -1,6 +1,6 @@
 """A dark face's second look (`hri.landmarks.dark`, `FaceMeshLandmarker(dark_relook=True)`): a dark
 face in a dim room is searched again on the shadow-lifted image; in video mode the choice carries to
-the next frames and the search runs twice only where it changes."""
+the next frames while the face stays dark."""
 
 from types import SimpleNamespace
 
@@ -51,37 +51,6 @@ def test_only_a_dark_face_in_a_dim_room_gets_the_shadow_lift():
     assert dark_face_enhancement(rgb, [face]) is None  # dark before a bright window: as given
 
 
-def landmarker(static: bool, results):
-    """FaceMeshLandmarker's `_look` over a search that returns results[i] on the i-th image it sees."""
-    seen = []
-
-    def search(img):
-        seen.append(img)
-        return results[len(seen) - 1]
-
-    owner = SimpleNamespace(dark_relook=True, static_image_mode=static, fallback=None, _lift=None, _search=search)
-    return owner, seen
-
-
-def test_video_mode_keeps_the_look_while_the_face_stays_dark():
-    rgb, dark = scene(DARK_FACE_L - 10, 150)
-    lit, light = scene(DARK_FACE_L + 60, 150)
-    owner, seen = landmarker(False, [[dark], [dark], [dark], [light], [light]])
-    look = lambda img: FaceMeshLandmarker._look(owner, img)  # noqa: E731
-    assert look(rgb) == ([dark], True) and len(seen) == 2  # found dark as given: searched again, lifted
-    assert np.array_equal(seen[1], dark_face_enhancement(rgb, [dark]).apply(rgb))
-    assert look(rgb) == ([dark], True) and len(seen) == 3 and seen[2] is not rgb  # next frame: lifted at once
-    assert look(lit) == ([light], False) and len(seen) == 5 and seen[4] is lit  # light again: as given
-
-
-def test_static_mode_starts_from_the_image_as_given_every_time():
-    rgb, dark = scene(DARK_FACE_L - 10, 150)
-    owner, seen = landmarker(True, [[dark], [dark], [dark], [dark]])
-    FaceMeshLandmarker._look(owner, rgb)
-    FaceMeshLandmarker._look(owner, rgb)
-    assert len(seen) == 4 and seen[0] is rgb and seen[2] is rgb
-
-
 pytest.importorskip("mediapipe")
 
 
@@ -106,3 +75,13 @@ def test_a_dark_face_in_a_dim_room_is_found_on_the_lifted_image():
         assert len(b) == 1 and b[0].enhanced and not a[0].enhanced
         lifted = plain.detect(Enhancement("gamma", LIFT_GAMMA).apply(dim))
         assert np.array_equal(b[0].points_px, lifted[0].points_px)  # static mode: the lifted image's own landmarks
+
+
+def test_video_mode_keeps_the_lift_while_the_face_stays_dark():
+    from evaluation.suites.gaze.photos import load_photo
+
+    rgb = load_photo("grace_hopper")
+    dim = (rgb.astype(np.float64) * 0.25).astype(np.uint8)
+    with FaceMeshLandmarker(max_faces=2, static_image_mode=False, dark_relook=True) as video:
+        flags = [[f.enhanced for f in video.detect(img)] for img in (dim, dim, rgb, rgb, dim)]
+    assert flags == [[True], [True], [False], [False], [True]]
