@@ -41,6 +41,8 @@ MEDIAPIPE_INDEX: dict[str, int] = {
 N_LANDMARKS = 33
 # MediaPipe indices of the elbows and wrists: the mirror check's confidence is their least visibility.
 ARM_INDEX = (13, 14, 15, 16)
+# MediaPipe indices of the face (nose, eyes, ears, mouth): the box whose lightness `face_lightness` gives.
+FACE_INDEX = tuple(range(11))
 # PoseLandmarker's default mirror_check, chosen on the pointing suite's seeds 3-5 (see the class).
 MIRROR_CHECK_VISIBILITY = 0.6
 # PoseLandmarker's default local contrast normalisation (CLAHE clip limit, None = off). Measured on
@@ -55,19 +57,36 @@ MIRROR_CHECK_VISIBILITY = 0.6
 # but over all 21 groups (repeats 0-1) 1996 -> 1998 of 2016 (10 better, 8 worse) where the same
 # scenes with another draw of the sensor noise read 2001 (10 better, 5 worse): no better than noise.
 POSE_CONTRAST: float | str | None = None
-# PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`) and fallback_below: off.
-# Measured on development data only, the pointing suite's Table 5 frames (380 per seed) over five
-# groups made of development colours and lightings (skin VI in the warm dim light and in the
-# backlit window, skin V and skin VI in the dim light, skin I with blue irises backlit): MediaPipe
-# found a person in every frame, so a second look only when nobody is found changes nothing. A
-# second opinion below 0.7 with gamma 0.5 (kept when its arms are more visible) moved the worst
-# group at 1.22 / 2.44 / 3.66 / 4.88 m from 0.842 / 0.868 / 0.789 / 0.947 to 0.842 / 0.947 /
-# 0.895 / 1.0 at seed 1 (17 frames better, 2 worse; CLAHE clip 2 instead: worse), but at seed 2
-# from 0.789 / 0.850 / 0.816 / 0.947 to 0.868 / 0.750 / 0.868 / 0.921 (10 better, 7 worse), and
-# over the development population (fusion suite, seed 1) it split one gaze scene's person from
-# its face (end to end 0.917 -> 0.896) and read four people not pointing as pointing across.
-POSE_FALLBACK: str | None = None
-POSE_FALLBACK_BELOW = 0.0
+# PoseLandmarker's default fallback (`hri.landmarks.contrast.Enhancement`), fallback_below and
+# fallback_face_below: a shadow-lifting second look for a dark person whose arm MediaPipe is unsure
+# of. A dark hand held toward the camera in front of a dark body is lost: MediaPipe draws that arm
+# hanging (elbow and wrist 70-150 px off at 2.44-3.66 m, visibility 0.1-0.3 on BOTH wrists, so the
+# classifier's occluded rule cannot tell the arms apart) and the gesture is missed; on the lifted
+# image it finds the hand in front of the shoulder. Chosen on development data only: the pointing
+# suite's Table 5 frames of skin_VI_dim_warm and skin_V_dim_hazel (--set per_group=full, seeds 1
+# and 2, 768 frames each), every variant first re-scored offline on the same looks (no face gate;
+# wrong MediaPipe hand samples, seed 1 / seed 2): as shipped before 23 / 33; gamma 0.3 below 0.5
+# 8 / 11 (13 / 20 better, none worse); below 0.3 / 0.4 / 0.6: 10 / 11, 10 / 11, 8 / 11 (0.7-0.8 fire
+# 2-3x as often: 7 / 10, 7 / 10 with 1 worse); gamma 0.4 / 0.5 / 0.6 (below 0.5): 9 / 16, 11 / 14
+# (2-5 worse), 11 / 12; CLAHE clip 2: 23 at seed 1 (7 better, 4 worse); keeping the enhanced person
+# even when its arms are less sure: 8 / 8 with 2 worse. Over the whole development population
+# (pointing, seed 1, spread) that ungated look also fired on light faces (an arm toward the camera
+# is unsure for everyone): 47 of 384 frames changed, 1 better, none worse, but 7 straight gestures'
+# direction (1 gained) and two of the paper's Algorithm-3 objects (skin_I, light_side_left) lost. So it runs
+# only for a dark face (`face_lightness` below fallback_face_below): there the face boxes of
+# skin_V_backlit_glasses, skin_VI, skin_VI_side, light_backlit_window and skin_VI_dim_warm read
+# 23-71, every other group's 91-220 (skin_V 91-120, skin_V_dim_hazel 112-142): 80, in the gap.
+# Measured with `hri eval` as shipped: skin_VI_dim_warm at 1.22 / 2.44 / 3.66 / 4.88 m seed 1
+# 0.932 / 0.995 / 0.974 / 0.984 -> 0.969 / 1.0 / 1.0 / 0.995 (OOI 0.944 -> 0.972), seed 2
+# 0.922 / 0.974 / 0.958 / 0.990 -> 0.974 / 1.0 / 0.990 / 0.990 (wrong 23 -> 8, 33 -> 12, no frame
+# worse; skin_V_dim_hazel unchanged); the development population (seed 1, spread): 19 frames
+# changed, all in those five dark groups, Table 5 3.66 m 0.995 -> 1.0 (worst group 0.875 -> 1.0),
+# the paper's rule 1.22 m 0.979 -> 1.0, ooi_accuracy_index 0.944 -> 0.972, nothing else of Table 5
+# or the OOI moved; three straight gestures' direction lost, one gained (mediapipe kind_accuracy
+# 1.22 m 0.838 -> 0.813, 3.66 m 0.835 -> 0.825; MediaPipe reads the lifted arm as raised).
+POSE_FALLBACK: str | None = "gamma:0.3"
+POSE_FALLBACK_BELOW = 0.5
+POSE_FALLBACK_FACE_BELOW: float | None = 80.0
 # MediaPipe landmark index -> its left/right counterpart (the same index on the body's midline).
 MIRROR_INDEX: tuple[int, ...] = (
     (0, 4, 5, 6, 1, 2, 3, 8, 7, 10, 9) + tuple(i + 1 if i % 2 else i - 1 for i in range(11, N_LANDMARKS)))
@@ -146,13 +165,17 @@ class PoseLandmarker:
     fallback_below: the fallback's search also runs when the person found has an elbow or wrist
     less visible than this, and its person is kept when its least visible one is more visible
     (the mirror check's rule, on the enhanced image; 0 = only when nobody is found).
+    fallback_face_below: that second look for an unsure person runs only when their face is darker
+    than this (`face_lightness`, CIELAB lightness 0-255: a dark-skinned, backlit or shadowed face;
+    None = whatever the face); nobody found, it runs whatever the image.
     """
 
     def __init__(self, min_detection_confidence: float = 0.5, crop_margin: float = 0.25,
                  mirror_retry: bool = True, zoom_retry: bool = True,
                  mirror_check: float = MIRROR_CHECK_VISIBILITY,
                  contrast: float | str | Enhancement | None = POSE_CONTRAST,
-                 fallback: str | Enhancement | None = POSE_FALLBACK, fallback_below: float = POSE_FALLBACK_BELOW):
+                 fallback: str | Enhancement | None = POSE_FALLBACK, fallback_below: float = POSE_FALLBACK_BELOW,
+                 fallback_face_below: float | None = POSE_FALLBACK_FACE_BELOW):
         if not 0.0 <= min_detection_confidence <= 1.0:
             raise InputError(f"PoseLandmarker: min_detection_confidence={min_detection_confidence} must be in [0, 1]")
         if not 0.0 <= mirror_check <= 1.0:
@@ -164,8 +187,10 @@ class PoseLandmarker:
             else Enhancement.parse(contrast)
         if not 0.0 <= fallback_below <= 1.0:
             raise InputError(f"PoseLandmarker: fallback_below={fallback_below} must be in [0, 1]")
+        if fallback_face_below is not None and not 0.0 < fallback_face_below <= 256.0:
+            raise InputError(f"PoseLandmarker: fallback_face_below={fallback_face_below} must be in (0, 256] or None")
         self.fallback = Enhancement.parse(fallback)
-        self.fallback_below = fallback_below
+        self.fallback_below, self.fallback_face_below = fallback_below, fallback_face_below
         self.mirror_check = mirror_check
         self.min_detection_confidence = min_detection_confidence
         self.crop_margin = crop_margin
@@ -234,7 +259,8 @@ class PoseLandmarker:
         overlap, nearest the centre first) is tried, each upsampled 2x by MediaPipe's input
         scaling, until one finds a person: a stand-in for a person detector (top-down pose).
         When all of that finds nobody (or a person with an arm landmark less visible than
-        `fallback_below`) and `fallback` is set, the same search runs on the enhanced image, and
+        `fallback_below` and a face darker than `fallback_face_below`) and `fallback` is set, the
+        same search runs on the enhanced image, and
         its person is kept when found (more visible arms than the first person's). Any other frame
         gets exactly the person of the image as given.
         """
@@ -244,12 +270,22 @@ class PoseLandmarker:
         """``search(img)`` -> (landmarks or None, how); with the fallback's rule (the class), the
         person of ``search`` on the enhanced image instead when it is found and is surer."""
         first = search(img)
-        if self.fallback is None or (first[0] is not None and arm_confidence(first[0]) >= self.fallback_below):
+        if self.fallback is None or (first[0] is not None and not self._unsure_and_dark(img, first[0])):
             return first
         found, how = search(self.fallback.apply(img))
         if found is None or (first[0] is not None and arm_confidence(found) <= arm_confidence(first[0])):
             return first
         return found, how + "+enhanced"
+
+    def _unsure_and_dark(self, img: np.ndarray, found: PoseLandmarks) -> bool:
+        """The person has an arm landmark less visible than fallback_below and (unless
+        fallback_face_below is None) a face in the image darker than fallback_face_below."""
+        if arm_confidence(found) >= self.fallback_below:
+            return False
+        if self.fallback_face_below is None:
+            return True
+        light = face_lightness(img, found)
+        return light is not None and light < self.fallback_face_below
 
     def _search(self, img: np.ndarray) -> tuple[PoseLandmarks | None, str]:
         """`search_landmarks` on one image, without the fallback."""
@@ -311,6 +347,27 @@ def _first_line(err: Exception) -> str:
 def arm_confidence(lm: PoseLandmarks) -> float:
     """MediaPipe's own visibility of the least visible elbow or wrist, in [0, 1]."""
     return float(np.min(lm.visibility[list(ARM_INDEX)]))
+
+
+def face_lightness(rgb: np.ndarray, lm: PoseLandmarks) -> float | None:
+    """Median CIELAB lightness (OpenCV's 8-bit scale, 0-255) of `rgb` inside the box of the
+    person's face landmarks (`FACE_INDEX`: nose, eyes, ears, mouth) that lie inside `rgb`, or None
+    when none does (or the box is empty). Skin makes most of that box: a dark-skinned, backlit or
+    shadowed face reads low whatever the room's exposure. Landmarks `lm` found in a zoom window
+    above which the head lies count too (`in_view` is the window's): their face is in `rgb`."""
+    import cv2
+
+    h, w = rgb.shape[:2]
+    pts = lm.image_px[list(FACE_INDEX)]
+    pts = pts[(pts[:, 0] >= 0) & (pts[:, 0] < w) & (pts[:, 1] >= 0) & (pts[:, 1] < h)]
+    if len(pts) == 0:
+        return None
+    x0, y0 = np.clip(np.floor(pts.min(0)).astype(int), 0, [w, h])
+    x1, y1 = np.clip(np.ceil(pts.max(0)).astype(int) + 1, 0, [w, h])
+    if x1 <= x0 or y1 <= y0:
+        return None
+    lab = cv2.cvtColor(np.ascontiguousarray(rgb[y0:y1, x0:x1]), cv2.COLOR_RGB2LAB)
+    return float(np.median(lab[..., 0]))
 
 
 def _landmarks(res, w: int, h: int) -> PoseLandmarks:

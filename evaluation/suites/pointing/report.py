@@ -20,7 +20,7 @@ PAPER_TABLE5 = {"4.88": (1.0, 1.0, 1.0), "3.66": (0.995, 1.0, 0.99), "2.44": (0.
 
 def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
     """The Markdown section; writes its plots into `out_dir`."""
-    from hri.landmarks.pose import MIRROR_CHECK_VISIBILITY
+    from hri.landmarks.pose import MIRROR_CHECK_VISIBILITY, POSE_FALLBACK, POSE_FALLBACK_BELOW, POSE_FALLBACK_FACE_BELOW
     from hri.pointing import RULES
 
     shipped = summary["rule"]
@@ -36,7 +36,9 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
         "per frame (one per "
         "hand), TP/FP/TN/FN as in Section 4.4. *MediaPipe*: real MediaPipe pose (full model, static "
         "image mode, mirror and zoom retries when nobody is found, a mirrored second opinion when an elbow or "
-        f"wrist has visibility < {MIRROR_CHECK_VISIBILITY:g}) on the render. A raised forearm lying on the "
+        f"wrist has visibility < {MIRROR_CHECK_VISIBILITY:g}, and a second look on the shadow-lifted image "
+        f"(`{POSE_FALLBACK}`) when one is < {POSE_FALLBACK_BELOW:g} on a face darker than CIELAB L "
+        f"{POSE_FALLBACK_FACE_BELOW:g} / 255) on the render. A raised forearm lying on the "
         "other raised forearm is MediaPipe explaining one forearm twice and does not point "
         "(`PointingClassifier.duplicated_forearm`). "
         "*Keypoints*: projected "
