@@ -41,7 +41,8 @@ MEDIAPIPE_INDEX: dict[str, int] = {
 N_LANDMARKS = 33
 # MediaPipe indices of the elbows and wrists: the mirror check's confidence is their least visibility.
 ARM_INDEX = (13, 14, 15, 16)
-# MediaPipe indices of the face (nose, eyes, ears, mouth): the box whose lightness `face_lightness` gives.
+# MediaPipe indices of the face (nose, eyes, ears, mouth): the box whose lightness `face_box_lightness` gives
+# (the body landmarker's measure; face mesh's, at its 468 points and with the surround, is hri.landmarks.dark's).
 FACE_INDEX = tuple(range(11))
 # PoseLandmarker's default mirror_check, chosen on the pointing suite's seeds 3-5 (see the class).
 MIRROR_CHECK_VISIBILITY = 0.6
@@ -73,7 +74,7 @@ POSE_CONTRAST: float | str | None = None
 # (pointing, seed 1, spread) that ungated look also fired on light faces (an arm toward the camera
 # is unsure for everyone): 47 of 384 frames changed, 1 better, none worse, but 7 straight gestures'
 # direction (1 gained) and two of the paper's Algorithm-3 objects (skin_I, light_side_left) lost. So it runs
-# only for a dark face (`face_lightness` below fallback_face_below): there the face boxes of
+# only for a dark face (`face_box_lightness` below fallback_face_below): there the face boxes of
 # skin_V_backlit_glasses, skin_VI, skin_VI_side, light_backlit_window and skin_VI_dim_warm read
 # 23-71, every other group's 91-220 (skin_V 91-120, skin_V_dim_hazel 112-142): 80, in the gap.
 # Measured with `hri eval` as shipped: skin_VI_dim_warm at 1.22 / 2.44 / 3.66 / 4.88 m seed 1
@@ -166,7 +167,7 @@ class PoseLandmarker:
     less visible than this, and its person is kept when its least visible one is more visible
     (the mirror check's rule, on the enhanced image; 0 = only when nobody is found).
     fallback_face_below: that second look for an unsure person runs only when their face is darker
-    than this (`face_lightness`, CIELAB lightness 0-255: a dark-skinned, backlit or shadowed face;
+    than this (`face_box_lightness`, CIELAB lightness 0-255: a dark-skinned, backlit or shadowed face;
     None = whatever the face); nobody found, it runs whatever the image.
     """
 
@@ -284,7 +285,7 @@ class PoseLandmarker:
             return False
         if self.fallback_face_below is None:
             return True
-        light = face_lightness(img, found)
+        light = face_box_lightness(img, found)
         return light is not None and light < self.fallback_face_below
 
     def _search(self, img: np.ndarray) -> tuple[PoseLandmarks | None, str]:
@@ -349,7 +350,7 @@ def arm_confidence(lm: PoseLandmarks) -> float:
     return float(np.min(lm.visibility[list(ARM_INDEX)]))
 
 
-def face_lightness(rgb: np.ndarray, lm: PoseLandmarks) -> float | None:
+def face_box_lightness(rgb: np.ndarray, lm: PoseLandmarks) -> float | None:
     """Median CIELAB lightness (OpenCV's 8-bit scale, 0-255) of `rgb` inside the box of the
     person's face landmarks (`FACE_INDEX`: nose, eyes, ears, mouth) that lie inside `rgb`, or None
     when none does (or the box is empty). Skin makes most of that box: a dark-skinned, backlit or

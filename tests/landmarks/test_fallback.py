@@ -10,7 +10,7 @@ import pytest
 from hri.errors import InputError
 from hri.landmarks.contrast import Enhancement, lift_shadows
 from hri.landmarks.pose import (ARM_INDEX, FACE_INDEX, N_LANDMARKS, PoseLandmarker, PoseLandmarks, arm_confidence,
-                                face_lightness)
+                                face_box_lightness)
 
 
 def landmarks(arm_visibility: float) -> PoseLandmarks:
@@ -71,15 +71,15 @@ def test_face_lightness_is_the_face_boxes_median_lightness():
     img[10:20, 20:30] = 30  # a dark face on a bright wall
     lm = landmarks(1.0)
     lm.image_px[list(FACE_INDEX)] = np.array([[20.0, 10.0], [29.0, 19.0]] * 5 + [[24.0, 15.0]])
-    dark = face_lightness(img, lm)
+    dark = face_box_lightness(img, lm)
     img[10:20, 20:30] = 200
-    assert dark < 40 < 190 < face_lightness(img, lm)
+    assert dark < 40 < 190 < face_box_lightness(img, lm)
     lm.image_px[0] = [59.0, 39.0]  # one face landmark far off: the box takes the wall in
-    assert face_lightness(img, lm) > 200
+    assert face_box_lightness(img, lm) > 200
     lm.in_view[list(FACE_INDEX)] = False  # found in a zoom window below the head: the face still counts
-    assert face_lightness(img, lm) > 200
+    assert face_box_lightness(img, lm) > 200
     lm.image_px[list(FACE_INDEX)] = [70.0, 10.0]  # beside the image
-    assert face_lightness(img, lm) is None
+    assert face_box_lightness(img, lm) is None
 
 
 def test_bad_fallback_options_are_input_errors():
@@ -172,7 +172,7 @@ def test_pose_default_second_look_fires_on_a_dark_face_and_not_on_a_bright_one()
         # wrists barely visible, the arm drawn hanging), found on the shadow-lifted image
         dark = straight_at_the_camera("skin_VI_dim_warm", "right")
         (a, how_a), (b, how_b) = plain.search_landmarks(dark), shipped.search_landmarks(dark)
-        assert face_lightness(dark, a) < shipped.fallback_face_below and not how_a.endswith("+enhanced")
+        assert face_box_lightness(dark, a) < shipped.fallback_face_below and not how_a.endswith("+enhanced")
         assert not clf.classify(a.body()).pointing
         got = clf.classify(b.body())
         assert how_b.endswith("+enhanced") and (got.pointing, got.hand) == (True, "right")
@@ -181,7 +181,7 @@ def test_pose_default_second_look_fires_on_a_dark_face_and_not_on_a_bright_one()
         bright = straight_at_the_camera(None, "right")
         (a, how_a), (b, how_b) = plain.search_landmarks(bright), shipped.search_landmarks(bright)
         assert arm_confidence(a) < shipped.fallback_below
-        assert face_lightness(bright, a) >= shipped.fallback_face_below
+        assert face_box_lightness(bright, a) >= shipped.fallback_face_below
         assert how_a == how_b and np.array_equal(a.image_px, b.image_px) and np.array_equal(a.visibility, b.visibility)
     finally:
         plain.close()
