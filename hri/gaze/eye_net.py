@@ -68,6 +68,27 @@ the weights a52df0c4f7de 3.50 / 4.18, 15.2 / 15.8, 29.2 / 27.8, 18.5 deg 0.67, 6
 0.92, 6.8 / 13.7. The wide looks fix the sweep's extreme eye turns, but every candidate loses Grace
 Hopper (her cat-eye rims) and the far band's worst group, and the worst groups move by as much
 between two data sets as between two candidates.
+
+Fine-tuned for a dark face in a dim room and not shipped (2026-12-18; the groups skin_VI_dim_warm
+and skin_V_dim_hazel, new in the development population: `eye_data make --population` a file of
+just the two, seed 100, and of the whole population, seeds 100-101, then `eye_data train --data
+DEV DARK --init` these weights, 6 epochs; scored offline on stored faces as above). The two groups'
+error is the eyes, not head pose (true pupils and corners put in: 3.1 / 2.6 deg): MediaPipe's
+pupils are 10-18 px off, skin_VI_dim_warm's refined ones 21-24 px (the fallback takes the learned
+one, 3 px off), the refined corners 8-15 px (the blend keeps three quarters of them). Calibrated
+median of the two groups with per_group=full (seed 1; seed 2), the whole population's spread grid
+(pooled seed 1 / 2, worst group seed 1 / 2, skin_VI_side each time), skin_VI_side per_group=full
+seed 2, the sweep's gaze looks of seeds 1-4 (48; gazed object): these weights 12.1 / 8.7; 10.7 /
+8.6; 3.68 / 5.29, 18.8 / 13.5; 11.7; 0.60. Dev seed 100, lr 5e-4, the hard groups oversampled as
+above: 9.7 / 8.4; 8.4 / 7.7; 4.00 / 5.14, 19.6 / 15.2; 11.6; 0.58. The same, none oversampled:
+10.1 / 8.8; 9.0 / 8.0; 3.89 / 4.63, 23.3 / 13.7; 14.6; 0.62. Dev seeds 100-101, lr 3e-4, none: 9.3
+/ 8.7; 9.4 / 8.2; 3.72 / 4.57, 18.0 / 15.3; 12.8; 0.60. Dev seeds 100-101, lr 5e-4, oversampled:
+9.6 / 8.2; 8.6 / 7.6; 3.68 / 4.50, 21.2 / 14.6; 12.1; 0.60. Photographs: all mutual gaze (Grace
+Hopper 2.6-11.9 deg). Each helps skin_VI_dim_warm by 1.3-2.8 deg and loses the spread grid's worst
+group on a seed, the first its pooled seed 1 too, the others skin_VI_side per_group=full. The
+sweep's loss is not these weights': on those 48 looks they read 0.60, the weights a52df0c4f7de 0.62;
+both fail the head facing the camera with the eyes 45-55 deg in the head (16 looks, 33 deg: the
+pupils 10 px off, 3.6 deg with the true ones) and, at 40 deg of head turn, the mesh (34 px off).
 """
 
 from __future__ import annotations

@@ -100,3 +100,20 @@ def test_fine_tuning_starts_from_the_given_weights(tmp_path):
     conv = "features.0.weight"
     assert torch.allclose(a[conv], start[conv], atol=1e-6)  # a vanishing step leaves the shipped filters
     assert not torch.allclose(b[conv], start[conv], atol=1e-3)  # a fresh net's are its own
+
+
+def test_training_data_loads_from_several_directories_and_never_from_the_test_population(tmp_path):
+    _, size = eye_data._patch_geometry()
+    for name, n, group in (("dev", 3, "skin_I"), ("subset", 2, "skin_VI_dim_warm")):
+        (tmp_path / name).mkdir()
+        np.savez_compressed(tmp_path / name / "seed_100.npz", patches=np.zeros((n, size[1], size[0], 3), np.uint8),
+                            truth=np.zeros((n, 3, 2), np.float32), groups=np.array([group] * n))
+    patches, truth, groups = eye_data.load([tmp_path / "dev", tmp_path / "subset"], [100])
+    assert len(patches) == len(truth) == 5 and groups.tolist() == ["skin_I"] * 3 + ["skin_VI_dim_warm"] * 2
+    assert len(eye_data.load(tmp_path / "dev")[0]) == 3
+    try:
+        eye_data.make([100], tmp_path / "out", population=eye_data.POPULATION.with_name("test.toml"))
+    except SystemExit as e:
+        assert "test population" in str(e)
+    else:
+        raise AssertionError("make rendered the test population")

@@ -6,13 +6,16 @@ population only, seeds >= 100.
     python -m evaluation.suites.gaze.eye_data make --wide --seeds 104-105 --out /tmp/eyenet/data  # the sweep's looks
     python -m evaluation.suites.gaze.eye_data train --seeds 100-102,104-105 --holdout 103 --out /tmp/eyenet/wide.pt
     python -m evaluation.suites.gaze.eye_data train --init OLD.pt --lr 5e-4 --epochs 6 --oversample skin_VI_side=4,... --out NEW.pt
+    python -m evaluation.suites.gaze.eye_data make --population SUBSET.toml --seeds 100 --out /tmp/eyenet/subset
+    python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data /tmp/eyenet/subset --seeds 100-102 ...
 
-`make` renders the gaze suite's cases (`cases.cases` over populations/development.toml at each
-seed, as `run.run_case` places and plays them: the calibration look at the camera and the
+`make` renders the gaze suite's cases (`cases.cases` over populations/development.toml, or
+`--population` a file of some of its groups, at each seed, as `run.run_case` places and plays them: the calibration look at the camera and the
 N_FRAMES look) and keeps, for every eye of every frame whose face MediaPipe found, a patch
 PATCH_MARGIN times the net's crop (`hri.gaze.eye_net.crop_affine`) and the true pupil and corners
 (`run._true_eyes`) in its pixels: `seed_<n>.npz` (patches, truth, groups). `train` fits the
-EyeNet on random crops of those patches (`augment`), seeded, one thread, and saves its state_dict;
+EyeNet on random crops of those patches (`augment`; every `--data` directory's seed files),
+seeded, one thread, and saves its state_dict;
 `--init` fine-tunes given weights instead, `--oversample GROUP=FACTOR` draws a group's eyes that
 many times per epoch (`balanced_order`; the shipped weights' command is in `hri.gaze.eye_net`).
 """
@@ -73,9 +76,10 @@ def wide_look(case: dict) -> dict:
     return {**case, "head_yaw_deg": float(np.random.default_rng(case["seed"]).uniform(*WIDE_HEAD_YAW_DEG))}
 
 
-def make(seeds: list[int], out: Path, wide: bool = False) -> None:
-    """Render every case of each seed (development population) and store its eyes in out/seed_<n>.npz
-    (wide: each look `wide_look`'s)."""
+def make(seeds: list[int], out: Path, wide: bool = False, population: Path = POPULATION) -> None:
+    """Render every case of each seed (`population`: the development population or a file of some
+    of its groups, never the test one) and store its eyes in out/seed_<n>.npz (wide: each look
+    `wide_look`'s)."""
     from evaluation.context import Context
     from evaluation.scenes_shared import match_face
     from evaluation.suite import SuiteOptions
@@ -83,11 +87,13 @@ def make(seeds: list[int], out: Path, wide: bool = False) -> None:
     from evaluation.suites.gaze.run import N_FRAMES, _place, _true_eyes, find_faces, look_script, person_height
     from sim.face_motion import FaceScript
 
+    if Path(population).resolve() == POPULATION.with_name("test.toml"):
+        raise SystemExit("training data: never the test population")
     out.mkdir(parents=True, exist_ok=True)
     for seed in seeds:
         if seed < 100:
             raise SystemExit("training data: development seeds >= 100 only")
-        options = SuiteOptions(seed=seed, extra={"population": str(POPULATION)})
+        options = SuiteOptions(seed=seed, extra={"population": str(population)})
         ctx = Context(options)
         patches, truths, groups, t0 = [], [], [], time.time()
         for case in sorted(gaze_cases.cases(options), key=lambda c: c["group"]):
@@ -113,9 +119,11 @@ def make(seeds: list[int], out: Path, wide: bool = False) -> None:
         print(f"seed {seed}: {len(patches)} eyes in {time.time() - t0:.0f} s", flush=True)
 
 
-def load(data: Path, seeds: list[int] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(patches, truth, groups) of the seed files in `data` (all, or those of `seeds`)."""
-    files = sorted(data.glob("seed_*.npz"))
+def load(data: Path | list[Path], seeds: list[int] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(patches, truth, groups) of the seed files in the directory `data` or each of a list of them
+    (all, or those of `seeds`)."""
+    dirs = [data] if isinstance(data, (str, Path)) else data
+    files = [f for d in dirs for f in sorted(Path(d).glob("seed_*.npz"))]
     files = [f for f in files if seeds is None or int(f.stem.split("_")[1]) in seeds]
     if not files:
         raise SystemExit(f"no seed_*.npz in {data}")
@@ -230,9 +238,9 @@ def balanced_order(groups: np.ndarray, oversample: dict[str, float], rng: np.ran
     return rng.permutation(np.concatenate(idx))
 
 
-def train(data: Path, out: Path, seeds: list[int], holdout: list[int], epochs: int = EPOCHS, seed: int = 0,
+def train(data: Path | list[Path], out: Path, seeds: list[int], holdout: list[int], epochs: int = EPOCHS, seed: int = 0,
           init: Path | None = None, lr: float = LR, oversample: dict[str, float] | None = None) -> None:
-    """Fit the EyeNet on the seed files `seeds` of `data` (`holdout`'s scored every 5 epochs), save
+    """Fit the EyeNet on the seed files `seeds` of `data` (`load`; `holdout`'s scored every 5 epochs), save
     the state_dict. init: start from these weights (fine-tuning) instead of a fresh net; lr: the
     one-cycle peak; oversample: {group: factor} drawn that many times per epoch (`balanced_order`)."""
     import torch
@@ -300,8 +308,9 @@ def main(argv=None) -> None:
     m.add_argument("--seeds", type=_seeds, default=_seeds("100-103"))
     m.add_argument("--out", type=Path, default=Path("/tmp/eyenet/data"))
     m.add_argument("--wide", action="store_true", help="the sweep's kind of look (`wide_look`)")
+    m.add_argument("--population", type=Path, default=POPULATION, help="a file of some development groups")
     t = sub.add_parser("train")
-    t.add_argument("--data", type=Path, default=Path("/tmp/eyenet/data"))
+    t.add_argument("--data", type=Path, nargs="+", default=[Path("/tmp/eyenet/data")])
     t.add_argument("--out", type=Path, required=True)
     t.add_argument("--seeds", type=_seeds, default=_seeds("100-102"))
     t.add_argument("--holdout", type=_seeds, default=[])
@@ -311,7 +320,7 @@ def main(argv=None) -> None:
     t.add_argument("--oversample", type=_oversample, default={}, help="GROUP=FACTOR,...: draw a group's eyes FACTOR times per epoch")
     a = p.parse_args(argv)
     if a.cmd == "make":
-        make(a.seeds, a.out, a.wide)
+        make(a.seeds, a.out, a.wide, a.population)
     else:
         train(a.data, a.out, a.seeds, a.holdout, a.epochs, init=a.init, lr=a.lr, oversample=a.oversample)
 
