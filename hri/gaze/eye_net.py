@@ -83,9 +83,11 @@ seed 2, the sweep's gaze looks of seeds 1-4 (48; gazed object): these weights 12
 above: 9.7 / 8.4; 8.4 / 7.7; 4.00 / 5.14, 19.6 / 15.2; 11.6; 0.58. The same, none oversampled:
 10.1 / 8.8; 9.0 / 8.0; 3.89 / 4.63, 23.3 / 13.7; 14.6; 0.62. Dev seeds 100-101, lr 3e-4, none: 9.3
 / 8.7; 9.4 / 8.2; 3.72 / 4.57, 18.0 / 15.3; 12.8; 0.60. Dev seeds 100-101, lr 5e-4, oversampled:
-9.6 / 8.2; 8.6 / 7.6; 3.68 / 4.50, 21.2 / 14.6; 12.1; 0.60. Photographs: all mutual gaze (Grace
-Hopper 2.6-11.9 deg). Each helps skin_VI_dim_warm by 1.3-2.8 deg and loses the spread grid's worst
-group on a seed, the first its pooled seed 1 too, the others skin_VI_side per_group=full. The
+9.6 / 8.2; 8.6 / 7.6; 3.68 / 4.50, 21.2 / 14.6; 12.1; 0.60. The same with skin_VI_side=8 (the
+best, sha256 286fa43da880...): 8.8 / 7.3; 7.4 / 7.3; 3.75 / 4.94, 16.3 (glasses_thin_slim_short) /
+14.7; 11.3; 0.65. Photographs: all mutual gaze (Grace Hopper 2.6-13.3 deg, 13.3 the last). Each
+helps skin_VI_dim_warm by 1.3-3.3 deg and loses the spread grid's worst group on a seed (about 5
+cases a group), the first and the last the pooled seed 1 too (+0.32, +0.07 deg). The
 sweep's loss is not these weights': on those 48 looks they read 0.60, the weights a52df0c4f7de 0.62;
 both fail the head facing the camera with the eyes 45-55 deg in the head (16 looks, 33 deg: the
 pupils 10 px off, 3.6 deg with the true ones) and, at 40 deg of head turn, the mesh (34 px off).
