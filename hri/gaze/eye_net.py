@@ -87,7 +87,7 @@ above: 9.7 / 8.4; 8.4 / 7.7; 4.00 / 5.14, 19.6 / 15.2; 11.6; 0.58. The same, non
 best, sha256 286fa43da880...): 8.8 / 7.3; 7.4 / 7.3; 3.75 / 4.94, 16.3 (glasses_thin_slim_short) /
 14.7; 11.3; 0.65. Photographs: all mutual gaze (Grace Hopper 2.6-13.3 deg, 13.3 the last). Each
 helps skin_VI_dim_warm by 1.3-3.3 deg and loses the spread grid's worst group on a seed (about 5
-cases a group), the first and the last the pooled seed 1 too (+0.32, +0.07 deg). The
+cases a group), all but the fourth the pooled seed 1 too (+0.04 to +0.32 deg). The
 sweep's loss is not these weights': on those 48 looks they read 0.60, the weights a52df0c4f7de 0.62;
 both fail the head facing the camera with the eyes 45-55 deg in the head (16 looks, 33 deg: the
 pupils 10 px off, 3.6 deg with the true ones) and, at 40 deg of head turn, the mesh (34 px off).
