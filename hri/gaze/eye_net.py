@@ -9,8 +9,25 @@ centre and the corner on the crop's left and right; `learned_eyes(face, rgb)` is
 `hri.gaze.refine_eyes`-compatible entry point (the same `FaceLandmarks`, iris centres and corners
 replaced). Works on any RGB image; nothing here knows about the simulation.
 
-The shipped weights (WEIGHTS, 72k parameters, sha256 d9125a0b4dcc...) are the weights below
-(a52df0c4f7de) fine-tuned on the development population's hard groups (2026-12-18):
+The shipped weights (WEIGHTS, 72k parameters, sha256 4eb26ab864b1...) are the weights d9125a0b4dcc
+(next paragraph) fine-tuned again for a dark face in a dim room (twelfth session, 2026-12-18):
+`PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data make --seeds 100 --out DEV`, the same
+`--seeds 101 --out DEV`, `... make --population DARK.toml --seeds 100 --out DARK` (DARK.toml: the
+development population's skin_VI_dim_warm and skin_V_dim_hazel groups, copied), then `... eye_data
+train --data DEV DARK --seeds 100-101 --init OLD.pt --lr 5e-4 --epochs 6 --oversample
+skin_VI_side=8,skin_V_backlit_glasses=4,glasses_low_bald_heavy=4,light_side_left=4,skin_VI=2,light_backlit_window=2
+--out hri/gaze/eye_net.pt` with OLD.pt the weights d9125a0b4dcc (`git show 6024d33:hri/gaze/eye_net.pt`;
+6870 eyes, 10274 drawn per epoch, 100 s; two runs gave the same tensors). It is the last candidate
+of the last paragraph (the figures there; sha256 286fa43da880 is the same tensors saved under another
+name). Shipped by the lead over the helper's rule "no validation figure worse": it helps the dark-dim
+groups by 2.2-3.3 deg (per_group=full, 120 cases a group), skin_VI_side's 120 cases (seed 2) by 0.4
+and the sweep's 48 looks 0.60 -> 0.65, and loses only on small samples: the spread grid's worst group
+at seed 2 (13.5 -> 14.7 deg, about 5 cases a group; at seed 1 it gains, 18.8 -> 16.3) and its pooled
+median at seed 1 (3.68 -> 3.75; at seed 2 it gains, 5.29 -> 4.94). Grace Hopper reads 13.3 deg off
+the camera (mutual gaze under 15 holds, with a smaller margin than 11.0), the astronaut 5.3.
+
+The weights d9125a0b4dcc are the weights below (a52df0c4f7de) fine-tuned on the development
+population's hard groups (2026-12-18):
 `PYTHONPATH=$PWD python -m evaluation.suites.gaze.eye_data train --data /tmp/eyenet/data --seeds 100-102
 --holdout 103 --epochs 6 --init OLD.pt --lr 5e-4 --oversample skin_VI_side=4,skin_V_backlit_glasses=4,
 glasses_low_bald_heavy=4,light_side_left=4,skin_VI=2,light_backlit_window=2` with OLD.pt the earlier
@@ -69,7 +86,7 @@ the weights a52df0c4f7de 3.50 / 4.18, 15.2 / 15.8, 29.2 / 27.8, 18.5 deg 0.67, 6
 Hopper (her cat-eye rims) and the far band's worst group, and the worst groups move by as much
 between two data sets as between two candidates.
 
-Fine-tuned for a dark face in a dim room and not shipped (2026-12-18; the groups skin_VI_dim_warm
+Fine-tuned for a dark face in a dim room (2026-12-18, from d9125a0b4dcc; the groups skin_VI_dim_warm
 and skin_V_dim_hazel, new in the development population: `eye_data make --population` a file of
 just the two, seed 100, and of the whole population, seeds 100-101, then `eye_data train --data
 DEV DARK --init` these weights, 6 epochs; scored offline on stored faces as above). The two groups'
