@@ -29,6 +29,7 @@ most `TRIM_THRESHOLD_BYTES` free at the top) instead of going back to the system
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import sys
 
@@ -36,16 +37,12 @@ _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters (mal
 MMAP_THRESHOLD_BYTES = 32 * 1024 * 1024  # glibc's largest on 64-bit (HEAP_MAX_SIZE / 2): bigger blocks are mapped
 TRIM_THRESHOLD_BYTES = 256 * 1024 * 1024  # free heap top kept before any is given back (not tuned: above a frame's churn)
 
-_state: dict[str, bool] = {}
-
-
+@functools.cache
 def keep_heap() -> bool:
     """Once per process, glibc's mmap threshold to `MMAP_THRESHOLD_BYTES` and its trim threshold
     to `TRIM_THRESHOLD_BYTES` (module docstring). Returns whether they are set: False with
     ``HRI_KEEP_HEAP=off``, off Linux or with another C library (nothing is changed then)."""
-    if "set" not in _state:
-        _state["set"] = os.environ.get("HRI_KEEP_HEAP", "").lower() != "off" and _mallopt()
-    return _state["set"]
+    return os.environ.get("HRI_KEEP_HEAP", "").lower() != "off" and _mallopt()
 
 
 def _mallopt() -> bool:
