@@ -1,9 +1,9 @@
-"""Face behaviour over frames for the mannequins of `sim.human`: head turns, gaze, speech-like jaw.
+"""Face behaviour over frames for the mannequins (`sim.human.Person`): head turns, gaze, speech-like jaw.
 
 `FaceMotion(world, people).play(scripts, n_frames, seed)` drives each person's head, eyes and
 jaw frame by frame from a `FaceScript`, renders, and yields the frame with per-person
 `FaceTruth` (facing the camera, speaking, gaze ray and target). The mannequin's own mouth
-(`sim.human`) reads as open to MediaPipe from about 0.35 of the jaw's range; speech-like jaw tracks
+(`sim.builders.person`) reads as open to MediaPipe from about 0.35 of the jaw's range; speech-like jaw tracks
 peak at 0.45-0.8, so the rising and falling edges of each syllable read as closed, like real lips.
 """
 

@@ -1,4 +1,4 @@
-"""Spectacle frames for the mannequin (`sim.human.add_person` calls `add_glasses` when the
+"""Spectacle frames for the mannequin (`sim.builders.person.add_person` calls `add_glasses` when the
 appearance has `glasses`): rims, a bridge and temples, no lenses."""
 
 from __future__ import annotations

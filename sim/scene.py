@@ -182,8 +182,8 @@ class PlanarObjectConfig:
 
 @dataclass
 class PersonConfig:
-    """One mannequin (`sim.human`): its name (prefix of every element), placement relative to the
-    head camera, and its `appearance`.
+    """One mannequin (built by `sim.builders.person`): its name (prefix of every element),
+    placement relative to the head camera, and its `appearance`.
 
     distance_m: horizontal distance from the camera to the person's feet.
     bearing_deg: direction of the person from the camera's horizontal optical axis, + = image right.
@@ -222,7 +222,7 @@ class PersonConfig:
 class Scene:
     """Everything the world is built from. Build in code or with `load_scene`.
 
-    people: mannequins the world adds (`sim.human`; control them with `Person(world, name)`).
+    people: mannequins the world adds (`sim.builders.person`; control them with `sim.human.Person`).
     lighting: None keeps ``lights`` (and the dim headlight); a `Lighting` replaces them all.
     """
 

@@ -15,11 +15,12 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 
 from sim.appearance import Lighting  # noqa: E402
 from sim.builders import planar_object, robot, room  # noqa: E402
+from sim.builders.person import add_person  # noqa: E402
 from sim.camera import (AUTO_EXPOSURE, AutoExposure, T_world_cvcam, intrinsics, pose_matrix, project,  # noqa: E402
                         settle_gain, transform)
 from sim.errors import SceneError  # noqa: E402
 from sim.frame import Frame, ObjectTruth  # noqa: E402
-from sim.human import Person, add_person  # noqa: E402
+from sim.human import Person  # noqa: E402
 from sim.renderer import Renderer  # noqa: E402
 from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
 from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile  # noqa: E402
@@ -205,8 +206,6 @@ class World:
         if self.exposure is None:
             self._scale_radiance(1.0)
             return 1.0
-        from sim.human import Person
-
         posed = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
         aim = self.model.cam_quat[self._cam_id].copy()
         self.data.qpos[:], self.data.mocap_pos[:], self.data.mocap_quat[:] = self._initial

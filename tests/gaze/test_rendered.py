@@ -15,7 +15,7 @@ from evaluation.suites import fusion  # noqa: E402
 from hri.gaze import refine_iris  # noqa: E402
 from hri.landmarks.face import LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER, FaceMeshLandmarker  # noqa: E402
 from sim.camera import project  # noqa: E402
-from sim.human import PUPIL_X  # noqa: E402
+from sim.builders.person import PUPIL_X  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -28,7 +28,9 @@ class Files:
 
 def _render(out: Path, layout: str, target: str, n: int, seed: int) -> Files:
     from evaluation.suites.fusion import E2E_OBJECTS, E2E_PERSON_M, E2E_SCALE, e2e_scene, object_textures
-    from sim.human import Person, PersonConfig, person_builder
+    from sim.builders.person import person_builder
+    from sim.human import Person
+    from sim.scene import PersonConfig
     from sim.world import World
 
     out.mkdir()

@@ -8,7 +8,8 @@ from hri.landmarks import BodyKeypoints
 from hri.pointing import PointingClassifier
 from sim.errors import SceneError
 from sim.camera import project
-from sim.human import ARM_PRESETS, PersonConfig
+from sim.human import ARM_PRESETS
+from sim.scene import PersonConfig
 
 
 @pytest.fixture(scope="module")
@@ -120,7 +121,8 @@ def test_two_people_have_their_own_prefixed_elements():
     import mujoco
 
     from evaluation.suites.pointing import pointing_scene
-    from sim.human import Person, add_person, person_builder
+    from sim.builders.person import add_person, person_builder
+    from sim.human import Person
     from sim.world import World
 
     def twice(spec):
@@ -160,7 +162,7 @@ def _first_geom_hit(world, point):
 
 @pytest.mark.parametrize("eye_yaw,eye_pitch", [(0, 0), (25, 0), (-25, 0), (0, 20), (0, -15), (15, 15)])
 def test_lids_cover_the_top_of_the_iris_and_the_pupil_shows(scene, eye_yaw, eye_pitch):
-    from sim.human import PUPIL_X
+    from sim.builders.person import PUPIL_X
 
     world, person, frame = scene
     person.place(0.9)

@@ -68,7 +68,9 @@ def test_without_mediapipe_import_works_and_the_adapter_says_what_to_install():
 
 def test_two_people_one_crop_each(landmarker):
     from evaluation.suites.pointing import deep_room, pointing_scene
-    from sim.human import Person, PersonConfig, person_builder
+    from sim.builders.person import person_builder
+    from sim.human import Person
+    from sim.scene import PersonConfig
     from sim.world import World
 
     world = World(pointing_scene(False), extra_builders=[

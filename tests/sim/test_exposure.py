@@ -11,8 +11,7 @@ from scenes import bundled_scene
 from sim.appearance import Lighting
 from sim.camera import AUTO_EXPOSURE, MID_GREY_LEVEL, metered_level
 from sim.errors import SceneError
-from sim.human import PersonConfig
-from sim.scene import CameraConfig, RobotConfig, Scene, TableConfig, load_scene
+from sim.scene import CameraConfig, PersonConfig, RobotConfig, Scene, TableConfig, load_scene
 from sim.world import World
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 
 from sim.face_mask import FaceMaskShape, _cranium_x, face_mask, fissure_margins, surface_x
-from sim.human import EYE_RADIUS, EYE_X, EYE_Y, EYE_Z
+from sim.builders.person import EYE_RADIUS, EYE_X, EYE_Y, EYE_Z
 
 SHAPE = FaceMaskShape(cranium_centre=(0.0, 0.0, 0.12), cranium_axes=(0.095, 0.08, 0.105),
                       eye=(EYE_X, EYE_Y, EYE_Z), eye_radius=EYE_RADIUS)

@@ -10,7 +10,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from hri.uoi import FacingClassifier, SpeakingDetector, UserOfInterest, lip_distance  # noqa: E402
 from hri.uoi.facing import DEFAULT_MODEL  # noqa: E402
-from sim.human import PUPIL_X  # noqa: E402
+from sim.builders.person import PUPIL_X  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -139,7 +139,9 @@ def e2e_world(layout: str, ctx: Context, case: dict):
     (`population_world`)."""
 
     def build(appearance):
-        from sim.human import Person, PersonConfig, person_builder
+        from sim.builders.person import person_builder
+        from sim.human import Person
+        from sim.scene import PersonConfig
         from sim.world import World
 
         config = PersonConfig(PERSON, distance_m=E2E_PERSON_M[layout], appearance=appearance)

@@ -57,8 +57,9 @@ def find_faces(rgb, ctx: Context) -> list:
 def _build_world(appearance: dict):
     """(World, Person "user", FaceMotion): the C920 scene with the four objects and one person of `appearance`."""
     from sim.appearance import PersonAppearance
+    from sim.builders.person import person_builder
     from sim.face_motion import FaceMotion
-    from sim.human import Person, person_builder
+    from sim.human import Person
     from sim.scene import BackdropConfig, CameraConfig, PersonConfig, PlanarObjectConfig, Scene, TableConfig, WorldPose
     from sim.world import World
 
@@ -144,12 +145,12 @@ def look_script(case: dict, head: np.ndarray, cam: np.ndarray, target: np.ndarra
 def _true_eyes(person, frame, height_m: float) -> np.ndarray:
     """(6, 2) true pixels of the (person's left, right) pupil centres, then the left eye's outer and
     inner, the right eye's inner and outer corners (the rows of `hri.gaze.corners.EYES`)."""
-    from sim.human import _REF_HEIGHT, PUPIL_X
+    from sim.builders.person import PUPIL_X, REF_HEIGHT_M
 
     t = person.truth(frame)
     pts = []
     for side in ("left", "right"):
-        p = t.points_cam[f"{side}_eye"] + PUPIL_X * (height_m / _REF_HEIGHT) * t.eye_dirs_cam[side]
+        p = t.points_cam[f"{side}_eye"] + PUPIL_X * (height_m / REF_HEIGHT_M) * t.eye_dirs_cam[side]
         pts.append((frame.K @ p / p[2])[:2])
     pts += [t.points_px[n] for n in ("left_eye_outer", "left_eye_inner", "right_eye_inner", "right_eye_outer")]
     return np.array(pts)

@@ -99,7 +99,9 @@ def build_world(with_objects: bool, person_name: str = "user", appearance=None):
     """(World, Person) for the suite; the person (`appearance`, default the default mannequin)
     stands 2.44 m away (moved per case)."""
     from sim.appearance import PersonAppearance
-    from sim.human import Person, PersonConfig, person_builder
+    from sim.builders.person import person_builder
+    from sim.human import Person
+    from sim.scene import PersonConfig
     from sim.world import World
 
     distance = OOI_PERSON_M if with_objects else 2.44

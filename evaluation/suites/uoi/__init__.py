@@ -1,6 +1,7 @@
 """Suite `uoi`: users of interest (Section 4.3): Table 4, Figure 21, the Figure 23 scenarios.
 
-Faces are rendered mannequins (`sim.human` + `sim.face_motion`) read by real MediaPipe face mesh.
+Faces are rendered mannequins (`sim.builders.person`, posed by `sim.human` + `sim.face_motion`)
+read by real MediaPipe face mesh.
 The facing and speaking landmark datasets are rendered once by `hri uoi-data` (see `build`) over
 the development population (`populations/development.toml`: each sequence a group's looks and
 light) and stored under `hri/uoi/data/`; the shipped facing model and the speaking thresholds are

@@ -58,8 +58,10 @@ def stage(height_m: float, appearance=None) -> Stage:
     from dataclasses import replace
 
     from sim.appearance import PersonAppearance
+    from sim.builders.person import person_builder
     from sim.face_motion import FaceMotion
-    from sim.human import Person, PersonConfig, person_builder
+    from sim.human import Person
+    from sim.scene import PersonConfig
     from sim.world import World
 
     look, default = appearance or PersonAppearance(), PersonAppearance()
