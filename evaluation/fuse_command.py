@@ -98,7 +98,7 @@ def _run_scenarios(path: Path, scenario_id: str | None, given_slots: bool) -> li
 
 def _detect_scene_objects(scene_path: Path, seed: int) -> list:
     from evaluation.suites.fusion import detect_objects
-    from sim.scene import load_scene
+    from sim.scene_file import load_scene
 
     return detect_objects(load_scene(scene_path), seed)
 

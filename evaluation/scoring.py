@@ -37,7 +37,7 @@ def load(path: Path):
 
 @lru_cache(maxsize=64)
 def _load(path: str, version: tuple | None):
-    from sim.scene import load_scene
+    from sim.scene_file import load_scene
 
     return load_scene(Path(path))
 

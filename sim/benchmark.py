@@ -41,7 +41,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import cv2
 import numpy as np
 from scenes import bundled_scene
-from sim.scene import load_scene
+from sim.scene_file import load_scene
 from sim.sensor import PROFILES, apply_depth_noise, apply_rgb_noise
 from sim.world import World
 

@@ -18,7 +18,7 @@ def render_command(
     (BOP layout: scene_camera.json, scene_gt.json, scene_gt_info.json, rgb/, depth/, mask/, mask_visib/)."""
     from sim.bop import write_bop
     from sim.errors import SceneError
-    from sim.scene import load_scene
+    from sim.scene_file import load_scene
     from sim.world import World
 
     loaded = load_scene(scene)

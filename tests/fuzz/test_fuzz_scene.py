@@ -12,7 +12,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from sim.errors import SceneError
-from sim.scene import Scene, load_scene
+from sim.scene import Scene
+from sim.scene_file import load_scene
 from tests.fuzz.conftest import fuzz
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"

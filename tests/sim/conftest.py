@@ -12,7 +12,8 @@ import pytest  # noqa: E402
 
 from scenes import SCENES_DIR, bundled_scene  # noqa: E402
 from sim.scene import (CameraConfig, CameraRelativePose, PlanarObjectConfig, RobotConfig, Scene,  # noqa: E402
-                       TableConfig, load_scene)
+                       TableConfig)
+from sim.scene_file import load_scene  # noqa: E402
 from sim.world import World  # noqa: E402
 
 TEXTURES = SCENES_DIR / "textures"

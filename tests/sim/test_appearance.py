@@ -10,7 +10,8 @@ import pytest
 from sim.appearance import (LIGHTING_PRESETS, Glasses, Lighting, PersonAppearance, colour_temperature_rgb)
 from sim.errors import SceneError
 from sim.human import Person
-from sim.scene import BackdropConfig, CameraConfig, PersonConfig, Scene, TableConfig, load_scene
+from sim.scene import BackdropConfig, CameraConfig, PersonConfig, Scene, TableConfig
+from sim.scene_file import load_scene
 from sim.world import World
 
 

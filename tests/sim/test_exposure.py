@@ -11,7 +11,8 @@ from scenes import bundled_scene
 from sim.appearance import Lighting
 from sim.camera import AUTO_EXPOSURE, MID_GREY_LEVEL, metered_level
 from sim.errors import SceneError
-from sim.scene import CameraConfig, PersonConfig, RobotConfig, Scene, TableConfig, load_scene
+from sim.scene import CameraConfig, PersonConfig, RobotConfig, Scene, TableConfig
+from sim.scene_file import load_scene
 from sim.world import World
 
 

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from scenes import bundled_scene
-from sim.scene import load_scene
+from sim.scene_file import load_scene
 from sim.world import World
 from tests.sim.conftest import plane_scene
 

@@ -11,7 +11,8 @@ import pytest
 
 from scenes import BUNDLED, SCENES_DIR, bundled_scene
 from sim.errors import SceneError
-from sim.scene import CameraRelativePose, TablePose, load_scene
+from sim.scene import CameraRelativePose, TablePose
+from sim.scene_file import load_scene
 from sim.world import World
 
 GOOD_OBJECT = """

@@ -11,7 +11,7 @@ import pytest
 
 from scenes import bundled_scene
 from sim.errors import SceneError
-from sim.scene import load_scene
+from sim.scene_file import load_scene
 from sim.world import World
 
 

@@ -18,7 +18,8 @@ from evaluation.bop.score import evaluate
 from hri.errors import InputError
 from scenes import bundled_scene
 from sim.bop import write_bop
-from sim.scene import TableConfig, load_scene
+from sim.scene import TableConfig
+from sim.scene_file import load_scene
 from sim.world import World
 
 

@@ -11,7 +11,8 @@ from evaluation.factors import FACTORS, Conditions, camera, factor, lighting, wi
 from evaluation.suites.sweep.run import render
 from hri.errors import InputError
 from scenes import bundled_scene
-from sim.scene import TableConfig, load_scene
+from sim.scene import TableConfig
+from sim.scene_file import load_scene
 from sim.world import World
 
 NAME = "astronaut"
