@@ -54,14 +54,14 @@ def checkpoint_test_sets() -> dict:
     generation; kept in the on-disk cache `hri.verbal.cache`, keyed on the config and the bytes of
     the generator's code and vocabulary)."""
     from hri.verbal import cache
-    from hri.verbal.dataset import CommandSample
+    from hri.verbal.dataset import GENERATOR_FILES, CommandSample
     from hri.verbal.vocabulary import DEFAULT_VOCABULARY
 
     cfg = json.loads(CHECKPOINT_META.read_text())["train_config"]
     params = {k: cfg[k] for k in ("n_samples", "test_fraction", "seed")}
     code = DATA_DIR.parent  # hri/verbal
     inputs = {**params, **cache.python_identity(), "code": cache.file_digest(
-        code / "dataset.py", code / "vocabulary.py", code / "train.py", DEFAULT_VOCABULARY)}
+        *GENERATOR_FILES, code / "vocabulary.py", code / "train.py", DEFAULT_VOCABULARY)}
     sets = cache.cached("verbal-test-sets", inputs, lambda: _generate_test_sets(params))
     return {name: [CommandSample(text, labels, family) for text, labels, family in samples]
             for name, samples in sets.items()}
@@ -81,7 +81,7 @@ def _splits(ctx: Context) -> dict:
 
 def _checkpoint_note() -> str:
     """One sentence on how the shipped checkpoint was trained and selected."""
-    from hri.verbal.dataset import VALIDATION_FAMILIES
+    from hri.verbal.families import VALIDATION_FAMILIES
 
     cfg = json.loads(CHECKPOINT_META.read_text())["train_config"]
     k = cfg.get("ensemble", 1)

@@ -25,7 +25,8 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.interfaces import SPEECH_RECOGNIZERS
-from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, CommandGenerator, tokenize
+from hri.verbal.dataset import GENERATOR_FILES, CommandGenerator, tokenize
+from hri.verbal.families import FAMILIES, HELDOUT_FAMILIES
 from hri.verbal.pitch import median_pitch_hz
 from hri.verbal.warps import HIGH_PITCH_WARPS, consensus, naming, object_nouns, object_words
 
@@ -178,7 +179,7 @@ def language_model(sentences: Iterable[list[str]] | None = None) -> dict:
     here = Path(__file__).resolve().parent
     if sentences is None:
         source = {"default": [30000, 1], **cache.python_identity(),
-                  "code": cache.file_digest(here / "dataset.py", here / "vocabulary.py", DEFAULT_VOCABULARY)}
+                  "code": cache.file_digest(*GENERATOR_FILES, here / "vocabulary.py", DEFAULT_VOCABULARY)}
     else:
         sentences = [list(s) for s in sentences]
         source = {"sha256": hashlib.sha256(json.dumps(sentences).encode()).hexdigest()}
@@ -240,7 +241,7 @@ class SpeechRecognizer:
             "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
             "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
             "pad_s": pad_s, "dither": dither, "seed": seed, "object_words": sorted(self.object_words),
-            "code": cache.file_digest(__file__, here / "dataset.py", here / "pitch.py", here / "warps.py")})
+            "code": cache.file_digest(__file__, *GENERATOR_FILES, here / "pitch.py", here / "warps.py")})
         self._tmp = None
         self._decoders = {}
 

@@ -13,8 +13,8 @@ import torch
 from torch import nn
 
 from hri.errors import InputError
-from hri.verbal.dataset import (PAPER_DATASET_SIZE, VALIDATION_FAMILIES, CommandGenerator, CommandSample, Splits,
-                                split, tokenize)
+from hri.verbal.dataset import PAPER_DATASET_SIZE, CommandGenerator, CommandSample, Splits, split, tokenize
+from hri.verbal.families import VALIDATION_FAMILIES
 from hri.verbal.model import CELLS, POOLINGS, CommandEnsemble, CommandNet, TokenEncoder, count_parameters, predict_indices
 from hri.verbal.vocabulary import SLOTS, Vocabulary
 

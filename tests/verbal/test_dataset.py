@@ -3,7 +3,8 @@
 import pytest
 
 from hri.errors import InputError
-from hri.verbal.dataset import FAMILIES, HELDOUT_FAMILIES, VALIDATION_FAMILIES, CommandGenerator, split, tokenize
+from hri.verbal.dataset import CommandGenerator, split, tokenize
+from hri.verbal.families import FAMILIES, HELDOUT_FAMILIES, VALIDATION_FAMILIES
 from hri.verbal.rules import RuleParser
 from hri.verbal.vocabulary import NONE, SLOTS, Vocabulary
 

@@ -7,7 +7,7 @@ import pytest
 from evaluation.speech_synth import espeak_available
 from evaluation.suite import SuiteOptions
 from evaluation.suites.verbal import SUITE
-from hri.verbal.dataset import HELDOUT_FAMILIES
+from hri.verbal.families import HELDOUT_FAMILIES
 
 
 def test_quick_text_cases_report_every_held_out_family():
