@@ -14,19 +14,16 @@ eyes (`set_eyes`, `look_at`) and jaw (`set_jaw`), recolours it (`set_appearance`
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+import mujoco
+import numpy as np
+from scipy.spatial.transform import Rotation
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from scipy.spatial.transform import Rotation  # noqa: E402
-
-from sim.appearance import SHAPE_FIELDS, PersonAppearance  # noqa: E402
-from sim.builders.person import JAW_MAX_RAD, UPPER_ARM  # noqa: E402
-from sim.camera import project  # noqa: E402
-from sim.errors import SceneError  # noqa: E402
+from sim.appearance import SHAPE_FIELDS, PersonAppearance
+from sim.builders.person import JAW_MAX_RAD, UPPER_ARM
+from sim.camera import project
+from sim.errors import SceneError
 
 __all__ = ["ARM_PRESETS", "Person", "PersonTruth"]
 
