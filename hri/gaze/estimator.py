@@ -55,11 +55,14 @@ class GazeEstimator:
     head's axis is left out while the other is not (`hri.gaze.plausible_eyes`). gaze_distance: d of Eq. 15
     (model units are metres; any value > 1 works, it only lengthens the line).
     n_frames, alpha, base: the Eq. 17 weighted vote of `estimate_sequence`.
+    poses: a dict shared by estimators that read the same faces (e.g. every variant of one look):
+    head poses memoised by (K, model points, landmark pixels). `solve_head_pose` is deterministic,
+    so sharing gives every estimator the pose it would solve itself, bit for bit.
     """
 
     def __init__(self, K: np.ndarray, method: str = "paper", face_model: FaceModel = GENERIC_FACE,
                  gaze_distance: float = 10.0, n_frames: int = 5, alpha: float = 0.1, base: float = 2.0,
-                 eye_calibration: EyeCalibration | None = None):
+                 eye_calibration: EyeCalibration | None = None, poses: dict | None = None):
         K = np.asarray(K, dtype=np.float64)
         if K.shape != (3, 3):
             raise InputError(f"camera matrix K must be 3x3, got shape {K.shape}")
@@ -75,6 +78,16 @@ class GazeEstimator:
         self.alpha = alpha
         self.base = base
         self.eye_calibration = eye_calibration
+        self.poses = poses
+
+    def _head_pose(self, points: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """`solve_head_pose` of model `points` at pixels `f`, through the shared `poses` if any (a copy)."""
+        if self.poses is None:
+            return solve_head_pose(points, f, self.K)
+        key = (self.K.tobytes(), points.shape, np.asarray(points, np.float64).tobytes(), np.asarray(f, np.float64).tobytes())
+        if key not in self.poses:
+            self.poses[key] = solve_head_pose(points, f, self.K)
+        return self.poses[key].copy()
 
     def _pupils_in_model(self, P: np.ndarray, f: np.ndarray, T: np.ndarray) -> np.ndarray:
         m = self.face_model
@@ -104,7 +117,7 @@ class GazeEstimator:
             raise InputError(f"gaze: face landmarks must be finite (N, 2+) pixels, got shape {pts.shape}"
                              + ("" if pts.ndim != 2 else f" with {int((~np.isfinite(pts[:, :2])).any(axis=1).sum())} non-finite"))
         f = face.points_px[list(m.landmarks), :2]
-        T = solve_head_pose(m.points, f, self.K)
+        T = self._head_pose(m.points, f)
         P = face.points_px[list(m.iris), :2]
         if self.method == "corners":
             g, origin_cam, direction_cam = self._gaze_corners(face, T, P)

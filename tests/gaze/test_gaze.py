@@ -78,3 +78,24 @@ def test_calibrated_model_reads_its_own_frame_as_looking_at_the_camera_and_follo
     res = est.estimate(landmarks(T, face_model_points(eye_yaw_deg=-15)))
     truth = T[:3, :3] @ gaze_direction_model(-15, 0)
     assert _angle_deg(res.direction_cam, truth) < 4.0
+
+
+def test_shared_head_poses_give_every_estimator_its_own_result_and_solve_each_pose_once():
+    from hri.gaze import calibrate_face_model
+
+    T = head_pose(15, -5, distance_m=0.7)
+    faces = [landmarks(T, face_model_points(eye_yaw_deg=y)) for y in (-10, 0, 10)]
+    other = landmarks(head_pose(-20, distance_m=0.8), face_model_points())
+    models = {"generic": {}, "calibrated": {"face_model": calibrate_face_model(faces[1], K)}}
+    poses = {}
+    for method in ("paper", "sphere"):
+        for model in models.values():
+            own = GazeEstimator(K, method=method, **model).estimate_sequence(faces + [other])
+            shared = GazeEstimator(K, method=method, poses=poses, **model).estimate_sequence(faces + [other])
+            for field in ("T_cam_face", "direction_cam", "direction_px", "origin_cam", "gaze_points_px"):
+                np.testing.assert_array_equal(getattr(shared, field), getattr(own, field))
+    # the three looks share one head: one pose per face model for them, one for the other head
+    assert len(poses) == 2 * 2
+    shared.T_cam_face[:] = 0.0  # a caller's change to its result does not reach the shared pose
+    again = GazeEstimator(K, method="sphere", poses=poses, **models["calibrated"]).estimate(other)
+    np.testing.assert_array_equal(again.T_cam_face, own.T_cam_face)
