@@ -92,6 +92,25 @@ def build_spec(scene: Scene, sensor: SensorProfile) -> mujoco.MjSpec:
     return spec
 
 
+_NO_PERTURBATION = mujoco.MjvPerturb()
+
+
+def _draw_tiers() -> tuple[mujoco.MjvOption, list[mujoco.MjvOption]]:
+    """The colour pass's visual options (`World._colour_scene`): MuJoCo's default less the groups of
+    `sim.builders.room.DRAW_LAST`, then per such group one that adds that group's geoms alone."""
+    first = mujoco.MjvOption()
+    later = []
+    for group in room.DRAW_LAST:
+        first.geomgroup[group] = 0
+        option = mujoco.MjvOption()
+        for groups in (option.geomgroup, option.sitegroup, option.jointgroup, option.tendongroup,
+                       option.actuatorgroup, option.flexgroup, option.skingroup):
+            groups[:] = 0
+        option.geomgroup[group] = 1
+        later.append(option)
+    return first, later
+
+
 class World:
     """A compiled scene: pose objects and joints, render frames.
 
@@ -164,6 +183,7 @@ class World:
             self.model.vis.quality.offsamples = scene.camera.antialias_samples
             self._rgb_renderer = Renderer(self.model, self.sensor.height_px, self.sensor.width_px)
             self.model.vis.quality.offsamples = 0
+        self._draw_tiers = _draw_tiers()
         # the metering state: data as built (scene people placed), extra-builder people placed below
         self._initial = (self.data.qpos.copy(), self.data.mocap_pos.copy(), self.data.mocap_quat.copy())
         self._cam_quat = self.model.cam_quat[self._cam_id].copy()  # the camera's aim as built (metering)
@@ -231,7 +251,7 @@ class World:
     def _render_rgb(self) -> np.ndarray:
         self._forward()
         colour = self._rgb_renderer or self._renderer
-        colour.update_scene(self.data, camera=self._cam_id)
+        self._colour_scene(colour)
         colour.disable_depth_rendering()
         colour.disable_segmentation_rendering()
         return colour.render()
@@ -339,10 +359,10 @@ class World:
         self._forward()
         r = self._renderer
         colour = self._rgb_renderer or r
-        if depth_and_masks or colour is r:
+        if depth_and_masks:
             r.update_scene(self.data, camera=self._cam_id)
-        if colour is not r:
-            colour.update_scene(self.data, camera=self._cam_id)
+        if colour is not r or not depth_and_masks:
+            self._colour_scene(colour)
         T_world_cam = T_world_cvcam(self.data.cam_xpos[self._cam_id], self.data.cam_xmat[self._cam_id])
         T_cam_world = np.linalg.inv(T_world_cam)
         if not depth_and_masks:
@@ -355,6 +375,8 @@ class World:
         # here) rasterises it in its own threads while this one converts the segmentation buffers,
         # adds the depth noise, draws the RGB noise and builds the masks (issue 19).
         segmentation = self._segmentation_pass()
+        if colour is r:
+            self._colour_scene(colour)  # the segmentation pass drew the scene in model order
         self._start_colour_pass(colour)
         geom, depth = self._ids_and_depth(*segmentation)
         depth[geom == 0] = np.nan
@@ -379,6 +401,15 @@ class World:
         """The frame's RGB noise (`sim.sensor.rgb_noise`): the sensor's sigma x sqrt(exposure gain)."""
         sigma = self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain)
         return sensor_rgb_noise((colour.height, colour.width, 3), sigma, rng)
+
+    def _colour_scene(self, colour: mujoco.Renderer) -> None:
+        """Update ``colour``'s scene for a colour pass: every geom of group 0 (and the other
+        elements MuJoCo's default visual option shows), then those of each group of
+        `sim.builders.room.DRAW_LAST` in turn (`_draw_tiers`)."""
+        first, later = self._draw_tiers
+        colour.update_scene(self.data, camera=self._cam_id, scene_option=first)
+        for option in later:
+            mujoco.mjv_addGeoms(self.model, self.data, option, _NO_PERTURBATION, mujoco.mjtCatBit.mjCAT_ALL.value, colour.scene)
 
     def _start_colour_pass(self, colour: mujoco.Renderer) -> None:
         """Submit the colour pass of ``colour`` (the exact or the anti-aliasing renderer, its scene
@@ -412,9 +443,11 @@ class World:
         current scene, from ONE segmentation pass (`_segmentation_pass`, `_ids_and_depth`)."""
         return self._ids_and_depth(*self._segmentation_pass())
 
-    def _segmentation_pass(self) -> tuple[np.ndarray, np.ndarray]:
-        """Render the segmentation pass of the current scene: its id colours (H, W, 3) uint8 and
-        its reversed-Z depth buffer (H, W) float32, bottom row first, for `_ids_and_depth`.
+    def _segmentation_pass(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Render the segmentation pass of the current scene: its id colours (H, W, 3) uint8, its
+        reversed-Z depth buffer (H, W) float32, bottom row first, and the (65536,) int32 look-up
+        from id colour to geom id + 1 of the scene's geoms (taken now: the colour pass may then
+        update the scene), for `_ids_and_depth`.
 
         mujoco.Renderer's depth mode and segmentation mode render the identical pass (segment and
         id-colour flags on) and read one buffer each; here the pass is rendered once through the
@@ -432,15 +465,19 @@ class World:
             mujoco.mjr_readPixels(colours, buffer, r._rect, r._mjr_context)
         finally:
             np.copyto(r.scene.flags, flags)
-        return colours, buffer
+        # id colour = segid + 1 in (r, g, b) bytes, 0 = background
+        lut = np.zeros(65536, np.int32)
+        for g in r.scene.geoms[: r.scene.ngeom]:
+            if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                lut[g.segid + 1] = g.objid + 1
+        return colours, buffer, lut
 
-    def _ids_and_depth(self, colours: np.ndarray, buffer: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _ids_and_depth(self, colours: np.ndarray, buffer: np.ndarray, lut: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """`_segmentation_and_depth` from the buffers of `_segmentation_pass`, with mujoco.Renderer's
         own conversions: reversed-Z depth to metres along the optical axis (in float32, within 1e-6
-        relative of its float64) and the id colours to geom ids (of the scene's current geoms)."""
+        relative of its float64) and the id colours to geom ids (through the pass's `lut`)."""
         import cv2
 
-        r = self._renderer
         h, w = buffer.shape
         extent = self.model.stat.extent
         far, near = np.float32(self.model.vis.map.zfar * extent), np.float32(self.model.vis.map.znear * extent)
@@ -449,13 +486,8 @@ class World:
         depth = cv2.flip(buffer, 0)  # EGL images are bottom-up
         depth += c
         np.divide(d, depth, out=depth)
-        # id colour = segid + 1 in (r, g, b) bytes, 0 = background; fewer than 65535 geoms, so b == 0:
-        # segid is the little-endian uint16 of each pixel's (r, g) bytes
+        # fewer than 65535 geoms, so b == 0: segid is the little-endian uint16 of each pixel's (r, g) bytes
         segid = np.ndarray((h, w), np.dtype("<u2"), colours, strides=(3 * w, 3))[::-1]
-        lut = np.zeros(65536, np.int32)
-        for g in r.scene.geoms[: r.scene.ngeom]:
-            if g.segid >= 0 and g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
-                lut[g.segid + 1] = g.objid + 1
         return np.take(lut, segid, mode="wrap"), depth  # every uint16 is in range: "wrap" is "clip" without its bounds pass
 
     def _truth(self, obj: PlanarObjectConfig, T_cam_world: np.ndarray, visible_px: int | None) -> ObjectTruth:

@@ -14,8 +14,22 @@ BACK_WALL_X_M = 3.8  # inside the Kinect's 4 m range, so the background has dept
 REAR_WALL_X_M = -2.0  # behind the robot
 
 
-def _static(geom: mujoco.MjsGeom) -> mujoco.MjsGeom:
+# Geom groups of the static scenery, which `sim.world.World` draws after everything else in its
+# colour pass, furniture (table, backdrop) then the shell (floor, walls): MuJoCo draws opaque geoms
+# in scene order and the software rasteriser shades every fragment that passes the depth test so
+# far, so a floor or wall drawn before the people and objects in front of it was shaded and then
+# painted over. Drawn last, its hidden fragments fail the depth test unshaded. The pixels are the
+# same (the depth test picks the nearest surface in any order; tests/sim/test_draw_order.py); the
+# gaze suite's 1920x1080 frame 64 -> 51 ms CPU (`hri eval --suite gaze`, development seed 1, its
+# 1152 frames, one rasteriser thread; every row the same). MuJoCo's default visual option shows
+# groups 0-2, so the segmentation pass and any viewer see the scene as before.
+FURNITURE_GROUP, SHELL_GROUP = 1, 2
+DRAW_LAST = (FURNITURE_GROUP, SHELL_GROUP)  # in this order, after group 0
+
+
+def _static(geom: mujoco.MjsGeom, group: int = SHELL_GROUP) -> mujoco.MjsGeom:
     geom.contype = geom.conaffinity = 0
+    geom.group = group
     return geom
 
 
@@ -89,14 +103,14 @@ def add_table(spec: mujoco.MjSpec, table: TableConfig) -> None:
     body = spec.worldbody.add_body(name="table")
     top = 0.015
     _static(body.add_geom(name="table/top", type=mujoco.mjtGeom.mjGEOM_BOX, size=[table.depth_m / 2, table.width_m / 2, top],
-                          pos=[table.distance_m, 0, table.height_m - top], rgba=list(table.rgba)))
+                          pos=[table.distance_m, 0, table.height_m - top], rgba=list(table.rgba)), FURNITURE_GROUP)
     leg_h = (table.height_m - 2 * top) / 2
     for sx in (-1, 1):
         for sy in (-1, 1):
             _static(body.add_geom(
                 name=f"table/leg_{'f' if sx < 0 else 'b'}{'r' if sy < 0 else 'l'}", type=mujoco.mjtGeom.mjGEOM_BOX,
                 size=[0.025, 0.025, leg_h], rgba=[0.3, 0.25, 0.2, 1],
-                pos=[table.distance_m + sx * (table.depth_m / 2 - 0.05), sy * (table.width_m / 2 - 0.05), leg_h]))
+                pos=[table.distance_m + sx * (table.depth_m / 2 - 0.05), sy * (table.width_m / 2 - 0.05), leg_h]), FURNITURE_GROUP)
 
 
 def add_backdrop(spec: mujoco.MjSpec, backdrop: BackdropConfig) -> None:
@@ -110,6 +124,6 @@ def add_backdrop(spec: mujoco.MjSpec, backdrop: BackdropConfig) -> None:
     spec.add_material(name="backdrop/board")  # MuJoCo's defaults; glows with Lighting.background
     _static(body.add_geom(name="backdrop/board", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[0, 0, -0.011],
                           size=[backdrop.width_m / 2, backdrop.height_m / 2, 0.01], rgba=list(backdrop.rgba),
-                          material="backdrop/board"))
+                          material="backdrop/board"), FURNITURE_GROUP)
     if backdrop.texture is not None:
-        add_textured_quad(spec, body, "backdrop/photos", backdrop.texture, backdrop.width_m, backdrop.height_m)
+        add_textured_quad(spec, body, "backdrop/photos", backdrop.texture, backdrop.width_m, backdrop.height_m).group = FURNITURE_GROUP
