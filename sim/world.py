@@ -397,6 +397,12 @@ class World:
         return Frame(rgb=rgb, depth=depth, masks=masks, K=self.K.copy(), T_world_cam=T_world_cam, objects=truths,
                      profile=self.sensor.name, seed=seed, face_masks=face_masks)
 
+    def object_truths(self) -> dict[str, ObjectTruth]:
+        """Every object's `ObjectTruth` in the current state, as a frame rendered now would carry it
+        (visible fractions NaN, as a colour-only render's), without rendering."""
+        T_cam_world = np.linalg.inv(self.T_world_cam())
+        return {obj.name: self._truth(obj, T_cam_world, None) for obj in self.scene.objects}
+
     def _rgb_noise(self, colour: mujoco.Renderer, rng: np.random.Generator) -> np.ndarray:
         """The frame's RGB noise (`sim.sensor.rgb_noise`): the sensor's sigma x sqrt(exposure gain)."""
         sigma = self.sensor.rgb_noise_sigma * math.sqrt(self.exposure_gain)

@@ -128,6 +128,19 @@ def test_colour_only_render_is_the_full_renders_rgb(noisy_exposed_world, noise):
     assert (only.seed, only.profile) == (full.seed, full.profile)
 
 
+def test_object_truths_are_a_renders_without_rendering(noisy_exposed_world):
+    world = noisy_exposed_world
+    world.place_in_front_of_camera("board", 0.9, yaw_deg=-30.0, pitch_deg=10.0, offset_m=(-0.1, 0.05))
+    truths = world.object_truths()
+    frame = world.render(seed=1, noise=False, depth_and_masks=False)
+    assert truths.keys() == frame.objects.keys()
+    for name, truth in truths.items():
+        np.testing.assert_array_equal(truth.T_cam_obj, frame.objects[name].T_cam_obj)
+        np.testing.assert_array_equal(truth.corners_px, frame.objects[name].corners_px)
+        assert math.isnan(truth.visible_fraction)
+    np.testing.assert_array_equal(world.T_world_cam(), frame.T_world_cam)
+
+
 def test_colour_only_render_refuses_noise_after_depth_noise(kinect_plane_world):
     with pytest.raises(SceneError, match="depth_and_masks=False with noise"):
         kinect_plane_world.render(seed=0, depth_and_masks=False)

@@ -91,18 +91,19 @@ def _paper_case(case: dict, ctx: Context) -> dict:
     }
 
 
-def _pose_person(person, world, frame0, case: dict) -> None:
+def _pose_person(person, T_world_cam, objects: dict, width_px: int, case: dict) -> None:
     """Point at the case's target (outward with the hand on its side), look at it (the head turning
     HEAD_FRACTION of the way, drawn from the case's seed, as in the gaze suite), or rest the arms and
-    look at the camera."""
+    look at the camera. T_world_cam: the camera's pose; objects: the objects' `sim.frame.ObjectTruth`;
+    width_px: the image's width."""
     import numpy as np
 
     person.set_arm_preset("not_pointing")
     person.set_head(0.0, 0.0)
-    person.look_at(frame0.T_world_cam[:3, 3])
+    person.look_at(T_world_cam[:3, 3])
     if case["cue"] == "gaze" and case["target"] != "camera":
-        cam = frame0.T_world_cam[:3, 3]
-        target = (frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj)[:3, 3]
+        cam = T_world_cam[:3, 3]
+        target = (T_world_cam @ objects[case["target"]].T_cam_obj)[:3, 3]
         head_fraction = np.random.default_rng(case["seed"]).uniform(*HEAD_FRACTION)
         person.look_at(cam + head_fraction * (target - cam), head=True)
         person.look_at(target)
@@ -112,10 +113,10 @@ def _pose_person(person, world, frame0, case: dict) -> None:
         T = person.T_world_person()
         person.point_at(T[:3, :3] @ np.array([0.6, 1.2, 1.9]) + T[:3, 3], hand="left", target=None)
         return
-    T = frame0.T_world_cam @ frame0.objects[case["target"]].T_cam_obj
-    centre_x = frame0.objects[case["target"]].corners_px[:, 0].mean()
+    T = T_world_cam @ objects[case["target"]].T_cam_obj
+    centre_x = objects[case["target"]].corners_px[:, 0].mean()
     # a person facing the camera has their right hand on the image left
-    person.point_at(T[:3, 3], hand="right" if centre_x < frame0.rgb.shape[1] / 2 else "left", target=case["target"])
+    person.point_at(T[:3, 3], hand="right" if centre_x < width_px / 2 else "left", target=case["target"])
 
 
 def _within(dist: dict[str, float], theta_d: float) -> list[str]:
@@ -149,14 +150,15 @@ def observe(case: dict, ctx: Context):
     layout = "gaze" if case["cue"] == "gaze" else "pointing"
     world, person = e2e_world(layout, ctx, case)
     person.set_arm_preset("not_pointing")
-    frame0 = world.render(seed=case["seed"], noise=False, depth_and_masks=False)  # for the objects' poses
-    pipe = _e2e_pipeline(layout, frame0.K, ctx)
+    # the objects' poses without a render (a colour pass, 1080p in the gaze layout, was rendered for them)
+    T_world_cam, objects = world.T_world_cam(), world.object_truths()
+    pipe = _e2e_pipeline(layout, world.K, ctx)
     pipe.reset()
     if case["cue"] == "gaze":  # the user faces and looks at the robot, as at the start of an interaction
         person.set_head(0.0, 0.0)
-        person.look_at(frame0.T_world_cam[:3, 3])
+        person.look_at(T_world_cam[:3, 3])
         pipe.calibrate_gaze(world.render(seed=case["seed"] + 1, depth_and_masks=False).rgb)  # the C920: RGB only
-    _pose_person(person, world, frame0, case)
+    _pose_person(person, T_world_cam, objects, world.sensor.width_px, case)
     t = time.perf_counter()
     frame = world.render(seed=case["seed"], depth_and_masks=world.sensor.has_depth)  # the RGB-only C920: depth None
     render_ms = 1000 * (time.perf_counter() - t)
