@@ -9,6 +9,7 @@ import json
 from evaluation import modules
 from evaluation.context import Context
 from evaluation.scenes_shared import HEAD_FRACTION
+from evaluation.suites.fusion.parse_cache import PURE_PARSERS, CachedParser
 from evaluation.suites.fusion.scene import E2E_OBJECTS, E2E_SCALE, catalog, e2e_world, object_textures
 from evaluation.suites.fusion.speech import CachedRecognizer, speak
 from hri.perception.search import SECOND_LOOK
@@ -62,7 +63,12 @@ def _e2e_pipeline(layout: str, K, ctx: Context):
 
 
 def _parser(ctx: Context):
-    return modules.module(ctx, "parser")
+    """The chosen parser, through one `CachedParser` per worker when it is a built-in one."""
+    parser, name = modules.module(ctx, "parser"), modules.name(ctx.options, "parser")
+    if name not in PURE_PARSERS:
+        return parser
+    params = json.dumps(ctx.options.extra.get("parser_params", {}), sort_keys=True, default=str)
+    return ctx.memo(("cached_parser", name, params), lambda: CachedParser(parser))
 
 
 def _paper_case(case: dict, ctx: Context) -> dict:
