@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import os
 from pathlib import Path
 
 import mujoco
@@ -28,13 +30,28 @@ def face_corners(width_m: float, height_m: float) -> np.ndarray:
 
 
 def read_rgb(path: Path) -> np.ndarray:
-    """(H, W, 3) uint8 RGB of any image OpenCV reads (PNG, JPEG, ...); SceneError if unreadable."""
+    """(H, W, 3) uint8 RGB (read-only) of any image OpenCV reads (PNG, JPEG, ...); SceneError if
+    unreadable. Decoded once per version of the file (path, modification time, size) in a process:
+    a person suite compiles a world per population group, each with the same textures (the fusion
+    suite, development seed 1: 128 decodes, 0.9 s CPU, of 8 files)."""
+    try:
+        stat = os.stat(path)
+    except OSError:
+        raise SceneError(f"texture: not a readable image: {path}") from None
+    return _decoded(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=32)
+def _decoded(path: str, mtime_ns: int, size: int) -> np.ndarray:
+    """`read_rgb` of the file at ``path`` as of ``mtime_ns`` and ``size`` (the cache key)."""
     import cv2
 
-    image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    image = cv2.imread(path, cv2.IMREAD_COLOR)
     if image is None:
         raise SceneError(f"texture: not a readable image: {path}")
-    return np.ascontiguousarray(image[..., ::-1])
+    rgb = np.ascontiguousarray(image[..., ::-1])
+    rgb.flags.writeable = False
+    return rgb
 
 
 def add_textured_quad(spec: mujoco.MjSpec, body: mujoco.MjsBody, name: str, texture: Path,

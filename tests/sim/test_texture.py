@@ -53,3 +53,26 @@ def test_texture_is_shown_once(single_world):
     # a tiled texture would make the top-left quarter of the face look like the whole texture
     quarter = cv2.resize(face[: size[1] // 2, : size[0] // 2], size)
     assert ncc(quarter, template) < 0.5
+
+
+def test_read_rgb_decodes_a_file_once_and_again_when_it_changes(tmp_path):
+    import os
+
+    from sim.builders.planar_object import read_rgb
+    from sim.errors import SceneError
+
+    path = tmp_path / "tex.png"
+    first = np.zeros((4, 6, 3), np.uint8)
+    first[..., 2] = 200  # BGR: red
+    cv2.imwrite(str(path), first)
+    rgb = read_rgb(path)
+    assert rgb.shape == (4, 6, 3) and (rgb[..., 0] == 200).all() and not rgb.flags.writeable
+    assert read_rgb(path) is rgb  # decoded once
+    cv2.imwrite(str(path), np.full((5, 6, 3), 7, np.uint8))
+    os.utime(path, ns=(os.stat(path).st_atime_ns, os.stat(path).st_mtime_ns + 10**9))
+    assert read_rgb(path).shape == (5, 6, 3)  # a new version of the file is read again
+    (tmp_path / "bad.png").write_bytes(b"not an image")
+    with pytest.raises(SceneError, match="not a readable image"):
+        read_rgb(tmp_path / "bad.png")
+    with pytest.raises(SceneError, match="not a readable image"):
+        read_rgb(tmp_path / "missing.png")
