@@ -63,7 +63,11 @@ def _e2e_pipeline(layout: str, K, ctx: Context):
 
 
 def _parser(ctx: Context):
-    """The chosen parser, through one `CachedParser` per worker when it is a built-in one."""
+    """The chosen parser, through one `CachedParser` per worker when it is a built-in one; torch on
+    one thread (as the verbal and gaze suites: its small nets only stall on the shared cores)."""
+    import torch
+
+    torch.set_num_threads(1)
     parser, name = modules.module(ctx, "parser"), modules.name(ctx.options, "parser")
     if name not in PURE_PARSERS:
         return parser
