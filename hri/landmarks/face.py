@@ -16,6 +16,7 @@ from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
 from hri.landmarks.contrast import Enhancement, second_look
 from hri.landmarks.dark import dark_face_enhancement
+from hri.landmarks.lips import closer_lips
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -159,14 +160,20 @@ class FaceMeshLandmarker:
     search again on the shadow-lifted image and return those faces (`enhanced`), whose lips jitter
     less; in video mode later frames are searched on the lifted image while a face found stays dark
     (the search runs twice only on a frame where that choice changes).
+    lip_relook (video mode only, off by default): every face found gets the inner lips of whichever
+    look, the tracked one or a static-mode look at the same image, reads its mouth less open
+    (`hri.landmarks.lips`): a mouth resting slightly parted, which face mesh reads open in some frames,
+    reads open in fewer; one more face-mesh run a frame.
     """
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
                  min_detection_confidence: float = MIN_DETECTION_CONFIDENCE,
                  zoom_retry: bool = True, fallback: str | Enhancement | None = FACE_FALLBACK,
-                 fill_windows: bool = False, dark_relook: bool = False):
+                 fill_windows: bool = False, dark_relook: bool = False, lip_relook: bool = False):
         if max_faces < 1:
             raise InputError(f"max_faces must be >= 1, got {max_faces}")
+        if lip_relook and static_image_mode:
+            raise InputError("lip_relook needs video mode (static_image_mode=False): a static look is the same look twice")
         self.zoom_retry = zoom_retry and static_image_mode
         self.fill_windows = bool(fill_windows)
         self.static_image_mode = static_image_mode
@@ -174,6 +181,7 @@ class FaceMeshLandmarker:
         self._turn = 0  # video mode: where the next frame's turn of windows starts
         self.fallback = Enhancement.parse(fallback)
         self.dark_relook = bool(dark_relook)
+        self.lip_relook = bool(lip_relook)
         self._lift: Enhancement | None = None  # video mode: the dark-face look the last frame's faces called for
         quiet_env()
         try:
@@ -182,8 +190,8 @@ class FaceMeshLandmarker:
             raise InputError(_INSTALL_HINT) from err
         self.max_faces = max_faces
         self._mesh = _graph(face_mesh, static_image_mode, max_faces, min_detection_confidence)
-        # the windows' graph: static mode (each window is a new image), the whole image's in static mode
-        self._window_mesh = (self._mesh if static_image_mode or not self.fill_windows
+        # the windows' (and the lips' second look's) graph: static mode (each is a new image), the whole image's in static mode
+        self._window_mesh = (self._mesh if static_image_mode or not (self.fill_windows or self.lip_relook)
                              else _graph(face_mesh, True, max_faces, min_detection_confidence))
 
     def detect(self, rgb: np.ndarray) -> list[FaceLandmarks]:
@@ -202,13 +210,17 @@ class FaceMeshLandmarker:
         image as given or, with dark_relook, on the one the faces' lightness calls for."""
         lift = self._lift if self.dark_relook and not self.static_image_mode else None
         faces, enhanced = second_look(self._search, rgb if lift is None else lift.apply(rgb), self.fallback)
-        if not self.dark_relook:
-            return faces, enhanced
-        want = dark_face_enhancement(rgb, faces) if faces else lift
-        if want != lift:
-            faces, enhanced = second_look(self._search, rgb if want is None else want.apply(rgb), self.fallback)
-        self._lift = want
-        return faces, enhanced or want is not None
+        if self.dark_relook:
+            want = dark_face_enhancement(rgb, faces) if faces else lift
+            if want != lift:
+                faces, enhanced = second_look(self._search, rgb if want is None else want.apply(rgb), self.fallback)
+            self._lift, lift = want, want
+            enhanced = enhanced or want is not None
+        if self.lip_relook and faces:
+            image = rgb if lift is None else lift.apply(rgb)
+            h, w = image.shape[:2]
+            faces = closer_lips(faces, self._run(self._window_mesh, image, 0, 0, (w, h)), INNER_LIP_PAIRS)
+        return faces, enhanced
 
     def _search(self, rgb: np.ndarray) -> list[FaceLandmarks]:
         """Faces in the whole image; then (fill_windows) more from the zoom windows up to

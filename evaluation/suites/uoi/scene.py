@@ -29,6 +29,20 @@ PEOPLE = ("left", "right")  # the two mannequins of every world, as seen from th
 # face there read 0.01-0.03 open lifted, 0.01-0.42 as given). The lift reads turned speakers' mouths less open
 # (per_group=full seed 2: the same, 0.979 -> 0.958); the cost, not yet fixed.
 DARK_RELOOK = True
+# The built-in face mesh looks a second time at the lips (`FaceMeshLandmarker(lip_relook=True)`,
+# `hri.landmarks.lips`): a silent face whose lips rest slightly parted read open in some frames.
+# Development population, uoi suite, per_group=full over glasses_low_bald_heavy, glasses_thin_slim_short,
+# skin_VI_side, skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, off -> on, paper-rule
+# speaking: seed 1 0.940 -> 0.981 of 268 decided frames (glasses_thin_slim_short 0.771 -> 0.917,
+# skin_V_backlit_glasses 0.913 -> 1.0; Figure 23 by that rule 51 -> 54 of 54), seed 2 0.958 -> 0.961
+# (glasses_thin_slim_short 0.979 -> 1.0); lip motion, facing and Figure 23 the same; no group worse.
+# Whole development population, seed 1, spread: every group figure the same but lip motion's
+# skin_VI_dim_warm 0.8 -> 1.0 (a speaker turned 46 deg, range 0.83 over its window, had one frame read
+# shut by the static look: range 1.01). The stored speaking dataset keeps its single-look lip points
+# (paper rule 0.930, lip motion 0.950, unchanged).
+# Still wrong: speakers turned 42-48 deg whose mouth both looks read shut (worst 0.917 both seeds) and,
+# seed 2, skin_V_backlit_glasses' silent face, which both looks read open in about half the frames (0.917).
+LIP_RELOOK = True
 
 
 def face_scene():
@@ -92,10 +106,10 @@ def landmarker(options: SuiteOptions, people: int = 2):
     """A fresh face landmarker for `people` faces in view, one per sequence (``--set
     face_landmarker=NAME``; the built-in face mesh in video mode: it tracks faces from frame to
     frame, searches the zoom windows when it finds fewer than `people`, `fill_windows`, and looks
-    again at a dark face, `DARK_RELOOK`).
+    again at a dark face, `DARK_RELOOK`, and a second time at the lips, `LIP_RELOOK`).
     Close it with `modules.close`."""
     return modules.build(options, "face_landmarker", max_faces=people, static_image_mode=False, fill_windows=True,
-                         dark_relook=DARK_RELOOK)
+                         dark_relook=DARK_RELOOK, lip_relook=LIP_RELOOK)
 
 
 def random_face_spec(rng: np.random.Generator) -> dict:
