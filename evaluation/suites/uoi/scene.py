@@ -39,7 +39,9 @@ DARK_RELOOK = True
 # Whole development population, seed 1, spread: every group figure the same but lip motion's
 # skin_VI_dim_warm 0.8 -> 1.0 (a speaker turned 46 deg, range 0.83 over its window, had one frame read
 # shut by the static look: range 1.01). The stored speaking dataset keeps its single-look lip points
-# (paper rule 0.930, lip motion 0.950, unchanged).
+# (paper rule 0.930, lip motion 0.950, unchanged); its 140 sequences re-rendered (seed 8, not shipped)
+# and read both ways on the same frames: paper rule 0.911 -> 0.917 (calibration half 0.926 -> 0.922,
+# test half 0.897 -> 0.913), lip motion 0.939 either way.
 # Still wrong: speakers turned 42-48 deg whose mouth both looks read shut (worst 0.917 both seeds) and,
 # seed 2, skin_V_backlit_glasses' silent face, which both looks read open in about half the frames (0.917).
 LIP_RELOOK = True
