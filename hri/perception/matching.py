@@ -102,7 +102,43 @@ FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # homographies and poses together 0.03-0.06 of the feature stage. Fewer checks loosen the test
 # rather than keep its matches: 6-in-6 frame, one thread, checks 32 / 24 / 16: search 38 / 27 / 25
 # ms CPU, 819 / 865 / 1114 ratio-test matches of which 819 / 785 / 749 are the 32-check ones, RANSAC
-# inliers the same within 1-4 per object (not tried on validation data).
+# inliers the same within 1-4 per object (on validation data: below).
+# On validation data (issue 19 item 1, 2026-12-18; rotation suite, sift, seeds 1 and 2, per-object
+# max yaw and pitch, 2.5 deg grid) the limits move with the forest's random trees alone: this
+# default with FLANN seed 1 / 2 instead of 0, six_objects' mean per-object limit 51.35 -> 51.04 /
+# 51.04 deg, coins' pitch at seed 2 45 -> 42.5 / 42.5 (the loss once put on 16 checks), hard_textures
+# sift 33.40 -> 33.13 / 33.47, asift 38.82 -> 39.03 / 38.75; of the 96 (seed, object, axis) limits 12 /
+# 13 fall and 12 / 12 rise, single ones by up to 7.5 deg (low_texture's sift pitch, seed 1, 40 -> 32.5).
+# A cheaper search is so judged by its mean over forest seeds against the default's (51.15 / 33.33 /
+# 38.87 over seeds 0-2), not one draw against seed 0 (the best of the three on six_objects).
+# Search CPU, one thread (`python -m hri.perception.benchmark --params ...` times them side by side):
+#   checks, k (`knn`)  6-in-6 ms  its ratio-test matches within 3 px of   1-in-1 ms  mean limits six_objects /
+#                      (1633 queries,  the fitted homography / farther     (972 into   hard_textures sift / asift
+#                      7797 indexed)                                      1374)        (forest seeds)
+#   32, 13 (default)   21.6           652 / 167                           10.0         51.15 / 33.33 / 38.87 (0-2)
+#   24, 13             17.0           654 / 211                            7.9         51.35 / 33.40 / 38.82 (0)
+#   24, 8              15.9           650 / 122                            7.9         50.83 / 33.19 / 38.82 (0)
+#   16, 13             12.6           646 / 468                            5.8         (coins' pitch 42.5 at both seeds)
+#   16, 8              11.7           643 / 175                            5.8         50.89 / 32.81 / 38.85 (0, 1)
+# (k: neighbours per query; the default's shared k is 8 + 1 per further template, 1-in-1 8.) With k
+# 13 few checks fill the result with whatever they visited and the k-th distance, the test's bound
+# when no second neighbour is found, admits outliers; k 8 keeps them out, but both k-8 rows lose
+# about 0.3 deg of six_objects' mean (every forest seed of the default is above them), 16 checks half
+# a degree of hard_textures' too. 24 checks with k 13 kept the means (6 of the 96 limits fell, 5
+# rose, against seed 0's; the reseeds: 12-13 and 12) but was run with one forest seed, on sift (and
+# asift on hard_textures) only: not made the default either. multi_object recall 1.0 in all.
+# What they buy, `--params '{}' --params '{"flann_checks": 24}' --params '{"flann_checks": 16, "knn": 8}'`,
+# --repeats 15, three runs at load average 6.7-8.5, medians, total / features 1 in 1, 1 in 6, 6 in 6:
+# default 1.17, 1.22, 1.37; 24 checks 1.16, 1.16, 1.32; 16 checks k 8 1.11, 1.13, 1.26 (features /
+# OpenCV 0.94-1.09 throughout). Even the rejected 16 checks leave 6 in 6 above 1.15: its search is
+# 0.14-0.18 of the feature stage and the six homographies and poses another 6-7 ms.
+# Not paying either, on the 6-in-6 frame: PCA of the templates' descriptors to 24 / 32 / 48 dims
+# for the kd search (4 trees), k 13 or 19 retrieved, re-ranked by the 128-D distances: 26-31 ms CPU
+# at 32 checks, 17-24 at 16 (the re-ranking gather costs what the shorter distances save), keeping
+# 646-692 of the 819 default matches against 749 by 16 checks in 128-D; fewer template keypoints: the
+# forest's cost hardly follows the index (1374 indexed: 16.6 ms, 7797: 21.6, the same queries), so
+# halving the templates' keypoints saves a few percent at most; a ratio test without the (N,
+# templates, k) masks (a column loop): 1.72 -> 1.44 ms at 6 templates, 0.38 -> 0.49 at one.
 KMEANS_ITERATIONS = 5  # Lloyd iterations per k-means tree node (FLANN's default 11, slower to build; matches not compared)
 
 
