@@ -116,7 +116,7 @@ FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 #                      (1633 queries,  the fitted homography / farther     (972 into   hard_textures sift / asift
 #                      7797 indexed)                                      1374)        (forest seeds)
 #   32, 13 (default)   21.6           652 / 167                           10.0         51.15 / 33.33 / 38.87 (0-2)
-#   24, 13             17.0           654 / 211                            7.9         51.35 / 33.40 / 38.82 (0)
+#   24, 13             17.0           654 / 211                            7.9         51.21 / 33.38 / 39.01 (0-2)
 #   24, 8              15.9           650 / 122                            7.9         50.83 / 33.19 / 38.82 (0)
 #   16, 13             12.6           646 / 468                            5.8         (coins' pitch 42.5 at both seeds)
 #   16, 8              11.7           643 / 175                            5.8         50.89 / 32.81 / 38.85 (0, 1)
@@ -124,9 +124,12 @@ FLOAT_INDEXES = ("kdtree", "kmeans", "exact")
 # 13 few checks fill the result with whatever they visited and the k-th distance, the test's bound
 # when no second neighbour is found, admits outliers; k 8 keeps them out, but both k-8 rows lose
 # about 0.3 deg of six_objects' mean (every forest seed of the default is above them), 16 checks half
-# a degree of hard_textures' too. 24 checks with k 13 kept the means (6 of the 96 limits fell, 5
-# rose, against seed 0's; the reseeds: 12-13 and 12) but was run with one forest seed, on sift (and
-# asift on hard_textures) only: not made the default either. multi_object recall 1.0 in all.
+# a degree of hard_textures' too. 24 checks with k 13 keep the means over forest seeds 0-2 (51.35 /
+# 50.73 / 51.56 on six_objects; coins at least the default's at each seed; of the 96 seed-averaged
+# limits 12 lower, 17 higher), but at seed 0 against seed 0 6 of the 96 fall (5 rise), as any
+# reseed's do, and asift and kaze on six_objects and the other suites were not run with it: not made
+# the default (a one-line change, ``flann_checks=24``, for whoever judges by the mean over seeds).
+# multi_object recall 1.0 in all of these.
 # What they buy, `--params '{}' --params '{"flann_checks": 24}' --params '{"flann_checks": 16, "knn": 8}'`,
 # --repeats 15, three runs at load average 6.7-8.5, medians, total / features 1 in 1, 1 in 6, 6 in 6:
 # default 1.17, 1.22, 1.37; 24 checks 1.16, 1.16, 1.32; 16 checks k 8 1.11, 1.13, 1.26 (features /
