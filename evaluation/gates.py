@@ -192,7 +192,8 @@ def check_gates(gates: list[Gate], summary: dict, quick: bool) -> list[GateOutco
         elif OPS[gate.op](actual, gate.value):
             outcomes.append(GateOutcome(gate, "passed", actual))
         else:
-            outcomes.append(GateOutcome(gate, "failed", actual, reason=worst_name(gate.key, summary)))
+            outcomes.append(GateOutcome(gate, "failed", actual, reason="; ".join(
+                filter(None, (worst_name(gate.key, summary), interval_note(gate, summary))))))
     return outcomes
 
 
@@ -204,6 +205,27 @@ def worst_name(key: str, summary: dict) -> str:
             name = lookup(summary, f".{key}.".replace(f".{part}.", f".{part}_name.", 1).strip("."))
             return "" if name is _MISSING else f"worst {kind}: {name}"
     return ""
+
+
+def interval_note(gate: Gate, summary: dict) -> str:
+    """For a failed gate on a worst group (`<suite>.worst_group.<m>`): that group's 95 % interval from
+    the summary's `<suite>.group_interval.<group>.<m>` = [lo, hi, n] (`evaluation.group_figures`) and
+    whether it still reaches the required value, i.e. whether the group is shown to miss the goal or
+    has too few samples to tell; "" for any other gate or when the summary has no interval."""
+    if ".worst_group." not in f".{gate.key}.":
+        return ""
+    suite, metric = gate.key.split(".worst_group.", 1)
+    name = lookup(summary, f"{suite}.worst_group_name.{metric}")
+    interval = _MISSING if name is _MISSING else lookup(summary, f"{suite}.group_interval.{name}.{metric}")
+    if not isinstance(interval, list) or len(interval) != 3:
+        return ""
+    lo, hi, n = interval
+    if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in (lo, hi)):
+        return ""
+    reaches = OPS[gate.op](hi, gate.value) or OPS[gate.op](lo, gate.value)
+    verdict = ("reaches the goal: too few samples to show this group misses it" if reaches
+               else "lies wholly outside the goal: this group misses it")
+    return f"95 % interval [{lo:.3g}, {hi:.3g}] ({n} samples) {verdict}"
 
 
 def _missing_reason(gate: Gate, summary: dict) -> str:

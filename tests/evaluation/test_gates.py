@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from evaluation.cli import app
-from evaluation.gates import Gate, check_gates, load_gates, lookup
+from evaluation.gates import Gate, check_gates, format_failure, load_gates, lookup
 from evaluation.junit import junit_tree
 from hri.errors import InputError
 
@@ -157,3 +157,22 @@ def test_eval_writes_junit_and_prints_the_gate_table(tmp_path, tiny_registered):
     assert cases["tiny.count == 12"].find("failure") is None
     assert "key missing" in cases["tiny.cuont >= 1"].find("failure").get("message")
     assert cases["gaze.ooi_accuracy >= 0.9"].find("skipped") is not None
+
+
+def test_a_failed_worst_group_gate_says_whether_its_interval_reaches_the_goal():
+    def summary(lo, hi, n):
+        return {"fusion": {"worst_group": {"e2e_accuracy": 0.5}, "worst_group_name": {"e2e_accuracy": "dim"},
+                           "group_interval": {"dim": {"e2e_accuracy": [lo, hi, n]}}}}
+
+    gate = Gate("fusion.worst_group.e2e_accuracy", ">=", 0.9)
+    few = format_failure(check_gates([gate], summary(0.09, 0.91, 2), quick=False)[0])
+    assert "worst group: dim" in few and "[0.09, 0.91] (2 samples) reaches the goal" in few
+    many = format_failure(check_gates([gate], summary(0.30, 0.70, 40), quick=False)[0])
+    assert "(40 samples) lies wholly outside the goal: this group misses it" in many
+    # a "lower is better" gate: an interval above the goal misses it, one that dips below reaches it
+    deg = Gate("fusion.worst_group.e2e_accuracy", "<=", 0.4)
+    assert "wholly outside" in format_failure(check_gates([deg], summary(0.45, 0.6, 9), quick=False)[0])
+    assert "reaches the goal" in format_failure(check_gates([deg], summary(0.35, 0.6, 9), quick=False)[0])
+    # a gate on anything but a worst group, or a summary without intervals, says nothing of them
+    plain = {"fusion": {"worst_group": {"e2e_accuracy": 0.5}, "worst_group_name": {"e2e_accuracy": "dim"}}}
+    assert "interval" not in format_failure(check_gates([gate], plain, quick=False)[0])

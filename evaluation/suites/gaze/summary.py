@@ -66,23 +66,29 @@ def _flat(h: dict, pre: str = "") -> dict:
 
 
 def _by_group(rows: list[dict], near: list[dict], far: list[dict], method: str) -> dict:
-    """`group_summary` of `method`'s headline metrics (GROUP_METRICS) and its eyes' pixel errors per group."""
+    """`group_summary` of `method`'s headline metrics (GROUP_METRICS) and its eyes' pixel errors per group,
+    with each metric's 95 % interval and count also as `group_interval.<g>.<m>` = [lo, hi, n], the key
+    the other person suites give (`evaluation.group_figures`) and a failed gate quotes."""
     eyes = EYE_ERRORS.get(method, "")  # the rows' eye errors: learned_*, hybrid_* or the refined ones
-    per_group = {}
+    per_group, intervals = {}, {}
     for g in dict.fromkeys(r.get("population_group", "default") for r in rows):
         gn = [r for r in near if r.get("population_group", "default") == g]
         gf = [r for r in far if r.get("population_group", "default") == g]
-        m = _flat(_headline(gn, f"{method}_", g))
-        m.update(_flat(_headline(gn, f"uncal_{method}_", g), "uncalibrated."))
+        heads = {"": _headline(gn, f"{method}_", g), "uncalibrated.": _headline(gn, f"uncal_{method}_", g)}
         if far:
-            m.update(_flat(_headline(gf, f"{method}_", f"far/{g}"), "far."))
+            heads["far."] = _headline(gf, f"{method}_", f"far/{g}")
+        m = {}
+        for pre, h in heads.items():
+            m.update(_flat(h, pre))
+            for metric in ("angular_error_deg_median", "ooi_accuracy"):
+                intervals[f"group_interval.{g}.{pre}{metric}"] = [*h[f"{metric}_ci"], h["cases"]]
         for k, key in {"pupil_error_px": eyes + "pupil_error_px", "corner_error_px": eyes + "corner_error_px",
                        "diag_true_pupils_error_deg": "diag_true_pupils_error_deg",
                        "diag_true_corners_error_deg": "diag_true_corners_error_deg"}.items():
             v = [r[key] for r in gn if r.get(key) is not None]
             m[k] = float(np.median(v)) if v else np.nan
         per_group[g] = m
-    return group_summary(per_group, {k: d for k, d in GROUP_METRICS.items() if far or not k.startswith("far.")})
+    return group_summary(per_group, {k: d for k, d in GROUP_METRICS.items() if far or not k.startswith("far.")}) | intervals
 
 
 def summarize(rows: list[dict], shipped: str) -> dict:
