@@ -29,6 +29,12 @@ E2E_VOICES = ("en-us", "en", "en-us+f3")  # espeak-ng voices of the spoken comma
 #   case's (the recogniser's own 3e-3 dither, seed 0, is part of the recogniser under test, as in
 #   the verbal suite).
 E2E_SPEED_WPM, E2E_PITCH, E2E_SNR_DB = (140, 180), (40, 60), (20.0, 40.0)
+# Takes of every (command, voice) in a full run, each with a seed, a speech condition and a
+# population group of its own (--quick: one). One take gave each of 21 groups 2-3 unambiguous scenes,
+# so a group's end-to-end rate could only read 0, 0.5 or 1 (a 95 % interval of [0.09, 0.91] at
+# 0.5); two give it 4-5 for about 15 s more wall time in `make run`, fixed in advance, not chosen
+# on fusion results.
+E2E_TAKES = 2
 
 
 def speech_condition(seed: int) -> dict:
@@ -76,16 +82,17 @@ def e2e_cases(options: SuiteOptions) -> list[dict]:
         ("pointing", "nothing", "give me that book", "feedback"),
     ]
     cases = []
-    for v, voice in enumerate(E2E_VOICES[:1] if options.quick else E2E_VOICES):
-        for i, (cue, target, text, truth) in enumerate(specs):
-            if options.quick and i not in (0, 2, 6, 7, 12, 13, 17, 21):
-                continue
-            slug = text.replace(" ", "_")
-            cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}/{voice}", "kind": "e2e", "cue": cue,
-                          "target": target, "command": text, "truth": truth, "voice": voice,
-                          "seed": options.seed * 1000 + 100 * v + i})
-    # the population: spread by cue, the truly ambiguous scenes a stratum of their own (one or more per
-    # group in a full run: 7 ambiguous commands x 3 voices for the 21 bundled groups)
+    for take in range(1 if options.quick else E2E_TAKES):
+        for v, voice in enumerate(E2E_VOICES[:1] if options.quick else E2E_VOICES):
+            for i, (cue, target, text, truth) in enumerate(specs):
+                if options.quick and i not in (0, 2, 6, 7, 12, 13, 17, 21):
+                    continue
+                slug = text.replace(" ", "_")
+                cases.append({"case_id": f"e2e/{i:02d}_{cue}_{target or 'none'}_{slug}/{voice}" + (f"/take{take + 1}" if take else ""),
+                              "kind": "e2e", "cue": cue, "target": target, "command": text, "truth": truth, "voice": voice,
+                              "seed": options.seed * 1000 + 100 * (len(E2E_VOICES) * take + v) + i})
+    # the population: spread by cue, the truly ambiguous scenes a stratum of their own (two or more per
+    # group in a full run: 7 ambiguous commands x 3 voices x 2 takes for the 21 bundled groups)
     spread = population_cases(cases, options, lambda c: "feedback" if c["truth"] == "feedback" else c["cue"], "e2e")
     return [{**c, **speech_condition(c["seed"])} for c in spread]  # after: --set per_group=full gives new seeds
 
