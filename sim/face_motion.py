@@ -9,18 +9,15 @@ peak at 0.45-0.8, so the rising and falling edges of each syllable read as close
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from sim.errors import SceneError  # noqa: E402
-from sim.frame import Frame  # noqa: E402
-from sim.human import Person  # noqa: E402
-from sim.sensor import apply_rgb_noise  # noqa: E402
+from sim.errors import SceneError
+from sim.frame import Frame
+from sim.human import Person
+from sim.sensor import apply_rgb_noise
 
 LOOKS = ("camera", "point")
 

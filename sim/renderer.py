@@ -14,10 +14,8 @@ from __future__ import annotations
 import os
 import threading
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
-import mujoco  # noqa: E402
-from mujoco.rendering.classic import gl_context  # noqa: E402
+import mujoco
+from mujoco.rendering.classic import gl_context
 
 
 class _IdleContexts:

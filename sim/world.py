@@ -4,27 +4,24 @@ reused renderer into RGB-D frames with per-object ground truth."""
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable, Iterable
 
-os.environ.setdefault("MUJOCO_GL", "egl")
+import mujoco
+import numpy as np
+from scipy.spatial.transform import Rotation
 
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-from scipy.spatial.transform import Rotation  # noqa: E402
-
-from sim.appearance import Lighting  # noqa: E402
-from sim.builders import planar_object, robot, room  # noqa: E402
-from sim.builders.person import add_person  # noqa: E402
-from sim.camera import (AUTO_EXPOSURE, AutoExposure, T_world_cvcam, intrinsics, pose_matrix, project,  # noqa: E402
+from sim.appearance import Lighting
+from sim.builders import planar_object, robot, room
+from sim.builders.person import add_person
+from sim.camera import (AUTO_EXPOSURE, AutoExposure, T_world_cvcam, intrinsics, pose_matrix, project,
                         settle_gain, transform)
-from sim.errors import SceneError  # noqa: E402
-from sim.frame import Frame, ObjectTruth  # noqa: E402
-from sim.human import Person  # noqa: E402
-from sim.renderer import Renderer  # noqa: E402
-from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose  # noqa: E402
-from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile  # noqa: E402
-from sim.sensor import rgb_noise as sensor_rgb_noise  # noqa: E402
+from sim.errors import SceneError
+from sim.frame import Frame, ObjectTruth
+from sim.human import Person
+from sim.renderer import Renderer
+from sim.scene import CameraRelativePose, PlanarObjectConfig, Scene, TablePose, WorldPose
+from sim.sensor import SensorProfile, add_rgb_noise, apply_depth_noise, resolve_profile
+from sim.sensor import rgb_noise as sensor_rgb_noise
 
 # T_cam_obj of an object squarely facing the camera, upright (COMMON conventions).
 FACING_CAMERA = np.diag([1.0, -1.0, -1.0])
