@@ -11,7 +11,8 @@ import pytest
 
 from scenes import SCENES_DIR, bundled_scene
 from sim.builders import room
-from sim.scene import BackdropConfig, CameraConfig, PersonConfig, load_scene
+from sim.scene import BackdropConfig, CameraConfig, PersonConfig
+from sim.scene_file import load_scene
 from sim.world import World
 
 
