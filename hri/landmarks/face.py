@@ -16,7 +16,7 @@ from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
 from hri.landmarks.contrast import Enhancement, second_look
 from hri.landmarks.dark import dark_face_enhancement
-from hri.landmarks.lips import closer_lips
+from hri.landmarks.lips import closer_lips, turned, wider_lips
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -163,7 +163,10 @@ class FaceMeshLandmarker:
     lip_relook (video mode only, off by default): every face found gets the inner lips of whichever
     look, the tracked one or a static-mode look at the same image, reads its mouth less open
     (`hri.landmarks.lips`): a mouth resting slightly parted, which face mesh reads open in some frames,
-    reads open in fewer; one more face-mesh run a frame.
+    reads open in fewer; one more face-mesh run a frame. A face turned away (`hri.landmarks.lips.turned`)
+    first gets those of whichever static look (of the whole image, or of the zoom window around it)
+    reads the mouth most open, when that reads it wide open (`hri.landmarks.lips.wider_lips`): a turned
+    speaker is tracked with the mouth read nearly shut; one more face-mesh run per such face.
     """
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
@@ -219,8 +222,25 @@ class FaceMeshLandmarker:
         if self.lip_relook and faces:
             image = rgb if lift is None else lift.apply(rgb)
             h, w = image.shape[:2]
-            faces = closer_lips(faces, self._run(self._window_mesh, image, 0, 0, (w, h)), INNER_LIP_PAIRS)
+            fresh = self._run(self._window_mesh, image, 0, 0, (w, h))
+            out = []
+            for f in faces:
+                wide = wider_lips(f, [fresh, self._window_look(image, f)], INNER_LIP_PAIRS) if turned(f) else None
+                out.append(wide if wide is not None else closer_lips([f], fresh, INNER_LIP_PAIRS)[0])
+            faces = out
         return faces, enhanced
+
+    def _window_look(self, image: np.ndarray, face: FaceLandmarks) -> list[FaceLandmarks]:
+        """The faces of a static look at the zoom window around `face` (the one holding its mesh box whose
+        centre is nearest the face's); none when no window holds it."""
+        h, w = image.shape[:2]
+        x0, y0, x1, y1 = face.bbox_px
+        holding = [c for c in zoom_windows(w, h) if c[0] <= x0 and c[1] <= y0 and x1 <= c[0] + c[2] and y1 <= c[1] + c[3]]
+        if not holding:
+            return []
+        cx, cy = face.center_px[:2]
+        wx, wy, ww, wh = min(holding, key=lambda c: (c[0] + c[2] / 2 - cx) ** 2 + (c[1] + c[3] / 2 - cy) ** 2)
+        return self._run(self._window_mesh, image[wy:wy + wh, wx:wx + ww], wx, wy, (w, h))
 
     def _search(self, rgb: np.ndarray) -> list[FaceLandmarks]:
         """Faces in the whole image; then (fill_windows) more from the zoom windows up to

@@ -1,6 +1,8 @@
 """A second look at a tracked face's mouth: `closer_lips(tracked, fresh, pairs)` gives each video-mode
 (tracked) face the inner lips of whichever look, the tracked one or a fresh static-mode one of the same
-image, reads the mouth less open, unless the tracked look reads it wide open (`OPEN_MOUTH`).
+image, reads the mouth less open, unless the tracked look reads it wide open (`OPEN_MOUTH`); a face
+turned away (`turned`, `TURNED_DEG`) first gets those of whichever static look (of the whole image or of
+the zoom window around the face) reads the mouth most open, if that reads it wide open (`wider_lips`).
 
 A silent face whose lips rest slightly parted (a 1-2 px slit showing the teeth) gets face mesh's
 inner-lip points snapping between shut and 2-3 px open from frame to frame, while the outer lip
@@ -34,6 +36,37 @@ import numpy as np
 OPEN_MOUTH = 1.0
 
 
+# The head yaw (`eye_yaw_deg`) from which a face counts as turned away (`wider_lips` first). A speaker
+# turned 40-50 deg (Figure 23 scene c, 1.05 m away) is tracked with the mouth read nearly shut while the
+# jaw is open wide, and the static look at the whole image misses that face in most frames; a static look
+# at the zoom window around it finds it. Development population, uoi suite, per_group=full over
+# light_dim_warm, glasses_low_bald_heavy, glasses_thin_slim_short, skin_V_backlit_glasses,
+# skin_VI_dim_warm and skin_V_dim_hazel, replayed on the recorded looks: seed 1 glasses_thin_slim_short
+# c:2's right person (41 deg, jaw 0.44-0.78 of its range) read 0.03-0.19 tracked in 3 of its 4 scored
+# frames, 0.9-2.4 in the window's look. Any value from 8 to 25 scored the same on seeds 1 and 2 (28: seed 2
+# glasses_low_bald_heavy 1.0 -> 0.917, a speaker whose tracked mesh read its yaw 16-33 deg); facing faces
+# read 0-6 deg (972 person-frames, seed 1); 20 was chosen. Taking the more open look at any opening (not
+# only from OPEN_MOUTH) also lifted seed 2 skin_V_dim_hazel (paper rule 0.93 -> 1.0), but the speaking
+# dataset's 140 sequences re-rendered (seed 8, not shipped) and read with the suite's landmarker: paper rule
+# 0.917 -> 0.897 (silent faces turned away 0.836 -> 0.728: their window look reads a slit 0.2-0.9 open);
+# with OPEN_MOUTH: paper rule 0.917 -> 0.919, lip motion 0.939 -> 0.945 (silent turned 0.836 / 0.873 ->
+# 0.836 / 0.867). Keeping the less open look (`closer_lips`) for a turned face with none wide open matters:
+# without it the paper rule there fell to 0.911 (silent turned 0.799).
+TURNED_DEG = 20.0
+
+
+def eye_yaw_deg(points: np.ndarray) -> float:
+    """The head's yaw away from the camera (deg, 0-90) from the depth difference of the outer eye corners
+    (mesh points 33 and 263, face mesh's z in the units of x)."""
+    d = points[263] - points[33]
+    return float(np.degrees(np.arctan2(abs(d[2]), abs(d[0]))))
+
+
+def turned(face) -> bool:
+    """Whether a face (`hri.landmarks.face.FaceLandmarks`) is turned away (`TURNED_DEG`)."""
+    return eye_yaw_deg(face.points_px) >= TURNED_DEG
+
+
 def _opening(points: np.ndarray, pairs: tuple[tuple[int, int], ...]) -> float:
     """Summed image distance between the facing inner-lip points of one face over the RMS radius of its
     468 mesh points (the units of `hri.uoi.features.lip_distance`, which measures along the head's axis)."""
@@ -49,20 +82,37 @@ def closer_lips(tracked: list, fresh: list, pairs: tuple[tuple[int, int], ...]) 
     lies in its mesh box (the nearest such face) when those read the mouth less open and the tracked
     ones read it less than OPEN_MOUTH open; every other point stays the tracked one's. A tracked face
     no fresh face matches is returned unchanged."""
-    idx = [i for pair in pairs for i in pair]
     out = []
     for face in tracked:
-        x0, y0, x1, y1 = face.bbox_px
-        inside = [f for f in fresh if x0 <= f.center_px[0] <= x1 and y0 <= f.center_px[1] <= y1]
+        other = _match(face, fresh)
         tracked_opening = _opening(face.points_px, pairs)
-        if not inside or tracked_opening >= OPEN_MOUTH:
+        if other is None or tracked_opening >= OPEN_MOUTH or _opening(other.points_px, pairs) >= tracked_opening:
             out.append(face)
-            continue
-        other = min(inside, key=lambda f: float(np.linalg.norm(f.center_px - face.center_px)))
-        if _opening(other.points_px, pairs) >= tracked_opening:
-            out.append(face)
-            continue
-        points = face.points_px.copy()
-        points[idx] = other.points_px[idx]
-        out.append(replace(face, points_px=points))
+        else:
+            out.append(_with_lips(face, other, pairs))
     return out
+
+
+def wider_lips(face, looks: list[list], pairs: tuple[tuple[int, int], ...]):
+    """For a face turned away (`turned`): `face` with the inner lips of the face matched to it (as in
+    `closer_lips`) in whichever of `looks` (each a list of fresh static-mode faces) reads the mouth most
+    open, when that reads it at least OPEN_MOUTH open and more open than `face`'s own; None when none does."""
+    own = _opening(face.points_px, pairs)
+    wide = [(_opening(m.points_px, pairs), i, m) for i, m in enumerate(_match(face, look) for look in looks) if m is not None]
+    wide = [w for w in wide if w[0] >= OPEN_MOUTH and w[0] > own]
+    return _with_lips(face, max(wide)[2], pairs) if wide else None
+
+
+def _match(face, fresh: list):
+    """The `fresh` face whose centre lies in `face`'s mesh box, the nearest such; None if none does."""
+    x0, y0, x1, y1 = face.bbox_px
+    inside = [f for f in fresh if x0 <= f.center_px[0] <= x1 and y0 <= f.center_px[1] <= y1]
+    return min(inside, key=lambda f: float(np.linalg.norm(f.center_px - face.center_px)), default=None)
+
+
+def _with_lips(face, other, pairs: tuple[tuple[int, int], ...]):
+    """`face` with `other`'s inner-lip points (`pairs`), every other point its own."""
+    idx = [i for pair in pairs for i in pair]
+    points = face.points_px.copy()
+    points[idx] = other.points_px[idx]
+    return replace(face, points_px=points)

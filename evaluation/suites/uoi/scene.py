@@ -42,8 +42,16 @@ DARK_RELOOK = True
 # (paper rule 0.930, lip motion 0.950, unchanged); its 140 sequences re-rendered (seed 8, not shipped)
 # and read both ways on the same frames: paper rule 0.911 -> 0.917 (calibration half 0.926 -> 0.922,
 # test half 0.897 -> 0.913), lip motion 0.939 either way.
-# Still wrong: speakers turned 42-48 deg whose mouth both looks read shut (worst 0.917 both seeds) and,
-# seed 2, skin_V_backlit_glasses' silent face, which both looks read open in about half the frames (0.917).
+# Speakers turned 41-50 deg whose tracked mouth read nearly shut (the static look at the whole image missing
+# them) now take the lips of a static look at the zoom window around them when it reads the mouth wide open
+# (`hri.landmarks.lips.wider_lips`, `TURNED_DEG`). Per_group=full over light_dim_warm, glasses_low_bald_heavy,
+# glasses_thin_slim_short, skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, before -> after:
+# seed 1 paper rule glasses_thin_slim_short 0.917 -> 1.0; seed 2 paper rule glasses_low_bald_heavy 0.917 ->
+# 1.0, lip motion skin_VI_dim_warm 0.958 -> 1.0; Figure 23 scenes the same (54 / 54 and 53 / 54 by the paper
+# rule); whole development population, seed 1, spread: paper rule glasses_low_bald_heavy 0.75 -> 1.0, every
+# other figure the same.
+# Still wrong: seed 2 skin_V_backlit_glasses' silent face, which both looks read open in about half the
+# frames (0.917), and skin_V_dim_hazel c:1's turned speaker read 0.1-0.3 open by every look (0.930).
 LIP_RELOOK = True
 
 
