@@ -102,16 +102,21 @@ class FaceLandmarks:
         xy = self.points_px[:N_MESH, :2]
         return np.concatenate([xy.min(axis=0), xy.max(axis=0)])
 
+    def contains(self, point_px: np.ndarray) -> bool:
+        """Is the point (x, y) inside the mesh's bounding box (`bbox_px`)?"""
+        box = self.bbox_px
+        return bool(box[0] <= point_px[0] <= box[2] and box[1] <= point_px[1] <= box[3])
+
     @property
     def pupils_px(self) -> np.ndarray:
         """(2, 2) iris centres in pixels, rows (person's left, person's right)."""
         return self.points_px[[LEFT_IRIS_CENTER, RIGHT_IRIS_CENTER], :2]
 
 
-def _contains(face: FaceLandmarks, point_px: np.ndarray) -> bool:
-    """Is the point (x, y) inside the face's mesh bounding box?"""
-    box = face.bbox_px
-    return bool(box[0] <= point_px[0] <= box[2] and box[1] <= point_px[1] <= box[3])
+def _holds(window: tuple[int, int, int, int], box: np.ndarray) -> bool:
+    """Does the window (x0, y0, width, height) hold the whole box (x_min, y_min, x_max, y_max)?"""
+    x0, y0, ww, wh = window
+    return bool(box[0] >= x0 and box[1] >= y0 and box[2] <= x0 + ww and box[3] <= y0 + wh)
 
 
 def _graph(face_mesh, static_image_mode: bool, max_faces: int, min_detection_confidence: float):
@@ -212,15 +217,16 @@ class FaceMeshLandmarker:
         """(faces, found on an enhanced image?): the search with its fallback (`second_look`), on the
         image as given or, with dark_relook, on the one the faces' lightness calls for."""
         lift = self._lift if self.dark_relook and not self.static_image_mode else None
-        faces, enhanced = second_look(self._search, rgb if lift is None else lift.apply(rgb), self.fallback)
+        image = rgb if lift is None else lift.apply(rgb)
+        faces, enhanced = second_look(self._search, image, self.fallback)
         if self.dark_relook:
             want = dark_face_enhancement(rgb, faces) if faces else lift
             if want != lift:
-                faces, enhanced = second_look(self._search, rgb if want is None else want.apply(rgb), self.fallback)
-            self._lift, lift = want, want
+                image = rgb if want is None else want.apply(rgb)
+                faces, enhanced = second_look(self._search, image, self.fallback)
+            self._lift = want
             enhanced = enhanced or want is not None
         if self.lip_relook and faces:
-            image = rgb if lift is None else lift.apply(rgb)
             h, w = image.shape[:2]
             fresh = self._run(self._window_mesh, image, 0, 0, (w, h))
             out = []
@@ -234,8 +240,7 @@ class FaceMeshLandmarker:
         """The faces of a static look at the zoom window around `face` (the one holding its mesh box whose
         centre is nearest the face's); none when no window holds it."""
         h, w = image.shape[:2]
-        x0, y0, x1, y1 = face.bbox_px
-        holding = [c for c in zoom_windows(w, h) if c[0] <= x0 and c[1] <= y0 and x1 <= c[0] + c[2] and y1 <= c[1] + c[3]]
+        holding = [c for c in zoom_windows(w, h) if _holds(c, face.bbox_px)]
         if not holding:
             return []
         cx, cy = face.center_px[:2]
@@ -269,9 +274,8 @@ class FaceMeshLandmarker:
         faces, self._hits = list(faces), []
         for x0, y0, ww, wh in hits + rest:
             for face in self._run(self._window_mesh, rgb[y0:y0 + wh, x0:x0 + ww], x0, y0, (w, h)):
-                box = face.bbox_px
-                inside = box[0] >= x0 and box[1] >= y0 and box[2] <= x0 + ww and box[3] <= y0 + wh
-                if inside and len(faces) < self.max_faces and not any(_contains(f, face.center_px) for f in faces):
+                inside = _holds((x0, y0, ww, wh), face.bbox_px)
+                if inside and len(faces) < self.max_faces and not any(f.contains(face.center_px) for f in faces):
                     faces.append(face)
                     self._hits.append((x0, y0, ww, wh))
             if len(faces) >= self.max_faces:

@@ -105,8 +105,7 @@ def wider_lips(face, looks: list[list], pairs: tuple[tuple[int, int], ...]):
 
 def _match(face, fresh: list):
     """The `fresh` face whose centre lies in `face`'s mesh box, the nearest such; None if none does."""
-    x0, y0, x1, y1 = face.bbox_px
-    inside = [f for f in fresh if x0 <= f.center_px[0] <= x1 and y0 <= f.center_px[1] <= y1]
+    inside = [f for f in fresh if face.contains(f.center_px)]
     return min(inside, key=lambda f: float(np.linalg.norm(f.center_px - face.center_px)), default=None)
 
 
