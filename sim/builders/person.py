@@ -4,7 +4,7 @@ Call `add_person(spec, PersonConfig("alice", distance_m=2.4, appearance=PersonAp
 or pass `person_builder(config)` to `World(scene, extra_builders=[...])` (`sim.world` adds a
 scene's `people` with `add_person`); then pose the built person with `sim.human.Person(world, "alice")`.
 Looks (skin, eyes, hair, clothes, build, height, glasses) are `sim.appearance.PersonAppearance`;
-the spectacle frames come from `sim.glasses.add_glasses`, the face around the eyes from
+the spectacle frames come from `sim.builders.glasses.add_glasses`, the face around the eyes from
 `sim.face_mask`.
 
 Person frame (the mannequin's root, on the floor between the feet): x forward (out of the face),
@@ -37,7 +37,7 @@ import numpy as np
 from sim.appearance import BUILDS
 from sim.errors import SceneError
 from sim.face_mask import FaceMaskShape, face_mask, surface_x
-from sim.glasses import add_glasses
+from sim.builders.glasses import add_glasses
 from sim.scene import PersonConfig
 
 __all__ = ["add_person", "person_builder"]

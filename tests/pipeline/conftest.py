@@ -38,16 +38,16 @@ def _render(out: Path, layout: str, target: str, n: int, seed: int) -> Files:
     try:
         person = Person(world, "user")
         person.set_arm_preset("not_pointing")
-        frame0 = world.render(seed=seed, noise=False)
-        cam = frame0.T_world_cam[:3, 3]
+        T_world_cam, truth = world.T_world_cam(), world.object_truths()[target]
+        cam = T_world_cam[:3, 3]
         person.look_at(cam)
         calibration = world.render(seed=seed + 1).rgb
-        T = frame0.T_world_cam @ frame0.objects[target].T_cam_obj
+        T = T_world_cam @ truth.T_cam_obj
         if layout == "gaze":
             person.look_at(cam + 0.6 * (T[:3, 3] - cam), head=True)
             person.look_at(T[:3, 3])
         else:
-            right_of_image = frame0.objects[target].corners_px[:, 0].mean() > frame0.rgb.shape[1] / 2
+            right_of_image = truth.corners_px[:, 0].mean() > calibration.shape[1] / 2
             person.point_at(T[:3, 3], hand="left" if right_of_image else "right", target=target)
         frames = [world.render(seed=seed + 2 + i) for i in range(n)]
     finally:
