@@ -3,17 +3,18 @@
 | key | interface | default | suites |
 | --- | --- | --- | --- |
 | ``body_landmarker`` | `BodyLandmarker` | mediapipe | pointing, fusion |
-| ``face_landmarker`` | `FaceLandmarker` | mediapipe | gaze, uoi, fusion |
+| ``face_landmarker`` | `FaceLandmarker` | mediapipe_shipped | gaze, uoi, fusion |
 | ``parser`` | `CommandParser` | bilstm | verbal, fusion |
 | ``speech`` | `SpeechRecognizer` | pocketsphinx | verbal, fusion |
 | ``pose`` | `PoseEstimator` | paper | rotation (scored beside paper, ippe, depth_plane), multi_object |
 
 NAME is a registered name (`hri list`: built-ins and plugins' entry points) or ``module:attr``.
-The default module is built with the suite's own parameters (e.g. face mesh in video mode for
-uoi); another module is built without parameters. ``--set KEY_params='{...}'`` (JSON) adds
-keyword parameters either way. Use `module` for a module held by the worker's context, `build`
-for a fresh one, `check_choices` (the runner, before any case) to stop a bad choice with one line
-before a row is written.
+The default module is built with the suite's own parameters (e.g. the shipped face mesh,
+`hri.landmarks.shipped`, for the people in view); another module is built without parameters
+(``--set face_landmarker=mediapipe``: face mesh in image mode, without the shipped second looks).
+``--set KEY_params='{...}'`` (JSON) adds keyword parameters either way. Use `module` for a module
+held by the worker's context, `build` for a fresh one, `check_choices` (the runner, before any case)
+to stop a bad choice with one line before a row is written.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from hri.interfaces import BODY_LANDMARKERS, COMMAND_PARSERS, FACE_LANDMARKERS, 
 
 REGISTRIES = {"body_landmarker": BODY_LANDMARKERS, "face_landmarker": FACE_LANDMARKERS,
               "parser": COMMAND_PARSERS, "speech": SPEECH_RECOGNIZERS, "pose": POSE_ESTIMATORS}
-DEFAULTS = {"body_landmarker": "mediapipe", "face_landmarker": "mediapipe", "parser": "bilstm", "speech": "pocketsphinx",
+DEFAULTS = {"body_landmarker": "mediapipe", "face_landmarker": "mediapipe_shipped", "parser": "bilstm", "speech": "pocketsphinx",
             "pose": "paper"}
 
 

@@ -88,7 +88,10 @@ class BodyLandmarker(Protocol):
 
 @runtime_checkable
 class FaceLandmarker(Protocol):
-    """Face-mesh landmarks (MediaPipe's 478-point topology, iris included) of every face."""
+    """Face-mesh landmarks (MediaPipe's 478-point topology, iris included) of every face.
+
+    One that tracks faces from frame to frame may also have ``reset()``, forgetting them (a new
+    stream); `hri.Pipeline.reset` calls it when there is one."""
 
     def detect(self, rgb: np.ndarray) -> list["FaceLandmarks"]:
         """``rgb`` (H, W, 3) uint8 -> `FaceLandmarks` (points (478, 3) px) sorted left to right."""
@@ -120,7 +123,8 @@ class SpeechRecognizer(Protocol):
 FEATURE_EXTRACTORS = Registry("feature extractor", "hri.feature_extractors", ("hri.perception.features", "hri.perception.asift"), FeatureExtractor)
 POSE_ESTIMATORS = Registry("pose estimator", "hri.pose_estimators", ("hri.perception.pose",), PoseEstimator)
 BODY_LANDMARKERS = Registry("body landmarker", "hri.body_landmarkers", ("hri.landmarks.pose",), BodyLandmarker)
-FACE_LANDMARKERS = Registry("face landmarker", "hri.face_landmarkers", ("hri.landmarks.face",), FaceLandmarker)
+FACE_LANDMARKERS = Registry("face landmarker", "hri.face_landmarkers", ("hri.landmarks.face", "hri.landmarks.shipped"),
+                            FaceLandmarker)
 COMMAND_PARSERS = Registry("command parser", "hri.command_parsers", ("hri.verbal.parser", "hri.verbal.rules"), CommandParser)
 SPEECH_RECOGNIZERS = Registry("speech recognizer", "hri.speech_recognizers", ("hri.verbal.speech",), SpeechRecognizer)
 

@@ -16,7 +16,10 @@ Eq. 17 (the gaze vote, per face track) persist across calls; `reset` starts a ne
 Modules are names (`hri list`), ``module:attr`` references or instances, built through the
 registries of `hri.interfaces`; ``None`` switches a module off (no face landmarker: no gaze and no
 users of interest; no body landmarker: no pointing). Every module's output is checked where the
-pipeline calls it (`hri.interfaces.call_*`).
+pipeline calls it (`hri.interfaces.call_*`). The default face landmarker, "mediapipe_shipped"
+(`hri.landmarks.shipped`), is the one the uoi, gaze and fusion suites score: face mesh tracking
+faces from frame to frame (the calibration frame included), with its zoom windows and its second
+looks at dark faces and at the lips.
 
 Whose pointing and gaze fuse with the command: the user of interest (facing and speaking; the
 one speaking most when several are), else the only person in view; with several people and no
@@ -170,7 +173,7 @@ class Pipeline:
 
     def __init__(self, templates: Sequence[Template], K, *, catalog: Mapping[str, Mapping[str, str]] | None = None,
                  descriptor="sift", pose="paper", detector_params: dict | None = None,
-                 body_landmarker="mediapipe", face_landmarker="mediapipe", parser="bilstm", speech="pocketsphinx",
+                 body_landmarker="mediapipe", face_landmarker="mediapipe_shipped", parser="bilstm", speech="pocketsphinx",
                  pointing: PointingClassifier | None = None, pointing_rule: str = "paper",
                  gaze_cone_deg: float = GAZE_CONE_DEG, gaze_method: str = "paper", gaze_frames: int = 5,
                  uoi: UserOfInterest | None = None, fuser: Fuser | None = None):
@@ -201,18 +204,23 @@ class Pipeline:
     # ---- state ------------------------------------------------------------------------------
 
     def reset(self) -> None:
-        """Forget the face tracks and their Eq. 9 and Eq. 17 histories (a new interaction); the
-        gaze calibration is kept."""
+        """Forget the face tracks and their Eq. 9 and Eq. 17 histories, and the face landmarker's
+        own tracks (its ``reset()``, when it has one): a new interaction; the gaze calibration is kept."""
         if self.uoi is not None:
             self.uoi.reset()
+        forget = getattr(self.face_landmarker, "reset", None)
+        if callable(forget):
+            forget()
         self._gaze_faces.clear()
         self._last_seen.clear()
         self._frame = 0
 
     def calibrate_gaze(self, rgb: np.ndarray) -> bool:
         """Calibrate gaze on a frame in which the user faces and looks into the camera
-        (`hri.gaze.calibrate_user`: their face model and eyes; gaze then uses "corners"). Returns
-        whether a face was found; without one the calibration is cleared."""
+        (`hri.gaze.calibrate_user`: their face model and eyes; gaze then uses "corners"). The face
+        landmarker reads it as a frame of the stream (a tracking one follows the face from it into
+        the next `step`, as the gaze suite scores it). Returns whether a face was found; without one
+        the calibration is cleared."""
         if self.face_landmarker is None:
             raise InputError("Pipeline.calibrate_gaze needs a face landmarker")
         rgb = as_rgb_image(rgb, "calibration frame")

@@ -40,7 +40,7 @@ def run_command(
     descriptor: Annotated[str, typer.Option(help="Feature extractor (`hri list`).")] = "sift",
     pose: Annotated[Optional[str], typer.Option(help="Pose estimator; default paper with --depth, ippe without.")] = None,
     body_landmarker: Annotated[str, typer.Option("--body-landmarker", help="Body landmarker, or none (no pointing).")] = "mediapipe",
-    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker, or none (no gaze, no users of interest).")] = "mediapipe",
+    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker, or none (no gaze, no users of interest).")] = "mediapipe_shipped",
     parser: Annotated[str, typer.Option("--parser", help="Command parser (`hri list`).")] = "bilstm",
     speech: Annotated[str, typer.Option("--speech", help="Speech recognizer for --audio (`hri list`).")] = "pocketsphinx",
     as_json: Annotated[bool, typer.Option("--json", help='Print {"K", "frames": [one result per frame]}.')] = False,

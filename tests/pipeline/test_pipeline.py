@@ -10,7 +10,7 @@ from hri import Pipeline, PipelineResult
 from hri.errors import InputError
 from hri.fusion import Feedback
 from hri.gaze import GazeEstimator, shipped_eyes
-from hri.landmarks.face import FaceMeshLandmarker
+from hri.landmarks.shipped import ShippedFaceMesh
 from hri.perception.cli import load_K
 from hri.perception.template import read_rgb
 
@@ -25,8 +25,10 @@ def test_the_eq17_gaze_vote_and_the_uoi_history_persist_across_steps(gaze_files)
     first, second = pipe.step(frames[0]), pipe.step(frames[1])
     (p1,), (p2,) = first.people, second.people
     assert p1.track_id == p2.track_id and p2.facing is None  # facing needs four frames
-    mesh = FaceMeshLandmarker(max_faces=2)
-    faces = [shipped_eyes(mesh.detect(rgb)[0], rgb) for rgb in frames]
+    with ShippedFaceMesh() as mesh:  # the Pipeline's face mesh, tracking the face from frame to frame
+        faces = [shipped_eyes(mesh.detect(rgb)[0], rgb) for rgb in frames]
+    with ShippedFaceMesh() as fresh:  # what a new interaction reads first
+        first_read = shipped_eyes(fresh.detect(frames[1])[0], frames[1])
     estimator = GazeEstimator(load_K(f.K))
     np.testing.assert_allclose(p2.gaze.direction_cam, estimator.estimate_sequence(faces).direction_cam, atol=1e-12)
     assert not np.allclose(p2.gaze.direction_cam, estimator.estimate(faces[1]).direction_cam, atol=1e-6)
@@ -35,7 +37,7 @@ def test_the_eq17_gaze_vote_and_the_uoi_history_persist_across_steps(gaze_files)
     assert last.people[0].facing is not None and last.people[0].track_id == p1.track_id
     pipe.reset()
     again = pipe.step(frames[1])
-    np.testing.assert_allclose(again.people[0].gaze.direction_cam, estimator.estimate(faces[1]).direction_cam, atol=1e-12)
+    np.testing.assert_allclose(again.people[0].gaze.direction_cam, estimator.estimate(first_read).direction_cam, atol=1e-12)
     assert again.people[0].facing is None
     assert set(again.timings_ms) >= {"detect", "body", "face", "uoi", "pointing", "gaze", "speech", "parse", "fuse", "total"}
 

@@ -44,14 +44,13 @@ def test_lip_relook_needs_video_mode():
         FaceMeshLandmarker(static_image_mode=True, lip_relook=True)
 
 
-def test_a_silent_face_with_parted_lips_reads_silent_in_the_figure_23_scene(monkeypatch):
+def test_a_silent_face_with_parted_lips_reads_silent_in_the_figure_23_scene():
     """Development population, uoi suite per_group=full seed 1: glasses_thin_slim_short's scene a:1, whose
     silent left person rests with the jaw 0.03-0.04 open (a slit showing the teeth). Tracked alone, face
     mesh read its mouth 0.02-0.67 open and the paper's rule called it speaking in all 4 scored frames;
     with the lips' second look it reads at most 0.30 and the rule is right in all 4."""
     from evaluation.context import Context
     from evaluation.suite import SuiteOptions
-    from evaluation.suites.uoi import scene
     from evaluation.suites.uoi.cases import cases
     from evaluation.suites.uoi.run import run_case
 
@@ -59,8 +58,7 @@ def test_a_silent_face_with_parted_lips_reads_silent_in_the_figure_23_scene(monk
     case = next(c for c in cases(options) if c["case_id"] == "glasses_thin_slim_short/scenario:a_both_face_robot_right_speaks:1")
     rows = {}
     for relook in (False, True):
-        monkeypatch.setattr(scene, "LIP_RELOOK", relook)
-        ctx = Context(options)
+        ctx = Context(SuiteOptions(seed=1, extra={**options.extra, "face_landmarker_params": {"lip_relook": relook}}))
         try:
             rows[relook] = run_case(case, ctx)
         finally:

@@ -53,7 +53,9 @@ def e2e_pipeline(layout: str, K, body_landmarker, face_landmarker, parser, speec
 
 def _e2e_pipeline(layout: str, K, ctx: Context):
     """`e2e_pipeline` once per layout and worker, on the worker's chosen modules (one MediaPipe graph
-    each, shared by both layouts; the recogniser's transcripts cached, `CachedRecognizer`)."""
+    each, shared by both layouts; the face landmarker by default the shipped one for the one person in
+    view, its tracks forgotten by each scene's `Pipeline.reset`; the recogniser's transcripts cached,
+    `CachedRecognizer`)."""
     o = ctx.options
     key = ("pipeline", layout, *(modules.name(o, k) for k in ("body_landmarker", "face_landmarker", "parser", "speech")),
            json.dumps({k: v for k, v in o.extra.items() if k.endswith("_params")}, sort_keys=True))

@@ -46,12 +46,25 @@ SUITE_HEIGHT_M = 1.85
 FIELDS = ("error_deg", "ooi_2d", "ooi_cone", "ooi_3d", "nearest", "nearest_deg", "camera_angle_deg")
 
 
-def find_faces(rgb, ctx: Context) -> list:
-    """The chosen face landmarker's faces (``--set face_landmarker=NAME``); the built-in face mesh
-    in image mode: it places the iris better on the turned eyes than video mode here."""
+def find_faces(rgb, ctx: Context, track: str | None = None) -> list:
+    """The chosen face landmarker's faces (``--set face_landmarker=NAME``; by default the one
+    `hri.Pipeline` ships, `hri.landmarks.shipped`, for the one person in view). track: the stream the
+    frame belongs to (a case's calibration frame, then its look frames: one landmarker follows the
+    face through them, as the Pipeline's does; a new track, a fresh landmarker); None: a lone image,
+    read by a landmarker of its own. ``--set face_landmarker=mediapipe`` scores face mesh in image
+    mode (what the suite scored before, `hri.landmarks.shipped` has both's figures)."""
     from hri.interfaces import call_face_landmarker
 
-    return call_face_landmarker(modules.module(ctx, "face_landmarker", max_faces=2, static_image_mode=True), rgb)
+    if track is None:
+        mesh = modules.build(ctx.options, "face_landmarker", max_faces=1)
+        try:
+            return call_face_landmarker(mesh, rgb)
+        finally:
+            modules.close(mesh)
+    key = ("gaze_faces", track)
+    if key not in ctx:
+        ctx.forget("gaze_faces")
+    return call_face_landmarker(ctx.memo(key, lambda: modules.build(ctx.options, "face_landmarker", max_faces=1)), rgb)
 
 
 def _build_world(appearance: dict):
@@ -228,7 +241,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     row = {"case_id": case["case_id"], "target": case["target"], "band": case["band"], "distance_m": case["distance_m"],
            "head_fraction": case.get("head_fraction"), "population_group": case.get("population_group", "default")}
     frame, truth = next(motion.play({"user": FaceScript(look="camera", gaze=cam)}, 1, case["seed"]))
-    calib = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
+    calib = match_face(find_faces(frame.rgb, ctx, track=case["case_id"]), truth["user"].head_center_px)
     _one_thread(ctx)
     calib_refined = None if calib is None else refine_eyes(calib, frame.rgb)
     calib_learned = None if calib is None else learned_eyes(calib, frame.rgb)
@@ -236,7 +249,7 @@ def run_case(case: dict, ctx: Context) -> dict:
     calib_px = _true_eyes(person, frame, height)
     faces, refined, learned, hybrid, truths, true_px = [], [], [], [], [], []
     for frame, truth in motion.play({"user": look_script(case, head, cam, target)}, N_FRAMES, case["seed"] + 1):
-        face = match_face(find_faces(frame.rgb, ctx), truth["user"].head_center_px)
+        face = match_face(find_faces(frame.rgb, ctx, track=case["case_id"]), truth["user"].head_center_px)
         if face is not None:
             faces.append(face)
             refined.append(refine_eyes(face, frame.rgb))

@@ -16,43 +16,6 @@ from hri.interfaces import call_face_landmarker
 
 HEIGHTS_M = (1.85, 1.95)  # mannequin heights: the faces sit at different heights in the image
 PEOPLE = ("left", "right")  # the two mannequins of every world, as seen from the robot
-# The built-in face mesh looks again at a dark face in a dim room (`FaceMeshLandmarker(dark_relook=True)`,
-# `hri.landmarks.dark`). Development population, uoi suite, per_group=full over skin_VI_side,
-# skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, seeds 1 / 2, off -> on: skin_VI_dim_warm
-# paper-rule speaking 0.870 -> 1.0 / 0.792 -> 1.0, lip motion 0.935 -> 1.0 / 0.979 -> 0.958, rendered
-# facing 0.978 -> 1.0 / 1.0 -> 1.0; Figure 23 scenes by the paper rule 33 -> 35 of 36 both seeds (lip motion
-# 36 of 36 either way); the other three groups unchanged. Still wrong there: the backlit silent face's
-# jitter (paper rule, skin_V_backlit_glasses 0.913 / 0.917: no relook against a bright surround) and
-# speakers turned 42-49 deg whose mouth reads nearly closed. Whole development population, seed 1 (spread),
-# off -> on: every group figure the same but skin_VI_dim_warm's lip motion 1.0 -> 0.8 (2 of its 10 decided
-# frames: a speaker turned 46 deg whose range read 0.9 on the lifted image, 1.47 as given; the facing silent
-# face there read 0.01-0.03 open lifted, 0.01-0.42 as given). The lift reads turned speakers' mouths less open
-# (per_group=full seed 2: the same, 0.979 -> 0.958); the cost, not yet fixed.
-DARK_RELOOK = True
-# The built-in face mesh looks a second time at the lips (`FaceMeshLandmarker(lip_relook=True)`,
-# `hri.landmarks.lips`): a silent face whose lips rest slightly parted read open in some frames.
-# Development population, uoi suite, per_group=full over glasses_low_bald_heavy, glasses_thin_slim_short,
-# skin_VI_side, skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, off -> on, paper-rule
-# speaking: seed 1 0.940 -> 0.981 of 268 decided frames (glasses_thin_slim_short 0.771 -> 0.917,
-# skin_V_backlit_glasses 0.913 -> 1.0; Figure 23 by that rule 51 -> 54 of 54), seed 2 0.958 -> 0.961
-# (glasses_thin_slim_short 0.979 -> 1.0); lip motion, facing and Figure 23 the same; no group worse.
-# Whole development population, seed 1, spread: every group figure the same but lip motion's
-# skin_VI_dim_warm 0.8 -> 1.0 (a speaker turned 46 deg, range 0.83 over its window, had one frame read
-# shut by the static look: range 1.01). The stored speaking dataset keeps its single-look lip points
-# (paper rule 0.930, lip motion 0.950, unchanged); its 140 sequences re-rendered (seed 8, not shipped)
-# and read both ways on the same frames: paper rule 0.911 -> 0.917 (calibration half 0.926 -> 0.922,
-# test half 0.897 -> 0.913), lip motion 0.939 either way.
-# Speakers turned 41-50 deg whose tracked mouth read nearly shut (the static look at the whole image missing
-# them) now take the lips of a static look at the zoom window around them when it reads the mouth wide open
-# (`hri.landmarks.lips.wider_lips`, `TURNED_DEG`). Per_group=full over light_dim_warm, glasses_low_bald_heavy,
-# glasses_thin_slim_short, skin_V_backlit_glasses, skin_VI_dim_warm and skin_V_dim_hazel, before -> after:
-# seed 1 paper rule glasses_thin_slim_short 0.917 -> 1.0; seed 2 paper rule glasses_low_bald_heavy 0.917 ->
-# 1.0, lip motion skin_VI_dim_warm 0.958 -> 1.0; Figure 23 scenes the same (54 / 54 and 53 / 54 by the paper
-# rule); whole development population, seed 1, spread: paper rule glasses_low_bald_heavy 0.75 -> 1.0, every
-# other figure the same.
-# Still wrong: seed 2 skin_V_backlit_glasses' silent face, which both looks read open in about half the
-# frames (0.917), and skin_V_dim_hazel c:1's turned speaker read 0.1-0.3 open by every look (0.930).
-LIP_RELOOK = True
 
 
 def face_scene():
@@ -116,12 +79,10 @@ def cached_stage(height_m: float, ctx: Context, case: dict | None = None) -> Sta
 
 def landmarker(options: SuiteOptions, people: int = 2):
     """A fresh face landmarker for `people` faces in view, one per sequence (``--set
-    face_landmarker=NAME``; the built-in face mesh in video mode: it tracks faces from frame to
-    frame, searches the zoom windows when it finds fewer than `people`, `fill_windows`, and looks
-    again at a dark face, `DARK_RELOOK`, and a second time at the lips, `LIP_RELOOK`).
-    Close it with `modules.close`."""
-    return modules.build(options, "face_landmarker", max_faces=people, static_image_mode=False, fill_windows=True,
-                         dark_relook=DARK_RELOOK, lip_relook=LIP_RELOOK)
+    face_landmarker=NAME``; by default the one `hri.Pipeline` ships, `hri.landmarks.shipped`: face
+    mesh in video mode, tracking faces from frame to frame, searching the zoom windows when it finds
+    fewer than `people`, and looking again at a dark face and at the lips). Close it with `modules.close`."""
+    return modules.build(options, "face_landmarker", max_faces=people)
 
 
 def random_face_spec(rng: np.random.Generator) -> dict:
