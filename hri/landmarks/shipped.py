@@ -71,10 +71,11 @@ SHIPPED_FACE_MESH = {"static_image_mode": False, "fill_windows": True, "dark_rel
 @FACE_LANDMARKERS.register("mediapipe_shipped")
 class ShippedFaceMesh:
     """`FaceMeshLandmarker` with `SHIPPED_FACE_MESH`'s settings, for `max_faces` people in view (fewer
-    than max_faces found: the zoom windows are searched, so set it to the people expected).
+    than max_faces found: the zoom windows are searched, and MediaPipe detects afresh beside its
+    tracks, so set it to the people expected).
 
     params: any other `FaceMeshLandmarker` keyword, over the shipped settings; ``settings`` is what it was
-    built with. ``reset()`` forgets the tracked faces (a new stream: its graphs built afresh, ~60 ms CPU)."""
+    built with. ``reset()`` forgets the tracked faces (a new stream: its graphs built afresh, 40-60 ms CPU)."""
 
     def __init__(self, max_faces: int = 2, **params):
         self.settings = {**SHIPPED_FACE_MESH, "max_faces": max_faces, **params}
