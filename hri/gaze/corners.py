@@ -11,6 +11,7 @@ sin(eye angle) ~ iris offset / eye radius.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,7 @@ from hri.landmarks.face import (
     RIGHT_EYE_OUTER,
     RIGHT_IRIS_CENTER,
 )
+from hri.gaze.model import GENERIC_FACE, FaceModel
 
 EYE_WIDTH_M = 0.030  # corner to corner of a typical eye opening
 EYE_RADIUS_M = 0.012  # a typical 24 mm eyeball
@@ -51,6 +53,18 @@ MAX_EYE_IN_HEAD_DEG = 35.0
 # 5 mm the same; 6 mm 3.50 / 4.18, 29.2 / 27.8; 8 mm the same as 6 (the shipped eyes of this commit's
 # predecessor, eye_net.pt a52df0c4f7de).
 MAX_CALIBRATION_OFFSET_M = 0.006
+# The uncalibrated reading's share of each calibrated frame's gaze direction (`calibrate_user`: the
+# calibration's `prior`; issue 14, a calibration must not make a user's gaze worse). One look at the
+# camera fixes the user's face model and eyeball centres from landmarks a few pixels off (the
+# calibration frame's corners 4 px off in a third of the cases read > 5 deg worse than
+# uncalibrated), which every later look inherits. Development population, validation seeds 1 / 2,
+# the stored faces of the spread grid scored with the shipped estimator (uncalibrated 3.75 / 4.33
+# deg): weight, calibrated median headline band, worst group, far band, cases read more than 5 deg
+# worse than uncalibrated (of 192 / 191): 0 (the calibration alone) 3.75 / 4.94 deg, 16.3 / 14.7,
+# 7.09 / 6.96, 19 / 29; 0.5 3.09 / 4.29, 15.6 / 12.8, 5.96 / 6.57, 3 / 3; 0.6 3.13 / 4.14, 15.4 /
+# 12.6, 5.71 / 6.19, 3 / 2; 0.7 3.23 / 4.06, 15.3 / 12.9, 5.39 / 6.05, 0 / 0; 0.8 3.46 / 4.16,
+# 15.2 / 13.3, 5.09 / 6.14, 0 / 0 (seeds 1 and 2 pooled: 4.01, 3.44, 3.60, 3.53, 3.71).
+UNCALIBRATED_WEIGHT = 0.7
 # Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
 EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))
 
@@ -58,12 +72,41 @@ EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RI
 @dataclass(frozen=True)
 class EyeCalibration:
     """centers_face: (2, 3) eyeball centre minus corner midpoint, metres, face-model frame (rows
-    person's left, right eye). eye_width, eye_radius: metres.
+    person's left, right eye). eye_width, eye_radius: metres. prior: the uncalibrated reading
+    each frame's eye directions are blended with (`calibrate_user`), or None.
     """
 
     centers_face: np.ndarray
     eye_width: float = EYE_WIDTH_M
     eye_radius: float = EYE_RADIUS_M
+    prior: UncalibratedPrior | None = None
+
+
+@dataclass(frozen=True)
+class UncalibratedPrior:
+    """The reading of a user never calibrated that a calibrated one leans on: face_model (the
+    generic face, for its own head pose), eyes (`uncalibrated_eyes`), weight: its share of each
+    frame's direction and eye lines (`blend_directions`), in [0, 1]."""
+
+    face_model: FaceModel
+    eyes: EyeCalibration
+    weight: float
+
+
+def uncalibrated_eyes(pupil_protrusion: float = PUPIL_PROTRUSION_M, eye_radius: float = EYE_RADIUS_M) -> EyeCalibration:
+    """The eyes of a user never seen looking at the camera: each eyeball centre on the head's
+    forward axis through its corners' midpoint, eye_radius - pupil_protrusion behind them (face
+    model frame: z into the head), so a pupil between its corners reads as looking straight ahead."""
+    centre = np.array([0.0, 0.0, eye_radius - pupil_protrusion])
+    return EyeCalibration(centers_face=np.stack([centre, centre]), eye_width=EYE_WIDTH_M, eye_radius=eye_radius)
+
+
+def blend_directions(calibrated: np.ndarray, uncalibrated: np.ndarray, weight: float) -> np.ndarray:
+    """Unit directions `weight` of the way from `calibrated` to `uncalibrated` (unit, (..., 3)
+    each): the normalised weighted sum, on the arc between the two, so never further from the
+    truth than the worse of them."""
+    out = (1.0 - weight) * np.asarray(calibrated, dtype=np.float64) + weight * np.asarray(uncalibrated, dtype=np.float64)
+    return out / np.maximum(np.linalg.norm(out, axis=-1, keepdims=True), 1e-12)
 
 
 def _plane(points_px: np.ndarray, K: np.ndarray, ray: np.ndarray) -> np.ndarray:
@@ -164,19 +207,28 @@ def checked_calibration(calib: EyeCalibration, limit_m: float = MAX_CALIBRATION_
             out[e, :2] = 0.0
         else:
             out[e] = c[1 - e] * (-1.0, 1.0, 1.0)
-    return EyeCalibration(centers_face=out, eye_width=calib.eye_width, eye_radius=calib.eye_radius)
+    return dataclasses.replace(calib, centers_face=out)
 
 
 def calibrate_user(face, K: np.ndarray, pupil_protrusion: float = PUPIL_PROTRUSION_M,
-                   max_offset_m: float | None = MAX_CALIBRATION_OFFSET_M):
+                   max_offset_m: float | None = MAX_CALIBRATION_OFFSET_M,
+                   uncalibrated_weight: float = UNCALIBRATED_WEIGHT):
     """The user's own face model (`hri.gaze.calibrate_face_model`) and eyes (`calibrate_eyes`,
     then `checked_calibration` with `max_offset_m`; None: unchecked) from one frame in which they
     face and look at the camera: (FaceModel, EyeCalibration), the `face_model` and
-    `eye_calibration` of a "corners" GazeEstimator."""
+    `eye_calibration` of a "corners" GazeEstimator. The eyes' `prior` is the uncalibrated reading
+    (generic face, `uncalibrated_eyes` with the same pupil_protrusion) with `uncalibrated_weight`
+    (0: the calibration alone, prior None)."""
     from hri.gaze.head_pose import solve_head_pose
     from hri.gaze.model import calibrate_face_model
 
+    if not 0.0 <= uncalibrated_weight <= 1.0:
+        raise InputError(f"calibrate_user: uncalibrated_weight must lie in [0, 1], got {uncalibrated_weight}")
     model = calibrate_face_model(face, K)
     T = solve_head_pose(model.points, np.asarray(face.points_px)[list(model.landmarks), :2], K)
     eyes = calibrate_eyes(face, K, T[:3, :3], pupil_protrusion=pupil_protrusion)
-    return model, eyes if max_offset_m is None else checked_calibration(eyes, max_offset_m)
+    eyes = eyes if max_offset_m is None else checked_calibration(eyes, max_offset_m)
+    if uncalibrated_weight > 0.0:
+        prior = UncalibratedPrior(GENERIC_FACE, uncalibrated_eyes(pupil_protrusion), float(uncalibrated_weight))
+        eyes = dataclasses.replace(eyes, prior=prior)
+    return model, eyes

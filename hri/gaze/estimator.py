@@ -9,7 +9,7 @@ import numpy as np
 
 from hri.errors import InputError
 from hri.geometry.euler import euler_deg_from_rotation
-from hri.gaze.corners import EyeCalibration, corner_gaze, plausible_eyes
+from hri.gaze.corners import EyeCalibration, blend_directions, corner_gaze, plausible_eyes
 from hri.gaze.head_pose import image_to_model_affine, project, solve_head_pose
 from hri.gaze.model import GENERIC_FACE, FaceModel
 from hri.landmarks.face import FaceLandmarks
@@ -51,8 +51,9 @@ class GazeEstimator:
     affine (Algorithm 4, lines 11-13); "sphere" back-projects each pupil pixel through the head pose
     onto the model's eyeball sphere, which keeps the pupil's depth; "corners" reads each iris against
     its eye corners (`hri.gaze.corners`, needs `eye_calibration`) and uses only the head ROTATION,
-    the gaze starting between the model's eyeball centres; an eye read implausibly far from the
-    head's axis is left out while the other is not (`hri.gaze.plausible_eyes`). gaze_distance: d of Eq. 15
+    the gaze starting between the model's eyeball centres, its direction blended with the
+    uncalibrated reading's where the calibration carries one (`EyeCalibration.prior`); an eye read
+    implausibly far from the head's axis is left out while the other is not (`hri.gaze.plausible_eyes`). gaze_distance: d of Eq. 15
     (model units are metres; any value > 1 works, it only lengthens the line).
     n_frames, alpha, base: the Eq. 17 weighted vote of `estimate_sequence`.
     poses: a dict shared by estimators that read the same faces (e.g. every variant of one look):
@@ -148,14 +149,28 @@ class GazeEstimator:
 
     def _gaze_corners(self, face: FaceLandmarks, T: np.ndarray, P: np.ndarray):
         """Iris against the eye corners ("corners"): gaze points (2, 2) px, origin and direction in the
-        camera frame. The direction is the mean of the eyes `plausible_eyes` keeps."""
+        camera frame. The direction is the mean of the eyes `plausible_eyes` keeps; with the
+        calibration's `prior`, blended with the prior's own (its head pose, its eyes kept), and
+        each eye's line likewise."""
         m = self.face_model
-        gaze = corner_gaze(face.points_px, self.K, T[:3, :3], self.eye_calibration)  # (2, 3) camera frame
+        gaze, direction = self._corner_reading(face, T[:3, :3], self.eye_calibration)  # camera frame
+        prior = self.eye_calibration.prior
+        if prior is not None and prior.weight > 0.0:
+            pm = prior.face_model
+            R = self._head_pose(pm.points, face.points_px[list(pm.landmarks), :2])[:3, :3]
+            gaze_p, direction_p = self._corner_reading(face, R, prior.eyes)
+            gaze = blend_directions(gaze, gaze_p, prior.weight)
+            direction = blend_directions(direction, direction_p, prior.weight)
         centres = m.eye_centers @ T[:3, :3].T + T[:3, 3]
         r = m.eye_radius
         p_i = project(centres + r * gaze, np.eye(4), self.K)
         g = P + project(centres + r * self.gaze_distance * gaze, np.eye(4), self.K) - p_i
-        return g, centres.mean(axis=0), _unit(gaze[plausible_eyes(gaze, T[:3, :3])].mean(axis=0))
+        return g, centres.mean(axis=0), direction
+
+    def _corner_reading(self, face: FaceLandmarks, R: np.ndarray, calib: EyeCalibration):
+        """(2, 3) eye directions (`corner_gaze`) and their plausible eyes' mean direction (3,), camera frame."""
+        gaze = corner_gaze(face.points_px, self.K, R, calib)
+        return gaze, _unit(gaze[plausible_eyes(gaze, R)].mean(axis=0))
 
     def estimate_sequence(self, faces: list[FaceLandmarks]) -> GazeResult:
         """The newest frame's gaze with directions replaced by the Eq. 17 vote over the last n frames.

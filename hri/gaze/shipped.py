@@ -5,8 +5,9 @@ ones found on the image by `hri.gaze.refine_eyes` and the learned ones of `hri.g
 the learned ones alone where the refined pupil strays from the learned one), each
 iris read against its eye's corners with only the head rotation used (`GazeEstimator(method=
 "corners")`), voted over frames (Eq. 17). With a calibration frame (one look at the camera) the
-user's own face model and eyeball centres are used (`hri.gaze.calibrate_user`); without one, the
-generic face and `uncalibrated_eyes` (each eyeball centre straight behind its corners' midpoint).
+user's own face model and eyeball centres are used (`hri.gaze.calibrate_user`), each frame's
+direction leaning `hri.gaze.corners.UNCALIBRATED_WEIGHT` on the uncalibrated reading; without one,
+the generic face and `uncalibrated_eyes` (each eyeball centre straight behind its corners' midpoint).
 Chosen on the development population (populations/development.toml), never on the scored test
 population: full gaze suite, validation seed 2, median error over 120 headline cases, calibrated /
 uncalibrated: corners_refined 10.7 / 10.0 deg, sphere_calibrated 14.0 / 12.2, paper 18.4,
@@ -103,6 +104,33 @@ net of 4 epochs: skin_VI_side 14.6 -> 13.2 deg, skin_VI 8.0 -> 7.0, skin_V_backl
 (glasses_thin_slim_short 8.5 -> 11.5, light_side_left 8.6 -> 10.9, seed 2 pooled 3.84 -> 4.03, far
 band 7.14 / 5.75 -> 8.99 / 7.38).
 
+The calibration leans on the uncalibrated reading (issue 14: calibrated often far worse than
+uncalibrated in the hard groups, e.g. dev seed 1 skin_VI_dim_warm rocket 13.4 vs 0.4 deg).
+Diagnosis (development population, validation seeds 1 and 2, the MediaPipe faces, both refinements
+and the truth of every case stored once, with 3 calibration frames, scored with this estimator):
+of the cases read more than 5 deg worse calibrated than uncalibrated (19 of 192 / 29 of 191), the
+true eyes put into the calibration frame alone bring 6 / 9 within 2 deg of uncalibrated, the true
+eyes put into the look frames alone 5 / 8; those calibration frames' corners are 4.0 / 4.2 px off
+(median; over all cases 1.4, the pupils 0.3-0.5 px either way). With true eyes in both, the
+calibration pays (1.67 / 2.09 deg against 2.94 / 2.86 uncalibrated): a calibration frame's few
+pixels of error move both eyeball centres (1 mm is about 5 deg) and the user's face model (one
+frame's MediaPipe depth: the calibrated face with the uncalibrated eyes reads 4.22 / 5.03 deg, the
+generic one 3.75 / 4.33), and the look frames' errors come on top. Each frame's direction is
+therefore the calibrated one moved `UNCALIBRATED_WEIGHT` (0.7) of the way to the uncalibrated one
+(the generic face's own head pose, each reading keeping its own plausible eyes; blended per eye
+before the plausibility check it read 3.87 / 4.39, an eye near the limit flipping): on the arc
+between the two, never further from the truth than the worse. Seed 1 / seed 2, calibrated median,
+worst group, gazed object, far band: 3.75 / 4.94 deg, 16.3 glasses_thin_slim_short / 14.7
+skin_VI_side, 1.0 / 0.992, 7.09 / 6.96 -> 3.23 / 4.06, 15.3 / 12.9, 1.0 / 0.992, 5.39 / 6.05;
+uncalibrated 3.75 / 4.33 and the photographs (read uncalibrated) unchanged. Not shipped: shrinking
+the calibrated eyeball centres toward the uncalibrated ones (weight 0.75: 3.44 / 4.49; 0.5: 3.44 /
+4.85); the generic face with eyeball centres calibrated on its own head pose (6.24 / 8.03); falling
+back to uncalibrated where the two readings of a look part by more than 5-12 deg (5 deg: 3.77 /
+3.90, far 5.81 / 6.39, worst 16.3 / 14.0); a weight chosen per calibration by how far its refined
+and learned corners part (0.5 under 0.08 eye widths, else 1.0: 3.05 / 4.06, two more constants
+for 0.1 deg); the median landmarks of 3 calibration frames gain little on top (with 0.7: 3.29 /
+4.04; alone 3.25 / 4.29), and `hri.Pipeline.calibrate_gaze` takes one frame.
+
 Use `shipped_estimator(K, calibration)` and give it faces passed through `shipped_eyes`.
 """
 
@@ -110,20 +138,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from hri.gaze.corners import EYE_RADIUS_M, EYE_WIDTH_M, PUPIL_PROTRUSION_M, EyeCalibration, calibrate_user
+from hri.gaze.corners import calibrate_user, uncalibrated_eyes
 from hri.gaze.estimator import GazeEstimator
 from hri.gaze.model import GENERIC_FACE
 from hri.landmarks.face import FaceLandmarks
 
 SHIPPED_METHOD = "corners_hybrid"
-
-
-def uncalibrated_eyes(pupil_protrusion: float = PUPIL_PROTRUSION_M, eye_radius: float = EYE_RADIUS_M) -> EyeCalibration:
-    """The eyes of a user never seen looking at the camera: each eyeball centre on the head's
-    forward axis through its corners' midpoint, eye_radius - pupil_protrusion behind them (face
-    model frame: z into the head), so a pupil between its corners reads as looking straight ahead."""
-    centre = np.array([0.0, 0.0, eye_radius - pupil_protrusion])
-    return EyeCalibration(centers_face=np.stack([centre, centre]), eye_width=EYE_WIDTH_M, eye_radius=eye_radius)
 
 
 def shipped_estimator(K: np.ndarray, calibration: FaceLandmarks | None = None, n_frames: int = 5) -> GazeEstimator:

@@ -68,7 +68,9 @@ def report(rows: list[dict], summary: dict, out_dir: Path) -> str:
              f"(our cone, the headline `gaze.ooi_accuracy`), or within {THETA_D_M} m of the 3D ray; none within {MUTUAL_GAZE_DEG:.0f} deg of the "
              "camera (mutual gaze). Looks at the camera and away expect no object; angular errors are over the looks at objects and the camera. "
              f"The headline is the shipped method `{shipped}` (`hri.gaze.SHIPPED_METHOD`, chosen on the development population); "
-             "'uncalibrated' is the same without the user's look at the camera (generic face, `hri.gaze.uncalibrated_eyes`).", "",
+             "'uncalibrated' is the same without the user's look at the camera (generic face, `hri.gaze.uncalibrated_eyes`); "
+             "a calibrated corners variant leans each frame's direction on that reading (`hri.gaze.calibrate_user`'s "
+             "`uncalibrated_weight`).", "",
              f"**Shipped `{shipped}`:** median {_ci(summary.get('angular_error_deg_median'), summary.get('angular_error_deg_median_ci'))} deg, "
              f"gazed object {_ci(summary.get('ooi_accuracy'), summary.get('ooi_accuracy_ci'), '{:.0f}', 100)} %; uncalibrated "
              f"{_ci(summary.get('uncalibrated', {}).get('angular_error_deg_median'), summary.get('uncalibrated', {}).get('angular_error_deg_median_ci'))} deg, "

@@ -7,7 +7,8 @@ face (the head turning part of the way, the eyes finishing), at the robot's came
 and to one side, near no object; these two expect no object). MediaPipe face mesh reads every
 frame; the gaze is voted over n = 5 frames (Eq. 17) and scored against the mannequin's true eye
 rays. Every variant is scored twice: calibrated on one frame in which the person looks at the
-camera (`<variant>_*` keys) and without it (`uncal_<variant>_*`: the generic face model and
+camera (`<variant>_*` keys; the corners variants' calibration leans on the uncalibrated reading,
+`hri.gaze.calibrate_user`) and without it (`uncal_<variant>_*`: the generic face model and
 `hri.gaze.uncalibrated_eyes`). `corners_learned` is corners_refined on the eyes of
 `hri.gaze.learned_eyes` (a small CNN), `corners_hybrid` (shipped) on their per-eye blend with the refined
 ones (`hri.gaze.shipped_eyes`). Diagnostics: the refined pupils' and corners' pixel errors against

@@ -1,0 +1,87 @@
+"""The calibration leans on the uncalibrated reading (`hri.gaze.calibrate_user`'s prior): on a real
+photograph (matplotlib's Grace Hopper, looking into the camera), a calibration frame whose pupils
+were read displaced moves the user's gaze only by its share of the disagreement and keeps mutual
+gaze; a good one still brings the look at the camera nearer the camera than the uncalibrated reading."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from evaluation.suites.gaze.photos import load_photo, photo_intrinsics
+from hri.errors import InputError
+from hri.gaze import GazeEstimator, calibrate_user, camera_angle_deg, looks_at_camera, shipped_estimator, shipped_eyes
+from hri.gaze.corners import EYES, MAX_CALIBRATION_OFFSET_M, UNCALIBRATED_WEIGHT, blend_directions
+
+
+def _deg(a, b):
+    return float(np.degrees(np.arccos(np.clip(np.dot(a, b), -1.0, 1.0))))
+
+
+@pytest.fixture(scope="module")
+def photo():
+    """(K, the shipped eyes of Grace Hopper's face)."""
+    from hri.landmarks.face import FaceMeshLandmarker
+
+    rgb = load_photo("grace_hopper")
+    with FaceMeshLandmarker(max_faces=1, static_image_mode=True) as mesh:
+        face = mesh.detect(rgb)[0]
+    return photo_intrinsics(rgb.shape[1], rgb.shape[0]), shipped_eyes(face, rgb)
+
+
+def _read(K, model, eyes, face):
+    g = GazeEstimator(K, method="corners", face_model=model, eye_calibration=eyes).estimate(face)
+    return g, camera_angle_deg(g.origin_cam, g.direction_cam)
+
+
+def _displaced(face, widths: float):
+    """`face` with both pupils moved `widths` eye widths toward the image right (the same way: no
+    single lost eye for `checked_calibration` to catch)."""
+    pts = np.array(face.points_px, dtype=np.float64)
+    for a, b, iris in EYES:
+        pts[iris, 0] += widths * abs(pts[b, 0] - pts[a, 0])
+    return dataclasses.replace(face, points_px=pts)
+
+
+def test_a_calibration_on_displaced_pupils_moves_the_gaze_only_by_its_share(photo):
+    K, face = photo
+    uncal = shipped_estimator(K).estimate(face)
+    bad = _displaced(face, 0.12)  # 3.6 mm on a 30 mm eye: under MAX_CALIBRATION_OFFSET_M, so the check keeps it
+    model, alone = calibrate_user(bad, K, uncalibrated_weight=0.0)
+    assert alone.prior is None and np.abs(alone.centers_face[:, :2]).max() < MAX_CALIBRATION_OFFSET_M
+    calibrated, calibrated_deg = _read(K, model, alone, face)
+    blended, blended_deg = _read(K, *calibrate_user(bad, K), face)
+    moved, disagreement = _deg(blended.direction_cam, uncal.direction_cam), _deg(calibrated.direction_cam, uncal.direction_cam)
+    assert disagreement > 10.0 and not looks_at_camera(calibrated.origin_cam, calibrated.direction_cam)
+    assert moved < (1.0 - UNCALIBRATED_WEIGHT) * disagreement + 0.5  # the calibration's share, on the arc between
+    assert looks_at_camera(blended.origin_cam, blended.direction_cam), f"{blended_deg:.1f} deg from the camera"
+    assert blended_deg < calibrated_deg
+
+
+def test_a_good_calibration_still_brings_the_look_at_the_camera_nearer(photo):
+    K, face = photo
+    uncal = shipped_estimator(K).estimate(face)
+    uncal_deg = camera_angle_deg(uncal.origin_cam, uncal.direction_cam)
+    model, eyes = calibrate_user(face, K)
+    _, alone_deg = _read(K, model, dataclasses.replace(eyes, prior=None), face)
+    _, blended_deg = _read(K, model, eyes, face)
+    assert alone_deg < 2.0  # the calibration frame reads back as a look at the camera
+    assert alone_deg < blended_deg < uncal_deg
+
+
+def test_all_the_weight_on_the_prior_is_the_uncalibrated_reading(photo):
+    K, face = photo
+    uncal = shipped_estimator(K).estimate(face)
+    g, _ = _read(K, *calibrate_user(_displaced(face, 0.12), K, uncalibrated_weight=1.0), face)
+    np.testing.assert_allclose(g.direction_cam, uncal.direction_cam, atol=1e-9)
+
+
+def test_blend_directions_lies_on_the_arc_and_bad_weights_are_refused(photo):
+    a, b = np.array([[1.0, 0.0, 0.0]]), np.array([[0.0, 1.0, 0.0]])
+    np.testing.assert_allclose(blend_directions(a, b, 0.0), a)
+    np.testing.assert_allclose(blend_directions(a, b, 1.0), b)
+    m = blend_directions(a, b, 0.5)[0]
+    assert abs(np.linalg.norm(m) - 1.0) < 1e-12 and abs(_deg(m, a[0]) - 45.0) < 1e-9
+    K, face = photo
+    with pytest.raises(InputError, match="uncalibrated_weight"):
+        calibrate_user(face, K, uncalibrated_weight=1.5)
