@@ -63,7 +63,11 @@ MAX_CALIBRATION_OFFSET_M = 0.006
 # worse than uncalibrated (of 192 / 191): 0 (the calibration alone) 3.75 / 4.94 deg, 16.3 / 14.7,
 # 7.09 / 6.96, 19 / 29; 0.5 3.09 / 4.29, 15.6 / 12.8, 5.96 / 6.57, 3 / 3; 0.6 3.13 / 4.14, 15.4 /
 # 12.6, 5.71 / 6.19, 3 / 2; 0.7 3.23 / 4.06, 15.3 / 12.9, 5.39 / 6.05, 0 / 0; 0.8 3.46 / 4.16,
-# 15.2 / 13.3, 5.09 / 6.14, 0 / 0 (seeds 1 and 2 pooled: 4.01, 3.44, 3.60, 3.53, 3.71).
+# 15.2 / 13.3, 5.09 / 6.14, 0 / 0 (seeds 1 and 2 pooled: 4.01, 3.44, 3.60, 3.53, 3.71). Seed 1,
+# per_group=full, three hard groups (192 cases each; uncalibrated light_side_left 8.45,
+# glasses_thin_slim_short 7.89, skin_VI_dim_warm 5.19 deg): 0 9.11 / 9.66 / 8.77, far 14.9 / 12.8 /
+# 10.3, 113 of 576 cases > 5 deg worse; 0.5 8.29 / 8.37 / 5.68, 15 cases; 0.7 8.28 / 7.97 / 5.13,
+# far 12.9 / 12.0 / 5.6, none; 0.8 8.36 / 7.99 / 4.97, none.
 UNCALIBRATED_WEIGHT = 0.7
 # Rows (person's left eye, person's right eye): (corner toward the person's left, corner toward their right, iris).
 EYES = ((LEFT_EYE_OUTER, LEFT_EYE_INNER, LEFT_IRIS_CENTER), (RIGHT_EYE_INNER, RIGHT_EYE_OUTER, RIGHT_IRIS_CENTER))

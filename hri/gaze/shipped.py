@@ -122,8 +122,14 @@ before the plausibility check it read 3.87 / 4.39, an eye near the limit flippin
 between the two, never further from the truth than the worse. Seed 1 / seed 2, calibrated median,
 worst group, gazed object, far band: 3.75 / 4.94 deg, 16.3 glasses_thin_slim_short / 14.7
 skin_VI_side, 1.0 / 0.992, 7.09 / 6.96 -> 3.23 / 4.06, 15.3 / 12.9, 1.0 / 0.992, 5.39 / 6.05;
-uncalibrated 3.75 / 4.33 and the photographs (read uncalibrated) unchanged. Not shipped: shrinking
-the calibrated eyeball centres toward the uncalibrated ones (weight 0.75: 3.44 / 4.49; 0.5: 3.44 /
+uncalibrated 3.75 / 4.33 and the photographs (read uncalibrated) unchanged (`hri eval --suite gaze`,
+both seeds); seed 1 per_group=full, light_side_left / glasses_thin_slim_short / skin_VI_dim_warm:
+9.11 / 9.66 / 8.77 -> 8.28 / 7.97 / 5.13 deg (uncalibrated 8.45 / 7.89 / 5.19), cases read more
+than 5 deg worse than uncalibrated 113 of 576 -> none; fusion suite seed 1, gazed object 0.875 ->
+0.958, end to end 0.979 unchanged. The price: a calibration on good landmarks keeps only 0.3 of
+its gain (the suite's diag_true_both, true eyes everywhere, 2.10 / 2.45 -> 2.70 / 2.59 deg), and
+the mannequin's eyes have no angle kappa, the offset a real user's calibration corrects most.
+Not shipped: shrinking the calibrated eyeball centres toward the uncalibrated ones (weight 0.75: 3.44 / 4.49; 0.5: 3.44 /
 4.85); the generic face with eyeball centres calibrated on its own head pose (6.24 / 8.03); falling
 back to uncalibrated where the two readings of a look part by more than 5-12 deg (5 deg: 3.77 /
 3.90, far 5.81 / 6.39, worst 16.3 / 14.0); a weight chosen per calibration by how far its refined
