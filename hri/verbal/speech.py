@@ -7,7 +7,8 @@ use, with pronunciation variants for the British LOT and TRAP vowels the en-us a
 otherwise hears as other words (`lot_vowel_variants`, `trap_vowel_variants`). Audio is mixed to
 mono, resampled to 16 kHz with soxr, padded with silence and dithered; a high-pitched voice
 (`HIGH_PITCH_HZ`) is decoded at several frequency warps and transcribed as their consensus
-(`hri.verbal.warps`).
+(`hri.verbal.warps`). Given the nouns of the objects in view, a transcript naming an object out of view
+is decoded again with the commands that name none (`hri.verbal.view`).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from hri.interfaces import SPEECH_RECOGNIZERS
 from hri.verbal.dataset import GENERATOR_FILES, CommandGenerator, tokenize
 from hri.verbal.families import FAMILIES, HELDOUT_FAMILIES
 from hri.verbal.pitch import median_pitch_hz
+from hri.verbal.view import in_view_sentences
 from hri.verbal.warps import HIGH_PITCH_WARPS, consensus, naming, object_nouns, object_words
 
 MODEL_RATE = 16000
@@ -231,7 +233,8 @@ class SpeechRecognizer:
         from hri.verbal import cache
 
         self.pad_s, self.dither, self.seed = pad_s, dither, seed
-        self._language = language_model(sentences)
+        self._sentences = None if sentences is None else [list(s) for s in sentences]
+        self._language = language_model(self._sentences)
         self.words = frozenset(self._language["words"])
         self.object_words, self.object_nouns = object_words(), object_nouns()
         self._hmm = get_model_path("en-us/en-us")
@@ -241,9 +244,19 @@ class SpeechRecognizer:
             "dict": hashlib.sha256(self._language["dict"].encode()).hexdigest(),
             "hmm": cache.file_digest(self._hmm), "pocketsphinx": version("pocketsphinx"), **cache.python_identity(),
             "pad_s": pad_s, "dither": dither, "seed": seed, "object_words": sorted(self.object_words),
-            "code": cache.file_digest(__file__, *GENERATOR_FILES, here / "pitch.py", here / "warps.py")})
+            "code": cache.file_digest(__file__, *GENERATOR_FILES, here / "pitch.py", here / "warps.py", here / "view.py")})
         self._tmp = None
         self._decoders = {}
+        self._in_view = {}
+
+    def _in_view_recognizer(self, in_view: frozenset[str]) -> "SpeechRecognizer":
+        """The recogniser of this one's sentences that name no object noun but those of ``in_view``
+        (`hri.verbal.view.in_view_sentences`), built on first use."""
+        if in_view not in self._in_view:
+            sentences = command_sentences() if self._sentences is None else self._sentences
+            self._in_view[in_view] = SpeechRecognizer(in_view_sentences(sentences, self.object_nouns - in_view),
+                                                      self.pad_s, self.dither, self.seed)
+        return self._in_view[in_view]
 
     def _get_decoder(self, filterbank_warp: float = 1.0):
         """The decoder whose mel filterbank is warped piecewise-linearly by ``filterbank_warp``
@@ -268,14 +281,27 @@ class SpeechRecognizer:
         warp of `hri.verbal.warps.HIGH_PITCH_WARPS` and transcribed as their `consensus`, preferring a
         text that refers to the view (names one of ``context_words``, the nouns of the objects in
         view, or says "that", "it", and names no other object), then one that names any object
-        (`object_words`)."""
+        (`object_words`). Given nouns in view, a text that names an object out of view is heard
+        again with the language of the commands naming none (`hri.verbal.view`), and that text
+        taken when it refers to the view."""
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
+        in_view = frozenset(context_words) & self.object_nouns
+        text = self._hear(samples, rate, pitch, in_view)
+        if in_view and naming(self.object_nouns - in_view)(text):
+            again = self._in_view_recognizer(in_view)._hear(samples, rate, pitch, in_view)
+            if naming(in_view | (self.object_words - self.object_nouns))(again):
+                return again
+        return text
+
+    def _hear(self, samples: np.ndarray, rate: int, pitch: float | None, in_view: frozenset[str]) -> str:
+        """The text of mono float ``samples`` at ``rate`` whose median pitch is ``pitch`` (Hz, None
+        when unvoiced), given the object nouns ``in_view``: one decode for a low voice, the warps'
+        consensus for a high one (`transcribe`)."""
         if pitch is None or pitch <= HIGH_PITCH_HZ:
             return self._decode(samples, rate)[0]
         hypotheses = [self._decode(samples, rate, factor if kind == "resample" else 1.0,
                                    factor if kind == "filterbank" else 1.0) for kind, factor in HIGH_PITCH_WARPS]
-        in_view = frozenset(context_words) & self.object_nouns
         fillers = self.object_words - self.object_nouns
         views = [naming(in_view | fillers, self.object_nouns - in_view)] if in_view else []
         return consensus(hypotheses, *views, naming(self.object_words))
