@@ -283,14 +283,14 @@ class SpeechRecognizer:
         view, or says "that", "it", and names no other object), then one that names any object
         (`object_words`). Given nouns in view, a text that names an object out of view is heard
         again with the language of the commands naming none (`hri.verbal.view`), and that text
-        taken when it refers to the view."""
+        taken when it names an object in view."""
         samples, rate = load_audio((samples, rate_hz))
         pitch = median_pitch_hz(samples, rate)
         in_view = frozenset(context_words) & self.object_nouns
         text = self._hear(samples, rate, pitch, in_view)
         if in_view and naming(self.object_nouns - in_view)(text):
             again = self._in_view_recognizer(in_view)._hear(samples, rate, pitch, in_view)
-            if naming(in_view | (self.object_words - self.object_nouns))(again):
+            if naming(in_view)(again):
                 return again
         return text
 

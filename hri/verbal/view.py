@@ -1,7 +1,8 @@
 """A misheard object noun's second hearing: when the transcript names an object that is not in view,
 `hri.verbal.speech.SpeechRecognizer` decodes the audio again with the language model of the
-commands that name no object out of view (`in_view_sentences`), and takes that text when it refers
-to the view (names an object in view, or says "that", "it"); else the first hearing stands.
+commands that name no object out of view (`in_view_sentences`), and takes that text when it names
+an object in view; else the first hearing stands (a second hearing with only "that" or "them"
+where the first named a noun, as "bring me that yellow go" for "yellow cup", is no better).
 
 The robot's speaker asks for what the robot can see (the premise of the high voice's view
 preference, `hri.verbal.warps`), and the command model's nouns share their contexts: "bring me the

@@ -58,6 +58,15 @@ def test_a_text_naming_no_object_out_of_view_is_not_heard_again(espeak, recogniz
         assert call_recognizer(recognizer, *audio, context_words=TABLE) == recognizer.transcribe(*audio) == text
 
 
+def test_a_second_hearing_naming_no_object_in_view_is_not_taken(espeak, recognizer):
+    """Seed 3's e2e/15 (en-us): "bring me the yellow cup" heard as "that yellow cup", heard again as
+    "that yellow go", which names nothing in view: the first hearing stands."""
+    audio = synthesize("bring me the yellow cup", voice="en-us", speed=163, pitch=40, noise_db=38.92, seed=865765841)
+    assert recognizer.transcribe(*audio) == "bring me that yellow cup"
+    assert recognizer._in_view_recognizer(frozenset(TABLE)).transcribe(*audio) == "bring me that yellow go"
+    assert call_recognizer(recognizer, *audio, context_words=TABLE) == "bring me that yellow cup"
+
+
 def test_an_object_truly_out_of_view_still_gets_the_feedback(espeak, recognizer):
     """Seed 3's e2e/15 (en-us+f3, a truly ambiguous scene): "bring me the yellow cup" is heard again as
     "yellow book"; no yellow object is in view, so the fuser still asks."""
