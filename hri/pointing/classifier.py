@@ -22,8 +22,10 @@ elbow or wrist is far less visible than the other forearm's (occluded_ratio) poi
 (MediaPipe loses an arm held toward the camera behind its hand and draws it hanging, full
 length); with both forearms raised, an arm foreshortened toward the camera (forearm and upper
 arm both much shorter than the other arm's: `foreshortened_arm`) points straight, else the one
-reaching farther sideways counts (one_hand_by); and the person faces the camera (facing_camera: a
-body read as seen from behind has its sides swapped back, `facing`).
+reaching farther sideways counts (one_hand_by); the person faces the camera (facing_camera: a
+body read as seen from behind has its sides swapped back, `facing`); and an arm at rest does not
+point (`resting_arm`: a full-length forearm leaning a little across the body, its hand in front of
+the thigh, on a hanging upper arm).
 
 Duplicated forearm (ours, for pose models): when both forearms pass theta_t and one of them (elbow
 and wrist) lies on the other's image segment, it is the same forearm seen twice — MediaPipe puts
@@ -84,6 +86,29 @@ SHIPPED_FORESHORTENED_RATIO = 0.7
 # full grid, 8064 frames) in 12 frames, 11 of them dark skin (skin_VI, skin_VI_side), every one
 # wrong; with the sides swapped back 8 of them are right (no other frame changes).
 SHIPPED_FACING_CAMERA = True
+# resting_deg / hanging_deg (`resting_arm`): a forearm leaning across the body by less than
+# resting_deg, at least rho_t times as long as the other forearm, on an upper arm within hanging_deg
+# of the image's down direction, is an arm at rest. The Table-5 mannequin's resting forearm leans
+# 14.5-16.2 deg across in its true joints (elbow flexed, body turned; the cases looked at); MediaPipe
+# draws it at 17.6-22.6 deg, its wrist a few px outside the cone, and the margin lets it point. Chosen
+# on the development population's ten hard groups (skin_V, skin_VI, skin_VI_side,
+# skin_V_backlit_glasses, skin_VI_dim_warm, skin_V_dim_hazel, light_dim_warm, light_backlit_window,
+# light_side_left, skin_II_green_dim; pointing suite, per_group=full, re-scored on the runs' stored
+# MediaPipe keypoints), wrong MediaPipe hand samples at 1.22 / 2.44 / 3.66 / 4.88 m of 1920: seed 1
+# 20 / 2 / 3 / 4 -> 20 / 0 / 2 / 4, seed 2 25 / 9 / 8 / 4 -> 25 / 0 / 6 / 4 (a resting arm read as
+# pointing was behind every 2.44 m miss of both seeds); validation seeds 3 and 4, 2.44 m only:
+# 5 -> 3 and 6 -> 5; no sample worse, no object-of-interest gesture changed. Noisy ground-truth
+# keypoints (the same rule): seed 1 2 / 5 / 10 / 35 -> 2 / 1 / 4 / 20, seed 2 1 / 4 / 13 / 30 ->
+# 1 / 2 / 8 / 16 (2 samples worse), seeds 3 / 4 at 2.44 m 4 -> 2, 5 -> 0. Across gestures that
+# stay: bent across at 1.22 m read at 18-27 deg on an upper arm raised 13-21 deg; pointing down at
+# the object in front of the person (OOI, 3.0 m) at 19-25 deg on upper arms 1-14 deg, foreshortened
+# (0.37-0.79 of the other forearm) but for one at 20.1 deg on a 10.4 deg upper arm. Seeds 1 and 2,
+# hanging_deg 10: resting_deg 20 / 22 / 24-26 / 28 left 4 / 2 / 0 / 0 of the 2.44 m samples wrong
+# (28 and above: 2 worse at 1.22 m); resting_deg 25: hanging_deg 8 left 2, 9 and 10 none (9: one more
+# at 3.66 m), 11 and above lost that OOI gesture. Only across: outward, the rule would lose straight
+# gestures MediaPipe reads outward at 20-26 deg on a hanging upper arm (1.22 m).
+SHIPPED_RESTING_DEG = 25.0
+SHIPPED_HANGING_DEG = 10.0
 
 
 @dataclass
@@ -136,6 +161,9 @@ class PointingClassifier:
     (`foreshortened_arm`; 0 = off, the paper), else one_hand_by decides;
     facing_camera: the person faces the camera, so a body whose left shoulder lies on the image's
     left has its sides swapped back before anything else (`facing`; False = the labels as given);
+    resting_deg, hanging_deg: a forearm leaning across the body by less than resting_deg (and at
+    least rho_t times as long as the other) on an upper arm within hanging_deg of the image's down
+    direction rests and does not point (`resting_arm`; resting_deg 0 = off, the paper);
     line_end: "wrist" — the pointing line runs elbow -> wrist (Eq. 12); "index" — elbow -> index
     fingertip when the keypoints have it observed (a longer baseline, steadier when the forearm is
     foreshortened), else elbow -> wrist. The gesture decision always uses elbow and wrist;
@@ -147,7 +175,8 @@ class PointingClassifier:
                  duplicate_tol: float = 0.35, duplicate_slack: float = 0.2,
                  one_hand_by: str = SHIPPED_ONE_HAND_BY, occluded_ratio: float = SHIPPED_OCCLUDED_RATIO,
                  margin_px: float = SHIPPED_MARGIN_PX, foreshortened_ratio: float = SHIPPED_FORESHORTENED_RATIO,
-                 facing_camera: bool = SHIPPED_FACING_CAMERA):
+                 facing_camera: bool = SHIPPED_FACING_CAMERA, resting_deg: float = SHIPPED_RESTING_DEG,
+                 hanging_deg: float = SHIPPED_HANGING_DEG):
         if not 0.0 < theta_t_deg < 180.0:
             raise InputError(f"PointingClassifier: theta_t_deg={theta_t_deg} must be in (0, 180)")
         if not 0.0 < rho_t <= 1.0:
@@ -170,6 +199,10 @@ class PointingClassifier:
         if not 0.0 <= foreshortened_ratio < 1.0:
             raise InputError(f"PointingClassifier: foreshortened_ratio={foreshortened_ratio} must be in [0, 1)")
         self.foreshortened_ratio, self.facing_camera = foreshortened_ratio, bool(facing_camera)
+        if not (0.0 <= resting_deg < 180.0 and 0.0 <= hanging_deg < 180.0):
+            raise InputError(f"PointingClassifier: resting_deg={resting_deg} and hanging_deg={hanging_deg} "
+                             "must be in [0, 180)")
+        self.resting_deg, self.hanging_deg = float(resting_deg), float(hanging_deg)
 
     def assess(self, body: BodyKeypoints) -> dict[str, HandPointing]:
         """Both hands' HandPointing (keys "left", "right").
@@ -192,6 +225,8 @@ class PointingClassifier:
         # outside the theta_t cone about the image's down direction, by more than margin_px at the wrist
         raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg and length[h] * np.sin(
             np.radians(min(theta[h] - self.theta_t_deg, 90.0))) > self.margin_px) for h in arms}
+        for h in arms:
+            raised[h] &= not self.resting_arm(body, h, lat)
         if all(raised.values()) and self.duplicate_tol > 0:
             dup = self.duplicated_forearm(body)
             if dup is not None:
@@ -233,6 +268,25 @@ class PointingClassifier:
             return body
         swap = {f.name: f.name.replace("left", "@").replace("right", "left").replace("@", "right") for f in fields(body)}
         return BodyKeypoints(**{name: getattr(body, mirror) for name, mirror in swap.items()})
+
+    def resting_arm(self, body: BodyKeypoints, hand: str, lat: np.ndarray | None = None) -> bool:
+        """The hand's arm is at rest: its forearm leans across the body (the wrist on the other hand's
+        side of the elbow) by less than resting_deg from the image's down direction, is at least rho_t
+        times as long as the other forearm (not foreshortened toward the camera), and its upper arm
+        hangs (shoulder -> elbow within hanging_deg of down). False when resting_deg is 0 or a
+        shoulder, elbow or wrist it needs is not observed. lat: `_lateral_axis(body)` (computed when None)."""
+        if self.resting_deg <= 0:
+            return False
+        other = "right" if hand == "left" else "left"
+        s, e, w = (getattr(body, f"{hand}_{j}") for j in ("shoulder", "elbow", "wrist"))
+        oe, ow = getattr(body, f"{other}_elbow"), getattr(body, f"{other}_wrist")
+        if not all(_observed(k, self.min_visibility) for k in (s, e, w, oe, ow)):
+            return False
+        lat = _lateral_axis(body, self.min_visibility) if lat is None else lat
+        across = (float((w.xy - e.xy) @ lat) > 0) != (hand == "left")
+        theta, upper = forearm_angle_deg(e.xy, w.xy), forearm_angle_deg(s.xy, e.xy)
+        full = float(np.linalg.norm(w.xy - e.xy)) >= self.rho_t * float(np.linalg.norm(ow.xy - oe.xy))
+        return bool(across and full and theta < self.resting_deg and upper < self.hanging_deg)
 
     def foreshortened_arm(self, body: BodyKeypoints) -> str | None:
         """The hand ("left" | "right") whose forearm AND upper arm are both shorter in the image than
@@ -332,10 +386,11 @@ def _elbow_flexion_deg(shoulder: Keypoint, elbow: Keypoint, wrist: Keypoint) -> 
 # The rules by name: the paper's (Section 3.5.1, the yardstick) and the shipped one.
 RULES: dict[str, dict] = {
     "paper": dict(theta_t_deg=15.0, rho_t=0.8, one_hand_by="theta", occluded_ratio=0.0, margin_px=0.0,
-                  foreshortened_ratio=0.0, facing_camera=False),
+                  foreshortened_ratio=0.0, facing_camera=False, resting_deg=0.0),
     "margin": dict(theta_t_deg=SHIPPED_THETA_T_DEG, rho_t=SHIPPED_RHO_T, one_hand_by=SHIPPED_ONE_HAND_BY,
                    occluded_ratio=SHIPPED_OCCLUDED_RATIO, margin_px=SHIPPED_MARGIN_PX,
-                   foreshortened_ratio=SHIPPED_FORESHORTENED_RATIO, facing_camera=SHIPPED_FACING_CAMERA),
+                   foreshortened_ratio=SHIPPED_FORESHORTENED_RATIO, facing_camera=SHIPPED_FACING_CAMERA,
+                   resting_deg=SHIPPED_RESTING_DEG, hanging_deg=SHIPPED_HANGING_DEG),
 }
 SHIPPED_RULE = "margin"
 
