@@ -225,8 +225,7 @@ class PointingClassifier:
         # outside the theta_t cone about the image's down direction, by more than margin_px at the wrist
         raised = {h: bool(np.isfinite(theta[h]) and theta[h] > self.theta_t_deg and length[h] * np.sin(
             np.radians(min(theta[h] - self.theta_t_deg, 90.0))) > self.margin_px) for h in arms}
-        for h in arms:
-            raised[h] &= not self.resting_arm(body, h, lat)
+        raised = {h: r and not self.resting_arm(body, h, lat) for h, r in raised.items()}
         if all(raised.values()) and self.duplicate_tol > 0:
             dup = self.duplicated_forearm(body)
             if dup is not None:
