@@ -16,7 +16,7 @@ from hri.errors import InputError
 from hri.interfaces import FACE_LANDMARKERS
 from hri.landmarks.contrast import Enhancement, second_look
 from hri.landmarks.dark import dark_face_enhancement
-from hri.landmarks.lips import closer_lips, turned, wider_lips
+from hri.landmarks.lips import closer_lips, opened_lips, turned, wider_lips
 from hri.landmarks.quiet import native_quiet, quiet_env
 from hri.landmarks.solutions import solution
 from hri.landmarks.windows import zoom_windows
@@ -171,7 +171,10 @@ class FaceMeshLandmarker:
     reads open in fewer; one more face-mesh run a frame. A face turned away (`hri.landmarks.lips.turned`)
     first gets those of whichever static look (of the whole image, or of the zoom window around it)
     reads the mouth most open, when that reads it wide open (`hri.landmarks.lips.wider_lips`): a turned
-    speaker is tracked with the mouth read nearly shut; one more face-mesh run per such face.
+    speaker is tracked with the mouth read nearly shut; one more face-mesh run per such face. Then a turned
+    face gets the inner lips the image shows between its red lips (the image as given), when those read the
+    mouth wide open and more open still (`hri.landmarks.lips.opened_lips`): many turned speakers' open
+    mouths read shut in every look of face mesh.
     """
 
     def __init__(self, max_faces: int = 2, static_image_mode: bool = True,
@@ -232,7 +235,8 @@ class FaceMeshLandmarker:
             out = []
             for f in faces:
                 wide = wider_lips(f, [fresh, self._window_look(image, f)], INNER_LIP_PAIRS) if turned(f) else None
-                out.append(wide if wide is not None else closer_lips([f], fresh, INNER_LIP_PAIRS)[0])
+                f = wide if wide is not None else closer_lips([f], fresh, INNER_LIP_PAIRS)[0]
+                out.append(opened_lips(f, rgb, INNER_LIP_PAIRS) if turned(f) else f)
             faces = out
         return faces, enhanced
 

@@ -2,7 +2,9 @@
 (tracked) face the inner lips of whichever look, the tracked one or a fresh static-mode one of the same
 image, reads the mouth less open, unless the tracked look reads it wide open (`OPEN_MOUTH`); a face
 turned away (`turned`, `TURNED_DEG`) first gets those of whichever static look (of the whole image or of
-the zoom window around the face) reads the mouth most open, if that reads it wide open (`wider_lips`).
+the zoom window around the face) reads the mouth most open, if that reads it wide open (`wider_lips`),
+and then the inner lips the image itself shows between the red lips (`seen_lips`) when those read it wide
+open and more open still (`opened_lips`): face mesh reads many turned speakers' open mouths shut in every look.
 
 A silent face whose lips rest slightly parted (a 1-2 px slit showing the teeth) gets face mesh's
 inner-lip points snapping between shut and 2-3 px open from frame to frame, while the outer lip
@@ -115,3 +117,87 @@ def _with_lips(face, other, pairs: tuple[tuple[int, int], ...]):
     points = face.points_px.copy()
     points[idx] = other.points_px[idx]
     return replace(face, points_px=points)
+
+
+# Face mesh's outer lip contour (mesh indices); with the inner lips, the points whose redness is the lips'.
+OUTER_LIP = (61, 146, 91, 181, 84, 17, 314, 405, 321, 375, 291, 409, 270, 269, 267, 0, 37, 39, 40, 185)
+# The image's look at a turned face's mouth (`seen_lips`, `opened_lips`). A speaker turned 45-50 deg whose
+# mouth is open wide in the image (the teeth and the dark inside between the red lips) has face mesh put both
+# inner lips on the upper lip in every look, tracked, static or zoomed: dev seed 3, per_group=full,
+# light_dim_warm c:1's right person read 0.03-0.09 in 8 of the 10 frames its jaw was 0.42-0.59 open. These
+# turned speakers were nearly every wrong paper-rule decision of the Figure 23 scenes on the development
+# population (per_group=full, seeds 3 / 4: 18 of 20 and 10 of 10 wrong frames; the rest a facing silent face's
+# slit, light_frontal_cool a:2) and lip motion's one (seed 4 skin_II c:0). Redness, CIELAB a* (OpenCV's 8-bit
+# less 128), tells the lips from the opening: the lips' redness is the LIP_PERCENTILE-th percentile at the
+# lip points (a turned face's mesh puts some on the teeth or the cheek: their median read 17-18 where the lips
+# read 31-45), a pixel is lip from LIP_RED of it and opening under GAP_RED of it (the teeth read 12-19 in the
+# warm dim light). Chosen on seed 3's eight scenes with a wrong decision, replayed on their recorded looks and
+# frames: paper rule 16 -> 29 of 35 decided frames at the 50th percentile, 33 at the 80th; LIP_RED 0.6 or 0.7
+# and GAP_RED 0.6 or 0.65 the same. Lips reading no redder than MIN_LIP_RED bound no opening: the speaking
+# dataset's 140 sequences re-rendered at seed 13 (no one's before, not shipped) and read by the suite's face
+# mesh had a silent backlit face looking 20 deg up whose mesh lay on its chin (light_backlit_window, lips'
+# redness 13-16) read open in 26 frames; without the floor its paper rule 0.940 -> 0.936 (silent turned 0.879
+# -> 0.853); with 15: 0.943 (calibration half 0.950 -> 0.957, test half 0.930 -> 0.930; speakers turned away
+# 0.914 -> 0.926, silent turned 0.879 either way), lip motion 0.941 either way. Replayed on the Figure 23 b
+# and c scenes (per_group=full, the a scenes have no turned face): paper rule seed 1 509 -> 515 of 519 (518
+# without the floor: skin_I c:2's lips read 11-23), seed 2 524 -> 533 of 534 (skin_V_dim_hazel c:1 0 -> 3 of
+# 3), seed 3 509 -> 527 of 527; lip motion 519, 534, 527 of them right before and after.
+LIP_PERCENTILE = 80.0
+LIP_RED = 0.7
+GAP_RED = 0.6
+MIN_LIP_RED = 15.0
+
+
+def seen_lips(face, rgb: np.ndarray, pairs: tuple[tuple[int, int], ...]):
+    """`face` with each lower inner-lip point (`pairs` of mesh indices, upper and lower) set below its upper
+    point by the mouth's opening seen in `rgb` (the image the face was found in) there: down the head's
+    vertical axis in the image, the longest run of opening pixels (`GAP_RED`) that starts from 0.1 of the
+    face's RMS radius above the upper point to 0.3 below it, with lip pixels (`LIP_RED`) above and below it;
+    none, no opening. None when the lips read no redder than MIN_LIP_RED (nothing to tell them from the opening)."""
+    import cv2
+
+    points = face.points_px
+    h, w = rgb.shape[:2]
+    mesh = points[:468, :2]
+    radius = float(np.sqrt(((mesh - mesh.mean(axis=0)) ** 2).sum(axis=1).mean()))
+    across = _unit(points[263, :2] - points[33, :2])
+    down = _unit((points[152, :2] - points[10, :2]) - ((points[152, :2] - points[10, :2]) @ across) * across)
+    lip_idx = list(OUTER_LIP) + [i for pair in pairs for i in pair]
+    x0, y0 = np.floor(points[lip_idx, :2].min(axis=0) - radius).astype(int).clip(0, [w - 1, h - 1])
+    x1, y1 = np.ceil(points[lip_idx, :2].max(axis=0) + radius).astype(int).clip(0, [w - 1, h - 1]) + 1
+    red = cv2.cvtColor(np.ascontiguousarray(rgb[y0:y1, x0:x1]), cv2.COLOR_RGB2LAB)[..., 1].astype(np.float64) - 128.0
+
+    def redness(xy: np.ndarray) -> np.ndarray:
+        return red[np.rint(xy[..., 1] - y0).astype(int).clip(0, y1 - y0 - 1), np.rint(xy[..., 0] - x0).astype(int).clip(0, x1 - x0 - 1)]
+
+    lip_red = float(np.percentile(redness(points[lip_idx, :2]), LIP_PERCENTILE))
+    if lip_red <= MIN_LIP_RED:
+        return None
+    steps = np.arange(-0.3 * radius, 0.8 * radius, 0.5)  # half-pixel steps down from above the upper lip
+    near = (steps >= -0.1 * radius) & (steps <= 0.3 * radius)
+    out = points.copy()
+    for u, v in pairs:
+        line = redness(points[u, :2] + steps[:, None] * down)
+        lip, gap = line >= LIP_RED * lip_red, line < GAP_RED * lip_red
+        length = 0.0
+        for i in np.flatnonzero(gap & near & np.r_[True, ~gap[:-1]]):  # where runs of opening pixels start
+            end = i + int(np.argmax(~gap[i:])) if not gap[i:].all() else len(gap)
+            if lip[:i].any() and lip[end:].any():
+                length = max(length, 0.5 * (end - i))
+        out[v, :2] = points[u, :2] + length * down
+        out[v, 2] = points[u, 2]
+    return replace(face, points_px=out)
+
+
+def opened_lips(face, rgb: np.ndarray, pairs: tuple[tuple[int, int], ...]):
+    """`face` with the inner lips the image shows (`seen_lips`) when they read the mouth at least OPEN_MOUTH
+    open and more open than `face`'s own; else `face`."""
+    seen = seen_lips(face, rgb, pairs)
+    if seen is None:
+        return face
+    opening = _opening(seen.points_px, pairs)
+    return seen if opening >= OPEN_MOUTH and opening > _opening(face.points_px, pairs) else face
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / max(float(np.linalg.norm(v)), 1e-12)

@@ -52,6 +52,9 @@ DARK_RELOOK = True
 # other figure the same.
 # Still wrong: seed 2 skin_V_backlit_glasses' silent face, which both looks read open in about half the
 # frames (0.917), and skin_V_dim_hazel c:1's turned speaker read 0.1-0.3 open by every look (0.930).
+# That speaker, and the turned speakers behind nearly every other wrong paper-rule decision of the Figure 23
+# scenes (per_group=full, seeds 3 and 4), now take the inner lips the image shows between their red lips
+# when those read the mouth wide open (`hri.landmarks.lips.opened_lips`; its figures there).
 LIP_RELOOK = True
 
 
