@@ -141,7 +141,14 @@ OUTER_LIP = (61, 146, 91, 181, 84, 17, 314, 405, 321, 375, 291, 409, 270, 269, 2
 # 0.914 -> 0.926, silent turned 0.879 either way), lip motion 0.941 either way. Replayed on the Figure 23 b
 # and c scenes (per_group=full, the a scenes have no turned face): paper rule seed 1 509 -> 515 of 519 (518
 # without the floor: skin_I c:2's lips read 11-23), seed 2 524 -> 533 of 534 (skin_V_dim_hazel c:1 0 -> 3 of
-# 3), seed 3 509 -> 527 of 527; lip motion 519, 534, 527 of them right before and after.
+# 3), seed 3 509 -> 527 of 527; lip motion 519, 534, 527 of them right before and after. The uoi suite
+# (`hri eval`), development population: per_group=full seed 3 paper rule 0.981 -> 0.998 of 1079 decided
+# frames (worst skin_VI 0.909 -> light_frontal_cool 0.958, the facing slit), lip motion 1.0 and Figure 23
+# 207 / 207 either way, rendered facing 1.0 in every group; seed 4 paper rule 0.991 -> 0.998 of 1082 (worst
+# skin_II 0.917 -> iris_green 0.958), lip motion 0.999 -> 1.0 (skin_II 0.979 -> 1.0), Figure 23 207 / 207
+# either way (rendered facing 0.998, skin_V_backlit_glasses' two misses the same with the image's look off);
+# whole population seed 1 spread: paper rule
+# 0.981 -> 1.0 (light_dim_warm 0.667 -> 1.0, skin_II_green_dim 0.909 -> 1.0), every other figure the same.
 LIP_PERCENTILE = 80.0
 LIP_RED = 0.7
 GAP_RED = 0.6
