@@ -65,6 +65,9 @@ from hri.landmarks.face import FaceMeshLandmarker
 # glasses_low_bald_heavy 0.75 -> 1.0, every other figure the same. Still wrong: seed 2
 # skin_V_backlit_glasses' silent face, which both looks read open in about half the frames (0.917), and
 # skin_V_dim_hazel c:1's turned speaker read 0.1-0.3 open by every look (0.930).
+# That speaker, and the turned speakers behind nearly every other wrong paper-rule decision of the
+# Figure 23 scenes (per_group=full, seeds 3 and 4), now take the inner lips the image shows between their
+# red lips when those read the mouth wide open (`hri.landmarks.lips.opened_lips`; its figures there).
 SHIPPED_FACE_MESH = {"static_image_mode": False, "fill_windows": True, "dark_relook": True, "lip_relook": True}
 
 
