@@ -20,7 +20,7 @@ def gaze_command(
     K: Annotated[Optional[Path], typer.Option("--K", help='Intrinsics JSON: a 3x3 list or {"K": [[...]]}; default: a 60 deg field-of-view guess.')] = None,
     calibration_frame: Annotated[Optional[Path], typer.Option("--calibration-frame", help="An image in which the person looks into the camera: their own face model and eyes (method corners).")] = None,
     method: Annotated[str, typer.Option(help="Without a calibration frame: paper or sphere (`hri.gaze.GazeEstimator`).")] = "paper",
-    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker (`hri list`).")] = "mediapipe",
+    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker (`hri list`); the default is the one hri.Pipeline ships (tracking: give the frames in time order).")] = "mediapipe_shipped",
     as_json: Annotated[bool, typer.Option("--json", help='Print {"K", "method", "frames": [...], "voted"}.')] = False,
 ) -> None:
     """Head pose, pupils and the gaze line and ray of the person in each image (paper Section 3.6)."""

@@ -16,7 +16,7 @@ import typer
 
 def uoi_command(
     rgb: Annotated[list[Path], typer.Option("--rgb", help="A frame (repeat for the sequence, in time order).")],
-    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker (`hri list`).")] = "mediapipe",
+    face_landmarker: Annotated[str, typer.Option("--face-landmarker", help="Face landmarker (`hri list`); the default is the one hri.Pipeline ships (tracking: give the frames in time order).")] = "mediapipe_shipped",
     as_json: Annotated[bool, typer.Option("--json", help='Print {"frames": [{"image", "users": [...]}]}.')] = False,
 ) -> None:
     """Who faces the camera and speaks, per tracked face and frame (paper Section 3.4)."""

@@ -73,7 +73,7 @@ def test_run_on_an_rgbd_frame_with_pointing(pointing_files, capsys, monkeypatch)
 
 def test_gaze_command_gives_what_the_estimator_gives(gaze_files, capsys, monkeypatch):
     from hri.gaze import GazeEstimator, calibrate_user, shipped_eyes
-    from hri.landmarks.face import FaceMeshLandmarker
+    from hri.landmarks.shipped import ShippedFaceMesh
 
     f = gaze_files
     code, out, err = hri(capsys, monkeypatch, "gaze", "--rgb", f.frames[0], "--rgb", f.frames[1], "--rgb", f.calibration,
@@ -81,7 +81,7 @@ def test_gaze_command_gives_what_the_estimator_gives(gaze_files, capsys, monkeyp
     assert code == 0, err
     printed = json.loads(out)
     K = load_K(f.K)
-    mesh = FaceMeshLandmarker()
+    mesh = ShippedFaceMesh()  # the command's default, fed the same frames in the same order
     cal = read_rgb(f.calibration)
     model, eyes = calibrate_user(shipped_eyes(mesh.detect(cal)[0], cal), K)
     estimator = GazeEstimator(K, method="corners", face_model=model, eye_calibration=eyes)
@@ -98,7 +98,7 @@ def test_gaze_command_gives_what_the_estimator_gives(gaze_files, capsys, monkeyp
 
 
 def test_uoi_command_gives_what_the_tracker_gives(gaze_files, capsys, monkeypatch):
-    from hri.landmarks.face import FaceMeshLandmarker
+    from hri.landmarks.shipped import ShippedFaceMesh
     from hri.uoi import UserOfInterest
 
     f = gaze_files
@@ -106,7 +106,7 @@ def test_uoi_command_gives_what_the_tracker_gives(gaze_files, capsys, monkeypatc
     code, out, err = hri(capsys, monkeypatch, "uoi", *[a for p in paths for a in ("--rgb", p)], "--json")
     assert code == 0, err
     printed = json.loads(out)["frames"]
-    tracker, mesh = UserOfInterest(), FaceMeshLandmarker()
+    tracker, mesh = UserOfInterest(), ShippedFaceMesh()  # the command's default
     for path, row in zip(paths, printed):
         (state,) = tracker.update(mesh.detect(read_rgb(path)))
         (user,) = row["users"]
